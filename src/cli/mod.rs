@@ -1,0 +1,78 @@
+//! Command-line front end (clap derive): one subcommand per job, each a thin
+//! layer over the library that turns errors into messages and exit codes.
+
+mod track;
+
+use clap::{Parser, Subcommand};
+use greyhound_sim::error::SimError;
+use greyhound_sim::scenario::{self, DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario};
+use std::path::{Path, PathBuf};
+
+/// Simulator of greyhound-race kinematics (Hossain, Eager & Walker,
+/// SIMULTECH 2019). Every command works on the embedded default scenario
+/// (the 525 m race at The Meadows) when no --scenario is given.
+#[derive(Parser)]
+#[command(name = "greyhound-sim", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
+    Track(track::TrackArgs),
+    /// Print or check scenario files.
+    Scenario(ScenarioArgs),
+}
+
+#[derive(clap::Args)]
+#[group(required = true, multiple = false)]
+struct ScenarioArgs {
+    /// Print the embedded default scenario (TOML) to standard output.
+    #[arg(long)]
+    print_default: bool,
+    /// Parse and validate a scenario file; exit 0 when it is valid.
+    #[arg(long, value_name = "FILE")]
+    check: Option<PathBuf>,
+}
+
+/// Loads the scenario at `path`, or the embedded default.
+pub(crate) fn load_scenario(path: Option<&Path>) -> Result<Scenario, SimError> {
+    Ok(match path {
+        Some(p) => scenario::load_file(p)?,
+        None => scenario::parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME)?,
+    })
+}
+
+/// Parses the command line, runs the command, returns the exit code.
+pub fn run() -> i32 {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Track(args) => track::run(&args),
+        Command::Scenario(args) => run_scenario(&args),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {
+    if args.print_default {
+        print!("{DEFAULT_SCENARIO_TOML}");
+    } else if let Some(path) = &args.check {
+        let s = load_scenario(Some(path))?;
+        println!(
+            "{}: valid scenario `{}` ({} runners, {} m)",
+            path.display(),
+            s.name,
+            s.runners.count,
+            s.race.distance
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,24 @@
+//! greyhound-sim: a simulator of greyhound-race kinematics after Hossain,
+//! Eager and Walker, "Simulation of Racing Greyhound Kinematics" (SIMULTECH
+//! 2019).
+//!
+//! The crate is a library with a command-line front end (`src/main.rs`).
+//! Modules:
+//! - [`scenario`]: the TOML scenario format, its validation and the embedded
+//!   default (the 525 m race at The Meadows);
+//! - [`track`]: the track model (plan view, sections, camber, surface, rails,
+//!   boxes);
+//! - [`output`]: output folders and atomic file writes;
+//! - [`export`]: the track as inspectable files (`track.json`, `rails.csv`,
+//!   `surface.obj`);
+//! - [`error`]: user-facing errors and exit codes.
+//!
+//! Units are SI throughout: m, s, m/s, rad, rad/s, kg.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod export;
+pub mod output;
+pub mod scenario;
+pub mod track;

@@ -1,0 +1,193 @@
+//! Reading a scenario: TOML text → [`Scenario`], with errors that point at
+//! the file, the field and its line:column.
+
+use super::Scenario;
+use super::validate::{Problem, validate};
+use crate::error::InputError;
+use std::path::Path;
+use toml::de::{DeTable, DeValue};
+
+/// The default scenario (the 525 m race at The Meadows), embedded in the
+/// binary so every command works without a file.
+pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../assets/scenarios/meadows-525.toml");
+
+/// How the embedded default scenario is named in messages.
+pub const DEFAULT_SCENARIO_NAME: &str = "<embedded default: assets/scenarios/meadows-525.toml>";
+
+/// Reads, parses and validates the scenario file at `path`.
+pub fn load_file(path: &Path) -> Result<Scenario, InputError> {
+    let label = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::file(&label, format!("cannot read scenario file: {e}")))?;
+    parse_str(&text, &label)
+}
+
+/// Parses and validates scenario `text`; `file` names it in errors.
+pub fn parse_str(text: &str, file: &str) -> Result<Scenario, InputError> {
+    let scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, file, &e))?;
+    validate(&scenario).map_err(|p| locate_problem(text, file, p))?;
+    Ok(scenario)
+}
+
+/// Turns a TOML/serde error into an [`InputError`] naming the field the
+/// error's span falls in.
+fn parse_error(text: &str, file: &str, e: &toml::de::Error) -> InputError {
+    let message = e.message().trim().to_string();
+    let Some(span) = e.span() else {
+        return InputError::file(file, message);
+    };
+    let (line, col) = line_col(text, span.start);
+    let mut field = DeTable::parse(text)
+        .ok()
+        .and_then(|t| path_at(t.get_ref(), span.start))
+        .unwrap_or_default();
+    // serde names the missing or unknown key only in its message.
+    if let Some(key) = backticked(&message)
+        && (message.starts_with("missing field") || message.starts_with("unknown field"))
+        && !field.ends_with(&key)
+    {
+        if !field.is_empty() {
+            field.push('.');
+        }
+        field.push_str(&key);
+    }
+    let mut err = InputError::file(file, message).at(line, col);
+    if !field.is_empty() {
+        err.field = Some(field);
+    }
+    err
+}
+
+fn backticked(msg: &str) -> Option<String> {
+    let start = msg.find('`')? + 1;
+    let len = msg[start..].find('`')?;
+    Some(msg[start..start + len].to_string())
+}
+
+/// Attaches file and line:column to a validation problem.
+fn locate_problem(text: &str, file: &str, p: Problem) -> InputError {
+    let mut err = InputError::field(file, &p.field, p.message, p.allowed);
+    if let Ok(table) = DeTable::parse(text)
+        && let Some(offset) = span_of(table.get_ref(), &p.field)
+    {
+        let (line, col) = line_col(text, offset);
+        err = err.at(line, col);
+    }
+    err
+}
+
+/// Byte offset of the value at dotted `path` (`a.b[2].c`).
+fn span_of(table: &DeTable<'_>, path: &str) -> Option<usize> {
+    let mut current: Option<&toml::Spanned<DeValue<'_>>> = None;
+    for part in path.split('.') {
+        let (key, index) = match part.split_once('[') {
+            Some((k, rest)) => (k, rest.trim_end_matches(']').parse::<usize>().ok()),
+            None => (part, None),
+        };
+        let next = match current {
+            None => table.get(key),
+            Some(v) => match v.get_ref() {
+                DeValue::Table(t) => t.get(key),
+                _ => None,
+            },
+        }?;
+        current = Some(match index {
+            Some(i) => match next.get_ref() {
+                DeValue::Array(a) => a.get(i)?,
+                _ => return Some(next.span().start),
+            },
+            None => next,
+        });
+    }
+    current.map(|v| v.span().start)
+}
+
+/// Dotted path of the innermost key whose value (or key) spans `offset`.
+fn path_at(table: &DeTable<'_>, offset: usize) -> Option<String> {
+    for (key, value) in table.iter() {
+        let in_value = value.span().contains(&offset);
+        if key.span().contains(&offset) || in_value {
+            let name = key.get_ref().to_string();
+            let inner = match value.get_ref() {
+                DeValue::Table(t) if in_value => path_at(t, offset),
+                DeValue::Array(a) if in_value => a.iter().enumerate().find_map(|(i, item)| {
+                    if !item.span().contains(&offset) {
+                        return None;
+                    }
+                    Some(match item.get_ref() {
+                        DeValue::Table(t) => match path_at(t, offset) {
+                            Some(p) => format!("[{i}].{p}"),
+                            None => format!("[{i}]"),
+                        },
+                        _ => format!("[{i}]"),
+                    })
+                }),
+                _ => None,
+            };
+            return Some(match inner {
+                Some(p) if p.starts_with('[') => format!("{name}{p}"),
+                Some(p) => format!("{name}.{p}"),
+                None => name,
+            });
+        }
+    }
+    None
+}
+
+/// 1-based line and column of byte `offset` in `text`.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scenario_parses_and_validates() {
+        let s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
+        assert_eq!(s.race.distance, 525.0);
+        assert_eq!(s.runners.count, 8);
+        assert_eq!(s.lure.rules.len(), 11);
+    }
+
+    #[test]
+    fn range_error_points_at_the_field() {
+        let text = DEFAULT_SCENARIO_TOML.replace("dt = 0.01 ", "dt = 0.2  ");
+        let e = parse_str(&text, "x.toml").unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("simulation.dt"));
+        let line = text.lines().position(|l| l.starts_with("dt = 0.2")).unwrap() + 1;
+        assert_eq!(e.location, Some((line, 6)));
+        assert_eq!(e.allowed.as_deref(), Some("(0, 0.05] s"));
+    }
+
+    #[test]
+    fn unknown_field_is_named_with_its_table() {
+        let text = DEFAULT_SCENARIO_TOML.replace("run_out = 1.0", "run_out = 1.0\nrunout = 2.0");
+        let e = parse_str(&text, "x.toml").unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("simulation.runout"), "{e}");
+        assert!(e.message.contains("unknown field"), "{e}");
+    }
+
+    #[test]
+    fn missing_field_is_named_with_its_table() {
+        let text = DEFAULT_SCENARIO_TOML.replace("seed = 525\n", "");
+        let e = parse_str(&text, "x.toml").unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("simulation.seed"), "{e}");
+    }
+
+    #[test]
+    fn array_element_paths_resolve() {
+        let text = DEFAULT_SCENARIO_TOML.replace(
+            "{ when = \"ahead\", gap_over = 20.0, speed = 3.3378 }",
+            "{ when = \"ahead\", gap_over = 20.0, speed = -3.0 }",
+        );
+        let e = parse_str(&text, "x.toml").unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("lure.rules[1].speed"));
+        assert!(e.location.is_some());
+    }
+}

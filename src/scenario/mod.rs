@@ -1,0 +1,279 @@
+//! Scenario files: everything a race needs, as one TOML document.
+//!
+//! A scenario has one section per concern: `[race]`, `[track]`, `[boxes]`,
+//! `[runners]`, `[lure]`, `[simulation]` and `[outputs]`. Every field is
+//! named, carries its unit in its doc comment, and is required unless its doc
+//! says what the default is; unknown fields are rejected
+//! (`deny_unknown_fields`), so a typo never silently falls back to a default.
+//!
+//! The paper's "global variables" (section 3) map to fields as follows:
+//! lure initial speed → [`LureSpec::initial_speed`]; lure maintaining and
+//! starting acceleration → [`LureSpec::maintaining_acceleration`],
+//! [`LureSpec::starting_acceleration`]; greyhound maximum average acceleration
+//! → [`RunnersSpec::stride_acceleration`]; greyhound maximum and minimum speed →
+//! [`RunnersSpec::top_speed`], [`RunnersSpec::min_speed`]; lure-greyhound
+//! separation → [`LureSpec::target_separation`]; starting box locations and
+//! orientations → [`BoxesSpec`]; lure offset before racing →
+//! [`LureSpec::offset_before_start`].
+
+mod load;
+mod runners;
+mod validate;
+
+pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, load_file, parse_str};
+pub use runners::{RunnerCharacter, resolve_runners};
+
+use serde::{Deserialize, Serialize};
+
+/// A complete, validated scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Human-readable name, used in titles and summaries.
+    pub name: String,
+    /// The race run on the track.
+    pub race: RaceSpec,
+    /// Track geometry, camber and surface.
+    pub track: TrackSpec,
+    /// The starting boxes.
+    pub boxes: BoxesSpec,
+    /// The field of greyhounds.
+    pub runners: RunnersSpec,
+    /// The lure and how it is driven.
+    pub lure: LureSpec,
+    /// Time stepping and randomness.
+    pub simulation: SimulationSpec,
+    /// What is written where.
+    pub outputs: OutputsSpec,
+}
+
+/// The race itself.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RaceSpec {
+    /// Race distance along the running line from the start line to the finish
+    /// post, m. Must reach at least the first bend and be at most 3 laps.
+    pub distance: f64,
+}
+
+/// Plan view, camber and surface of an oval track with two equal bends.
+///
+/// The plan view is built as a chain of segments along the running line
+/// (`running_line_offset` off the inside rail, where published bend radii are
+/// measured): home straight, first bend, back straight, second bend. Each bend
+/// may start and end with a clothoid easement whose curvature rises linearly
+/// from 0 to `1 / bend_radius` over `easement_length`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackSpec {
+    /// Track name.
+    pub name: String,
+    /// Plan-view length of each straight at the running line, m. Camber
+    /// transitions lie inside it.
+    pub straight_length: f64,
+    /// Radius of the circular part of each bend at the running line, m.
+    pub bend_radius: f64,
+    /// Length of the clothoid easement at each end of each bend, m
+    /// (0 = the straight meets the arc directly). Must be below π·bend_radius.
+    #[serde(default)]
+    pub easement_length: f64,
+    /// Lateral distance from the inside rail to the running line, m.
+    pub running_line_offset: f64,
+    /// Racing-surface width from the inside rail to the outside fence, m.
+    pub width: f64,
+    /// Cross-fall on the bends, % (rise per 100 m across the track, outside
+    /// higher than the rail).
+    pub camber_bend: f64,
+    /// Cross-fall in the middle of the straights, %.
+    pub camber_straight: f64,
+    /// Length of the linear camber blend at each end of each straight, m.
+    pub camber_transition_length: f64,
+    /// Position of the finish post along the home straight, measured along
+    /// the running line from the end of the second bend, m.
+    pub finish_post: f64,
+    /// Spacing of the sampled points of the inside rail and outside fence,
+    /// m (default 0.5).
+    #[serde(default = "default_rail_spacing")]
+    pub rail_spacing: f64,
+    /// Longest edge of a racing-surface triangle, m (default 1.0).
+    #[serde(default = "default_surface_max_edge")]
+    pub surface_max_edge: f64,
+    /// Surface-condition zones; outside them the surface is uniform
+    /// (hardness and friction multipliers 1).
+    #[serde(default)]
+    pub surface_zones: Vec<SurfaceZoneSpec>,
+}
+
+fn default_rail_spacing() -> f64 {
+    0.5
+}
+
+fn default_surface_max_edge() -> f64 {
+    1.0
+}
+
+/// A stretch of track whose surface differs from the rest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceZoneSpec {
+    /// Start of the zone along the running line from the start of the home
+    /// straight, m, in `[0, lap)`.
+    pub from: f64,
+    /// Length of the zone along the running line, m (may wrap past the lap).
+    pub length: f64,
+    /// Hardness multiplier, dimensionless (1 = nominal).
+    pub hardness: f64,
+    /// Paw-surface friction multiplier, dimensionless (1 = nominal).
+    pub friction: f64,
+}
+
+/// The starting boxes, side by side across the track on the start line.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxesSpec {
+    /// Number of boxes, 1..=12.
+    pub count: usize,
+    /// Lateral distance from the inside rail to the centre of box 1, m.
+    pub rail_clearance: f64,
+    /// Lateral distance between neighbouring box centres, m.
+    pub spacing: f64,
+    /// Box heading relative to the track direction at the start line, deg;
+    /// positive turns the boxes toward the inside rail (paper 4.1.3: boxes
+    /// need not be aligned with the track). Within [-30, 30].
+    pub angle: f64,
+}
+
+/// A normal distribution truncated to `[min, max]` (by resampling).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Distribution {
+    /// Mean, in the field's unit.
+    pub mean: f64,
+    /// Standard deviation, in the field's unit (0 = every runner gets `mean`).
+    pub sd: f64,
+    /// Smallest value drawn.
+    pub min: f64,
+    /// Largest value drawn.
+    pub max: f64,
+}
+
+/// The field of greyhounds: per-field distributions, optionally overridden
+/// runner by runner.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunnersSpec {
+    /// Number of runners, 1..=`boxes.count`; they fill boxes 1..=count.
+    pub count: usize,
+    /// Greyhound maximum speed, m/s.
+    pub top_speed: Distribution,
+    /// Greyhound maximum average (stride) acceleration, m/s² (paper eq. 3:
+    /// 19.4² / (2·15) = 12.5 m/s²).
+    pub stride_acceleration: Distribution,
+    /// Delay between the boxes opening and the runner leaving, s.
+    pub reaction_time: Distribution,
+    /// Scale of the rail-offset-when-lagging habit (paper eq. 16),
+    /// dimensionless (1 = the paper's 0.5 m per 5 m to the lure).
+    pub rail_offset_habit: Distribution,
+    /// Race weight, kg.
+    pub mass: Distribution,
+    /// Collision-circle radius, m.
+    pub body_radius: Distribution,
+    /// Greyhound minimum speed once running, m/s.
+    pub min_speed: f64,
+    /// Per-runner values that replace the drawn ones.
+    #[serde(default)]
+    pub overrides: Vec<RunnerOverride>,
+}
+
+/// Values fixed for one runner; any field left out is drawn as usual.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunnerOverride {
+    /// The runner's box number, 1-based.
+    #[serde(rename = "box")]
+    pub box_number: usize,
+    /// Runner name (default `Box N`).
+    pub name: Option<String>,
+    /// Top speed, m/s.
+    pub top_speed: Option<f64>,
+    /// Stride acceleration, m/s².
+    pub stride_acceleration: Option<f64>,
+    /// Reaction time, s.
+    pub reaction_time: Option<f64>,
+    /// Rail-offset habit, dimensionless.
+    pub rail_offset_habit: Option<f64>,
+    /// Mass, kg.
+    pub mass: Option<f64>,
+    /// Body radius, m.
+    pub body_radius: Option<f64>,
+}
+
+/// Which way the lure is off its target separation in a [`LureRule`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LureGap {
+    /// Separation A above the target B: the lure is too far ahead.
+    Ahead,
+    /// Separation A below the target B: the runners are closing in.
+    Behind,
+}
+
+/// One row of the lure speed rule table (paper section 2.3, v9): when the
+/// lure is `when` its target by more than `gap_over`, drive it at `speed`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LureRule {
+    /// Sign of A − B the row applies to.
+    pub when: LureGap,
+    /// Threshold on C = |A − B|, m; the row matches when C > `gap_over`.
+    pub gap_over: f64,
+    /// Lure speed set by the row, m/s.
+    pub speed: f64,
+}
+
+/// The lure: its path, its run-up and its speed rules.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LureSpec {
+    /// Lure speed at the start of its run-up, m/s.
+    pub initial_speed: f64,
+    /// Acceleration limit while the lure is below its rule speed in the
+    /// first phase of the race (until it first reaches a rule speed), m/s².
+    pub starting_acceleration: f64,
+    /// Acceleration limit for speed changes after that, m/s².
+    pub maintaining_acceleration: f64,
+    /// Target separation B from the leader along the track, m.
+    pub target_separation: f64,
+    /// Distance behind the start line the lure starts its run-up from, m.
+    pub offset_before_start: f64,
+    /// Lateral offset of the lure path from the inside rail, m (negative:
+    /// over the infield, where the lure arm runs).
+    pub path_offset: f64,
+    /// Speed rules, checked top-down, first match wins; no match holds the
+    /// current speed.
+    pub rules: Vec<LureRule>,
+}
+
+/// Time stepping and randomness.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Time step of the explicit Euler integration, s, in (0, 0.05].
+    pub dt: f64,
+    /// Seed of every random stream in the race.
+    pub seed: u64,
+    /// Longest simulated race time, s, in (0, 600].
+    pub time_limit: f64,
+    /// Time simulated after the last runner finishes, s, in [0, 10].
+    pub run_out: f64,
+}
+
+/// What a run writes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputsSpec {
+    /// Default output folder when `--out` is not given.
+    pub dir: String,
+    /// Write one per-tick row every this many ticks, 1..=1000.
+    pub record_every: u32,
+}

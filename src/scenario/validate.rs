@@ -1,0 +1,437 @@
+//! Semantic checks on a deserialized scenario: ranges, finiteness and the
+//! relations between fields (runners vs boxes, race distance vs track).
+//!
+//! Each check names the dotted field path and the allowed range, so the
+//! loader can point at the field's line and column. The first problem found
+//! is reported; fields are checked in file order.
+
+use super::{Distribution, LureSpec, RunnersSpec, Scenario, TrackSpec};
+use std::f64::consts::PI;
+use std::fmt;
+
+/// A problem with one field, before it is tied to a file and location.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// Dotted path, e.g. `simulation.dt` or `runners.overrides[1].box`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+    /// The allowed range or values.
+    pub allowed: String,
+}
+
+/// An interval of allowed values with its unit.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Interval {
+    lo: f64,
+    lo_open: bool,
+    hi: f64,
+    hi_open: bool,
+    unit: &'static str,
+}
+
+impl Interval {
+    /// `(lo, hi]`
+    pub(crate) const fn open_closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: true,
+            hi,
+            hi_open: false,
+            unit,
+        }
+    }
+    /// `[lo, hi]`
+    pub(crate) const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: false,
+            hi,
+            hi_open: false,
+            unit,
+        }
+    }
+    /// `[lo, hi)`
+    pub(crate) const fn closed_open(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: false,
+            hi,
+            hi_open: true,
+            unit,
+        }
+    }
+    /// `(lo, hi)`
+    pub(crate) const fn open(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: true,
+            hi,
+            hi_open: true,
+            unit,
+        }
+    }
+
+    fn contains(&self, v: f64) -> bool {
+        let above = if self.lo_open { v > self.lo } else { v >= self.lo };
+        let below = if self.hi_open { v < self.hi } else { v <= self.hi };
+        above && below
+    }
+}
+
+impl fmt::Display for Interval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let l = if self.lo_open { '(' } else { '[' };
+        let r = if self.hi_open { ')' } else { ']' };
+        write!(f, "{l}{}, {}{r}", fmt_num(self.lo), fmt_num(self.hi))?;
+        if !self.unit.is_empty() {
+            write!(f, " {}", self.unit)?;
+        }
+        Ok(())
+    }
+}
+
+fn fmt_num(v: f64) -> String {
+    if v == v.trunc() && v.abs() < 1e9 {
+        format!("{v:.0}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+type Check = Result<(), Problem>;
+
+fn problem(field: &str, message: impl Into<String>, allowed: impl fmt::Display) -> Problem {
+    Problem {
+        field: field.to_string(),
+        message: message.into(),
+        allowed: allowed.to_string(),
+    }
+}
+
+/// Checks that `v` is finite and inside `range`.
+pub(crate) fn in_range(field: &str, v: f64, range: Interval) -> Check {
+    if !v.is_finite() {
+        return Err(problem(field, format!("{v} is not a finite number"), range));
+    }
+    if !range.contains(v) {
+        return Err(problem(field, format!("{} is out of range", fmt_num(v)), range));
+    }
+    Ok(())
+}
+
+fn count_in(field: &str, v: usize, lo: usize, hi: usize, what: &str) -> Check {
+    if v < lo || v > hi {
+        return Err(problem(
+            field,
+            format!("{v} {what} is out of range"),
+            format!("{lo}..={hi}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Lap length at the running line of the oval `track`, m: two straights and
+/// two bends, each bend `π·R` of arc plus one easement length (two clothoids
+/// of length `Le` turn `Le / R` together, replacing `Le` of arc).
+pub fn oval_lap_length(track: &TrackSpec) -> f64 {
+    2.0 * track.straight_length + 2.0 * (PI * track.bend_radius + track.easement_length)
+}
+
+/// Runs every check on `s`, returning the first problem.
+pub fn validate(s: &Scenario) -> Check {
+    if s.name.trim().is_empty() {
+        return Err(problem("name", "must not be empty", "any non-empty text"));
+    }
+    // The race distance depends on the track, so the track goes first.
+    validate_track(&s.track)?;
+    let lap = oval_lap_length(&s.track);
+    let min_distance = s.track.finish_post;
+    in_range(
+        "race.distance",
+        s.race.distance,
+        Interval::open_closed(min_distance, 3.0 * lap, "m"),
+    )
+    .map_err(|mut p| {
+        if p.message.ends_with("out of range") && s.race.distance <= min_distance {
+            p.message = format!(
+                "{} m ends before the first bend: the finish post is {} m into the home \
+                 straight, so a shorter race never reaches a bend",
+                fmt_num(s.race.distance),
+                fmt_num(min_distance)
+            );
+        } else if p.message.ends_with("out of range") {
+            p.message = format!(
+                "{} m is longer than 3 laps of {} m",
+                fmt_num(s.race.distance),
+                fmt_num(lap)
+            );
+        }
+        p
+    })?;
+    validate_boxes(s)?;
+    validate_runners(&s.runners, s.boxes.count)?;
+    validate_lure(&s.lure)?;
+    let sim = &s.simulation;
+    in_range("simulation.dt", sim.dt, Interval::open_closed(0.0, 0.05, "s"))?;
+    in_range(
+        "simulation.time_limit",
+        sim.time_limit,
+        Interval::open_closed(0.0, 600.0, "s"),
+    )?;
+    in_range("simulation.run_out", sim.run_out, Interval::closed(0.0, 10.0, "s"))?;
+    if s.outputs.dir.trim().is_empty() {
+        return Err(problem("outputs.dir", "must not be empty", "a folder path"));
+    }
+    count_in(
+        "outputs.record_every",
+        s.outputs.record_every as usize,
+        1,
+        1000,
+        "ticks",
+    )?;
+    Ok(())
+}
+
+fn validate_track(t: &TrackSpec) -> Check {
+    if t.name.trim().is_empty() {
+        return Err(problem("track.name", "must not be empty", "any non-empty text"));
+    }
+    in_range(
+        "track.straight_length",
+        t.straight_length,
+        Interval::open_closed(0.0, 2000.0, "m"),
+    )?;
+    in_range("track.width", t.width, Interval::open_closed(0.0, 50.0, "m"))?;
+    in_range(
+        "track.running_line_offset",
+        t.running_line_offset,
+        Interval::open(0.0, t.width, "m (inside the track width)"),
+    )?;
+    in_range(
+        "track.bend_radius",
+        t.bend_radius,
+        Interval::open_closed(
+            t.running_line_offset,
+            1000.0,
+            "m (the inside rail radius must stay positive)",
+        ),
+    )?;
+    in_range(
+        "track.easement_length",
+        t.easement_length,
+        Interval::closed_open(0.0, PI * t.bend_radius, "m (below pi x bend_radius)"),
+    )?;
+    in_range("track.camber_bend", t.camber_bend, Interval::closed(0.0, 30.0, "%"))?;
+    in_range(
+        "track.camber_straight",
+        t.camber_straight,
+        Interval::closed(0.0, 30.0, "%"),
+    )?;
+    in_range(
+        "track.camber_transition_length",
+        t.camber_transition_length,
+        Interval::closed(0.0, t.straight_length / 2.0, "m (at most half a straight)"),
+    )?;
+    in_range(
+        "track.finish_post",
+        t.finish_post,
+        Interval::closed_open(0.0, t.straight_length, "m (on the home straight)"),
+    )?;
+    in_range("track.rail_spacing", t.rail_spacing, Interval::closed(0.05, 5.0, "m"))?;
+    in_range(
+        "track.surface_max_edge",
+        t.surface_max_edge,
+        Interval::closed(0.2, 10.0, "m"),
+    )?;
+    let lap = oval_lap_length(t);
+    for (i, z) in t.surface_zones.iter().enumerate() {
+        let f = |name: &str| format!("track.surface_zones[{i}].{name}");
+        in_range(&f("from"), z.from, Interval::closed_open(0.0, lap, "m (one lap)"))?;
+        in_range(&f("length"), z.length, Interval::open_closed(0.0, lap, "m (one lap)"))?;
+        in_range(&f("hardness"), z.hardness, Interval::open_closed(0.0, 10.0, ""))?;
+        in_range(&f("friction"), z.friction, Interval::open_closed(0.0, 10.0, ""))?;
+    }
+    Ok(())
+}
+
+fn validate_boxes(s: &Scenario) -> Check {
+    let b = &s.boxes;
+    count_in("boxes.count", b.count, 1, 12, "boxes")?;
+    let width = s.track.width;
+    in_range(
+        "boxes.rail_clearance",
+        b.rail_clearance,
+        Interval::open(0.0, width, "m (inside the track)"),
+    )?;
+    in_range("boxes.spacing", b.spacing, Interval::open_closed(0.0, width, "m"))?;
+    let outermost = b.rail_clearance + (b.count as f64 - 1.0) * b.spacing;
+    if outermost >= width {
+        let max_spacing = if b.count > 1 {
+            (width - b.rail_clearance) / (b.count as f64 - 1.0)
+        } else {
+            width
+        };
+        return Err(problem(
+            "boxes.spacing",
+            format!(
+                "box {} would be {} m from the inside rail, outside the {} m track",
+                b.count,
+                fmt_num(outermost),
+                fmt_num(width)
+            ),
+            Interval::open(0.0, max_spacing, "m for this box count and rail clearance"),
+        ));
+    }
+    in_range("boxes.angle", b.angle, Interval::closed(-30.0, 30.0, "deg"))
+}
+
+fn validate_distribution(field: &str, d: &Distribution, range: Interval) -> Check {
+    in_range(&format!("{field}.min"), d.min, range)?;
+    in_range(&format!("{field}.max"), d.max, range)?;
+    if d.max < d.min {
+        return Err(problem(
+            &format!("{field}.max"),
+            format!("{} is below min = {}", fmt_num(d.max), fmt_num(d.min)),
+            format!("[min, {}]", range),
+        ));
+    }
+    in_range(
+        &format!("{field}.mean"),
+        d.mean,
+        Interval::closed(d.min, d.max, range.unit),
+    )?;
+    in_range(
+        &format!("{field}.sd"),
+        d.sd,
+        Interval::closed(0.0, range.hi - range.lo, range.unit),
+    )
+}
+
+/// Allowed range of each per-runner character field.
+pub(crate) const RUNNER_FIELDS: [(&str, Interval); 6] = [
+    ("top_speed", Interval::open_closed(0.0, 30.0, "m/s")),
+    ("stride_acceleration", Interval::open_closed(0.0, 50.0, "m/s^2")),
+    ("reaction_time", Interval::closed(0.0, 5.0, "s")),
+    ("rail_offset_habit", Interval::closed(0.0, 10.0, "")),
+    ("mass", Interval::open_closed(0.0, 100.0, "kg")),
+    ("body_radius", Interval::open_closed(0.0, 1.0, "m")),
+];
+
+fn validate_runners(r: &RunnersSpec, boxes: usize) -> Check {
+    if r.count == 0 {
+        return Err(problem(
+            "runners.count",
+            "a race needs at least one runner",
+            format!("1..={boxes} (boxes.count)"),
+        ));
+    }
+    if r.count > boxes {
+        return Err(problem(
+            "runners.count",
+            format!("{} runners but only {boxes} boxes", r.count),
+            format!("1..={boxes} (boxes.count)"),
+        ));
+    }
+    let dists = [
+        &r.top_speed,
+        &r.stride_acceleration,
+        &r.reaction_time,
+        &r.rail_offset_habit,
+        &r.mass,
+        &r.body_radius,
+    ];
+    for ((name, range), d) in RUNNER_FIELDS.iter().zip(dists) {
+        validate_distribution(&format!("runners.{name}"), d, *range)?;
+    }
+    in_range(
+        "runners.min_speed",
+        r.min_speed,
+        Interval::closed_open(0.0, r.top_speed.min, "m/s (below top_speed.min)"),
+    )?;
+    let mut seen = vec![false; r.count + 1];
+    for (i, o) in r.overrides.iter().enumerate() {
+        let f = |name: &str| format!("runners.overrides[{i}].{name}");
+        count_in(&f("box"), o.box_number, 1, r.count, "(box number)")?;
+        if std::mem::replace(&mut seen[o.box_number], true) {
+            return Err(problem(
+                &f("box"),
+                format!("box {} is overridden twice", o.box_number),
+                "each box at most once",
+            ));
+        }
+        let values = [
+            o.top_speed,
+            o.stride_acceleration,
+            o.reaction_time,
+            o.rail_offset_habit,
+            o.mass,
+            o.body_radius,
+        ];
+        for ((name, range), v) in RUNNER_FIELDS.iter().zip(values) {
+            if let Some(v) = v {
+                in_range(&f(name), v, *range)?;
+            }
+        }
+        if let Some(v) = o.top_speed
+            && v <= r.min_speed
+        {
+            return Err(problem(
+                &f("top_speed"),
+                "must exceed runners.min_speed",
+                format!("({}, 30] m/s", fmt_num(r.min_speed)),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_lure(l: &LureSpec) -> Check {
+    in_range(
+        "lure.initial_speed",
+        l.initial_speed,
+        Interval::closed(0.0, 40.0, "m/s"),
+    )?;
+    in_range(
+        "lure.starting_acceleration",
+        l.starting_acceleration,
+        Interval::open_closed(0.0, 50.0, "m/s^2"),
+    )?;
+    in_range(
+        "lure.maintaining_acceleration",
+        l.maintaining_acceleration,
+        Interval::open_closed(0.0, 50.0, "m/s^2"),
+    )?;
+    in_range(
+        "lure.target_separation",
+        l.target_separation,
+        Interval::open_closed(0.0, 100.0, "m"),
+    )?;
+    in_range(
+        "lure.offset_before_start",
+        l.offset_before_start,
+        Interval::closed(0.0, 200.0, "m"),
+    )?;
+    in_range(
+        "lure.path_offset",
+        l.path_offset,
+        Interval::closed(-3.0, 0.0, "m (on or inside the inside rail)"),
+    )?;
+    if l.rules.is_empty() {
+        return Err(problem("lure.rules", "the rule table is empty", "at least one rule"));
+    }
+    for (i, rule) in l.rules.iter().enumerate() {
+        in_range(
+            &format!("lure.rules[{i}].gap_over"),
+            rule.gap_over,
+            Interval::closed(0.0, 500.0, "m"),
+        )?;
+        in_range(
+            &format!("lure.rules[{i}].speed"),
+            rule.speed,
+            Interval::closed(0.0, 40.0, "m/s"),
+        )?;
+    }
+    Ok(())
+}

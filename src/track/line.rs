@@ -1,0 +1,207 @@
+//! The running line: a closed chain of [`Segment`]s parametrised by arc
+//! length `s` (m), and the conversions between world points and track
+//! coordinates.
+//!
+//! Track coordinates are `(s, n)`: `s` the running-line arc length from the
+//! start of the home straight, in `[0, lap)`, and `n` the lateral offset from
+//! the inside rail, m, positive outward. With `P(s)` the running-line point,
+//! `ψ(s)` its heading and `L(s) = (−sin ψ, cos ψ)` the unit normal toward the
+//! infield, the world point is `W(s, n) = P(s) + (d − n)·L(s)` where `d` is
+//! the running-line offset from the rail. The inverse projects a point onto
+//! the running line by Newton's method on `(W − P(s))·T(s) = 0`, started from
+//! the nearest 1 m sample found through a [`UniformGrid`].
+
+use super::grid::UniformGrid;
+use super::segment::Segment;
+use glam::DVec2;
+use serde::Serialize;
+
+/// Spacing of the running-line samples that seed the projection, m.
+const SAMPLE_STEP: f64 = 1.0;
+/// Grid cell side for the projection index, m.
+const CELL: f64 = 2.0;
+/// How far outside the rail and fence a point still projects, m.
+pub const PROJECTION_MARGIN: f64 = 5.0;
+
+/// A point in track coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrackCoord {
+    /// Running-line arc length from the start of the home straight, m, in `[0, lap)`.
+    pub s: f64,
+    /// Lateral offset from the inside rail, m, positive toward the fence.
+    pub n: f64,
+}
+
+/// Position, heading and curvature of the running line at one `s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// Position, m.
+    pub point: DVec2,
+    /// Direction of travel, rad (unwrapped: it grows by 2π over a lap).
+    pub heading: f64,
+    /// Curvature, 1/m (positive: turning toward the infield).
+    pub curvature: f64,
+}
+
+impl Pose {
+    /// Unit tangent (direction of travel).
+    pub fn tangent(&self) -> DVec2 {
+        DVec2::from_angle(self.heading)
+    }
+    /// Unit normal toward the infield (the inside rail side).
+    pub fn inward(&self) -> DVec2 {
+        self.tangent().perp()
+    }
+}
+
+/// The closed running line.
+#[derive(Debug, Clone)]
+pub struct RunningLine {
+    segments: Vec<Segment>,
+    lap: f64,
+    /// Running-line offset from the inside rail, m.
+    offset: f64,
+    /// Track width, m.
+    width: f64,
+    samples: Vec<f64>,
+    index: UniformGrid,
+}
+
+impl RunningLine {
+    /// Builds the line from a closed chain of segments; `offset` is the
+    /// running line's distance from the inside rail and `width` the track
+    /// width (both m), which set how far the projection index reaches.
+    pub fn new(segments: Vec<Segment>, offset: f64, width: f64) -> Self {
+        let last = segments.last().expect("a track has segments");
+        let lap = last.s0 + last.length;
+        let n = (lap / SAMPLE_STEP).ceil() as usize;
+        let samples: Vec<f64> = (0..n).map(|i| i as f64 * lap / n as f64).collect();
+        let mut line = Self {
+            segments,
+            lap,
+            offset,
+            width,
+            samples,
+            index: UniformGrid::build(DVec2::ZERO, DVec2::ONE, 1.0, &[]),
+        };
+        let reach = offset.max(width - offset) + PROJECTION_MARGIN + SAMPLE_STEP;
+        let entries: Vec<(u32, DVec2, f64)> = line
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(i, &s)| (i as u32, line.pose(s).point, reach))
+            .collect();
+        let (mut min, mut max) = (DVec2::splat(f64::MAX), DVec2::splat(f64::MIN));
+        for &(_, p, _) in &entries {
+            min = min.min(p);
+            max = max.max(p);
+        }
+        line.index = UniformGrid::build(min - reach, max + reach, CELL, &entries);
+        line
+    }
+
+    /// Lap length at the running line, m.
+    pub fn lap(&self) -> f64 {
+        self.lap
+    }
+
+    /// The segments, in order from `s = 0`.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// Running-line offset from the inside rail, m.
+    pub fn offset(&self) -> f64 {
+        self.offset
+    }
+
+    /// `s` wrapped into `[0, lap)`.
+    pub fn wrap(&self, s: f64) -> f64 {
+        let w = s.rem_euclid(self.lap);
+        if w >= self.lap { 0.0 } else { w }
+    }
+
+    fn segment_at(&self, s: f64) -> &Segment {
+        let i = self.segments.partition_point(|seg| seg.s0 <= s).saturating_sub(1);
+        &self.segments[i]
+    }
+
+    /// The running line at `s` (any real `s`; wrapped to one lap, except
+    /// that `s = lap` is the end of the last segment, heading `ψ(0) + 2π`).
+    pub fn pose(&self, s: f64) -> Pose {
+        let s = if (0.0..=self.lap).contains(&s) { s } else { self.wrap(s) };
+        let seg = self.segment_at(s);
+        let u = s - seg.s0;
+        Pose {
+            point: seg.position(u),
+            heading: seg.heading(u),
+            curvature: seg.curvature(u),
+        }
+    }
+
+    /// World point of track coordinates `c`, m.
+    pub fn to_world(&self, c: TrackCoord) -> DVec2 {
+        let pose = self.pose(c.s);
+        pose.point + (self.offset - c.n) * pose.inward()
+    }
+
+    /// Track coordinates of world point `p`, or `None` when `p` is more than
+    /// [`PROJECTION_MARGIN`] outside the rail or fence.
+    pub fn to_track(&self, p: DVec2) -> Option<TrackCoord> {
+        let mut best = (f64::MAX, 0.0);
+        for &i in self.index.cell_items(p) {
+            let s = self.samples[i as usize];
+            let d = self.pose(s).point.distance_squared(p);
+            if d < best.0 {
+                best = (d, s);
+            }
+        }
+        if best.0 == f64::MAX {
+            return None;
+        }
+        let mut s = best.1;
+        let mut pose = self.pose(s);
+        for _ in 0..12 {
+            let d = p - pose.point;
+            let g = d.dot(pose.tangent());
+            let dg = -1.0 + pose.curvature * d.dot(pose.inward());
+            let step = g / dg;
+            s = self.wrap(s - step);
+            pose = self.pose(s);
+            if step.abs() < 1e-11 {
+                break;
+            }
+        }
+        let n = self.offset - (p - pose.point).dot(pose.inward());
+        let on_band = (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n);
+        on_band.then_some(TrackCoord { s, n })
+    }
+
+    /// Arc length at lateral offset `n` (m from the inside rail) from `s = 0`
+    /// to `s`: `s + (n − d)·(ψ(s) − ψ(0))`, since a parallel curve at
+    /// `w = d − n` toward the infield has `ds_w = (1 − κ·w) ds`.
+    pub fn arc_length_at(&self, s: f64, n: f64) -> f64 {
+        let h0 = self.segments[0].heading0;
+        s + (n - self.offset) * (self.pose(s).heading - h0)
+    }
+
+    /// Length of one lap at lateral offset `n`, m.
+    pub fn lap_at(&self, n: f64) -> f64 {
+        self.lap + (n - self.offset) * std::f64::consts::TAU
+    }
+
+    /// Inverse of [`Self::arc_length_at`] for `a` in `[0, lap_at(n)]`.
+    pub fn s_at_arc_length(&self, a: f64, n: f64) -> f64 {
+        let mut s = a * self.lap / self.lap_at(n);
+        for _ in 0..30 {
+            let f = self.arc_length_at(s, n) - a;
+            let df = 1.0 + self.pose(s).curvature * (n - self.offset);
+            let step = f / df;
+            s = (s - step).clamp(0.0, self.lap);
+            if step.abs() < 1e-12 {
+                break;
+            }
+        }
+        s
+    }
+}

@@ -1,0 +1,161 @@
+//! The track model: plan view, sections, camber, 3D surface, rails, surface
+//! zones, and the race layout on it.
+//!
+//! Built once from a [`TrackSpec`] and read-only afterwards. Conversions
+//! between world points `(x, y)` (m) and track coordinates `(s, n)` (m along
+//! the running line, m out from the inside rail) go through
+//! [`RunningLine`]; see `ARCHITECTURE.md` for how the pieces fit.
+
+mod camber;
+mod grid;
+mod layout;
+mod line;
+mod rails;
+mod segment;
+mod start;
+mod surface;
+
+pub use camber::CamberProfile;
+pub use grid::UniformGrid;
+pub use layout::{SECTION_NAMES, Section, SectionKind};
+pub use line::{PROJECTION_MARGIN, Pose, RunningLine, TrackCoord};
+pub use rails::{RailKind, RailPoint, Rails};
+pub use segment::{Segment, SegmentKind};
+pub use start::{RaceLayout, StartBox};
+pub use surface::{Surface, SurfaceHit};
+
+use crate::scenario::{SurfaceZoneSpec, TrackSpec};
+use glam::DVec2;
+
+/// Surface hardness and friction multipliers at a point (1 = nominal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceCondition {
+    /// Hardness multiplier, dimensionless.
+    pub hardness: f64,
+    /// Paw-surface friction multiplier, dimensionless.
+    pub friction: f64,
+}
+
+impl SurfaceCondition {
+    /// The nominal surface.
+    pub const NOMINAL: Self = Self {
+        hardness: 1.0,
+        friction: 1.0,
+    };
+}
+
+/// A built track.
+#[derive(Debug, Clone)]
+pub struct Track {
+    name: String,
+    line: RunningLine,
+    width: f64,
+    sections: Vec<Section>,
+    camber: CamberProfile,
+    surface: Surface,
+    rails: Rails,
+    zones: Vec<SurfaceZoneSpec>,
+    finish_post: f64,
+}
+
+impl Track {
+    /// Builds the oval track described by a validated `spec`.
+    pub fn new(spec: &TrackSpec) -> Self {
+        let (segments, sections) = layout::oval(spec);
+        let line = RunningLine::new(segments, spec.running_line_offset, spec.width);
+        let camber = CamberProfile::oval(spec, &sections);
+        let surface = Surface::new(&line, spec.width, &camber, spec.surface_max_edge);
+        let rails = Rails::new(&line, spec.width, spec.rail_spacing);
+        Self {
+            name: spec.name.clone(),
+            line,
+            width: spec.width,
+            sections,
+            camber,
+            surface,
+            rails,
+            zones: spec.surface_zones.clone(),
+            finish_post: spec.finish_post,
+        }
+    }
+
+    /// Track name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The running line.
+    pub fn line(&self) -> &RunningLine {
+        &self.line
+    }
+    /// Lap length at the running line, m.
+    pub fn lap(&self) -> f64 {
+        self.line.lap()
+    }
+    /// Width from the inside rail to the fence, m.
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+    /// Named sections in chain order.
+    pub fn sections(&self) -> &[Section] {
+        &self.sections
+    }
+    /// The triangulated surface.
+    pub fn surface(&self) -> &Surface {
+        &self.surface
+    }
+    /// The sampled, indexed rails.
+    pub fn rails(&self) -> &Rails {
+        &self.rails
+    }
+    /// Running-line `s` of the finish post, m.
+    pub fn finish_post(&self) -> f64 {
+        self.finish_post
+    }
+
+    /// The section containing running-line `s` (wrapped to one lap).
+    pub fn section_at(&self, s: f64) -> &Section {
+        let s = self.line.wrap(s);
+        let i = self.sections.partition_point(|sec| sec.start <= s).saturating_sub(1);
+        &self.sections[i]
+    }
+
+    /// The camber profile along one lap (`s` in `[0, lap]`, unwrapped).
+    pub fn camber(&self) -> &CamberProfile {
+        &self.camber
+    }
+
+    /// Camber at `s`, as a fraction (0.08 = 8 %).
+    pub fn camber_at(&self, s: f64) -> f64 {
+        self.camber.at(self.line.wrap(s))
+    }
+
+    /// World point of track coordinates `c`, m.
+    pub fn to_world(&self, c: TrackCoord) -> DVec2 {
+        self.line.to_world(c)
+    }
+
+    /// Track coordinates of world point `p`, if it is near the track.
+    pub fn to_track(&self, p: DVec2) -> Option<TrackCoord> {
+        self.line.to_track(p)
+    }
+
+    /// The surface triangle under world point `p`, if on the surface.
+    pub fn surface_at(&self, p: DVec2) -> Option<SurfaceHit> {
+        let c = self.line.to_track(p)?;
+        self.surface.locate(p, c)
+    }
+
+    /// Surface condition at running-line `s`: the first zone containing `s`
+    /// (zones may wrap past the end of the lap), else nominal.
+    pub fn condition_at(&self, s: f64) -> SurfaceCondition {
+        let s = self.line.wrap(s);
+        let lap = self.lap();
+        self.zones
+            .iter()
+            .find(|z| (s - z.from).rem_euclid(lap) < z.length)
+            .map_or(SurfaceCondition::NOMINAL, |z| SurfaceCondition {
+                hardness: z.hardness,
+                friction: z.friction,
+            })
+    }
+}

@@ -1,0 +1,172 @@
+//! One piece of the running line: a straight, a circular arc or a clothoid,
+//! all described as a curve whose curvature is linear in arc length.
+//!
+//! With `u` the arc length from the segment start (m), curvature
+//! `κ(u) = κ0 + (κ1 − κ0)·u / L` (1/m, positive turning left, toward the
+//! infield of an anticlockwise track), heading `ψ(u) = ψ0 + κ0·u + (κ1 − κ0)·u² / (2L)`
+//! (rad), and position `P(u) = P0 + ∫ (cos ψ, sin ψ) du`. Straights and arcs
+//! have closed forms; a clothoid is integrated with 8-point Gauss–Legendre
+//! from the nearest precomputed node, which is exact to rounding for the
+//! smooth integrand over ≤ 1 m.
+
+use glam::DVec2;
+
+/// Spacing of the precomputed positions along a clothoid, m.
+const NODE_STEP: f64 = 1.0;
+
+/// What a segment is in plan view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SegmentKind {
+    /// Zero curvature.
+    Straight,
+    /// Constant curvature.
+    Arc,
+    /// Curvature linear in arc length (an easement or transition curve).
+    Clothoid,
+}
+
+/// A segment of the running line.
+#[derive(Debug, Clone)]
+pub struct Segment {
+    /// What it is.
+    pub kind: SegmentKind,
+    /// Running-line arc length at the segment start, m.
+    pub s0: f64,
+    /// Length, m.
+    pub length: f64,
+    /// Position at the start, m.
+    pub start: DVec2,
+    /// Heading at the start, rad (unwrapped along the lap).
+    pub heading0: f64,
+    /// Curvature at the start, 1/m.
+    pub kappa0: f64,
+    /// Curvature at the end, 1/m.
+    pub kappa1: f64,
+    /// Clothoid only: positions every [`NODE_STEP`] from the start.
+    nodes: Vec<DVec2>,
+}
+
+const GL8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
+
+impl Segment {
+    /// A segment starting at `start` with heading `heading0`.
+    pub fn new(kind: SegmentKind, s0: f64, length: f64, start: DVec2, heading0: f64, kappa0: f64, kappa1: f64) -> Self {
+        let mut seg = Self {
+            kind,
+            s0,
+            length,
+            start,
+            heading0,
+            kappa0,
+            kappa1,
+            nodes: Vec::new(),
+        };
+        if kind == SegmentKind::Clothoid {
+            let n = (length / NODE_STEP).ceil() as usize;
+            let mut p = start;
+            seg.nodes.push(p);
+            for i in 0..n {
+                let a = i as f64 * NODE_STEP;
+                let b = ((i + 1) as f64 * NODE_STEP).min(length);
+                p += seg.integrate(a, b);
+                seg.nodes.push(p);
+            }
+        }
+        seg
+    }
+
+    /// Curvature at local arc length `u`, 1/m.
+    pub fn curvature(&self, u: f64) -> f64 {
+        self.kappa0 + (self.kappa1 - self.kappa0) * u / self.length
+    }
+
+    /// Heading at local arc length `u`, rad.
+    pub fn heading(&self, u: f64) -> f64 {
+        self.heading0 + self.kappa0 * u + 0.5 * (self.kappa1 - self.kappa0) / self.length * u * u
+    }
+
+    /// Position at local arc length `u`, m.
+    pub fn position(&self, u: f64) -> DVec2 {
+        let u = u.clamp(0.0, self.length);
+        match self.kind {
+            SegmentKind::Straight => self.start + u * DVec2::from_angle(self.heading0),
+            SegmentKind::Arc => {
+                let k = self.kappa0;
+                let h1 = self.heading0 + k * u;
+                self.start + DVec2::new(h1.sin() - self.heading0.sin(), self.heading0.cos() - h1.cos()) / k
+            }
+            SegmentKind::Clothoid => {
+                let i = ((u / NODE_STEP) as usize).min(self.nodes.len() - 1);
+                let a = i as f64 * NODE_STEP;
+                self.nodes[i] + self.integrate(a, u)
+            }
+        }
+    }
+
+    /// `∫ₐᵇ (cos ψ, sin ψ) du` by 8-point Gauss–Legendre.
+    fn integrate(&self, a: f64, b: f64) -> DVec2 {
+        let half = 0.5 * (b - a);
+        let mid = 0.5 * (a + b);
+        let mut sum = DVec2::ZERO;
+        for (x, w) in GL8 {
+            for u in [mid - half * x, mid + half * x] {
+                sum += w * DVec2::from_angle(self.heading(u));
+            }
+        }
+        sum * half
+    }
+
+    /// Position at the end, m.
+    pub fn end(&self) -> DVec2 {
+        self.position(self.length)
+    }
+
+    /// Heading at the end, rad.
+    pub fn end_heading(&self) -> f64 {
+        self.heading(self.length)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn arc_closes_a_circle() {
+        let r = 52.0;
+        let seg = Segment::new(SegmentKind::Arc, 0.0, 2.0 * PI * r, DVec2::ZERO, 0.0, 1.0 / r, 1.0 / r);
+        assert!(seg.end().length() < 1e-9);
+        assert!((seg.position(PI * r) - DVec2::new(0.0, 2.0 * r)).length() < 1e-9);
+    }
+
+    #[test]
+    fn clothoid_with_equal_curvatures_matches_the_arc() {
+        let r = 40.0;
+        let arc = Segment::new(SegmentKind::Arc, 0.0, 30.0, DVec2::ONE, 0.3, 1.0 / r, 1.0 / r);
+        let clo = Segment::new(SegmentKind::Clothoid, 0.0, 30.0, DVec2::ONE, 0.3, 1.0 / r, 1.0 / r);
+        for u in [0.0, 0.37, 7.5, 29.99, 30.0] {
+            assert!((arc.position(u) - clo.position(u)).length() < 1e-12, "u = {u}");
+        }
+    }
+
+    #[test]
+    fn clothoid_matches_fine_trapezoid_integration() {
+        let seg = Segment::new(SegmentKind::Clothoid, 0.0, 30.0, DVec2::ZERO, 0.0, 0.0, 1.0 / 52.0);
+        let n = 300_000;
+        let h = 30.0 / n as f64;
+        let mut p = DVec2::ZERO;
+        for i in 0..n {
+            let a = seg.heading(i as f64 * h);
+            let b = seg.heading((i + 1) as f64 * h);
+            p += 0.5 * h * (DVec2::from_angle(a) + DVec2::from_angle(b));
+        }
+        assert!((seg.end() - p).length() < 1e-8, "{:?} vs {p:?}", seg.end());
+        assert!((seg.end_heading() - 30.0 / (2.0 * 52.0)).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,174 @@
+//! The 3D racing surface: the band from the inside rail to the fence
+//! triangulated on a `(s, n)` grid, heights from the camber, and a lookup of
+//! the triangle under any world point.
+//!
+//! Height is `z = camber(s)·n` (m above the inside rail, which is taken as
+//! level). Each quad of the grid is split into two triangles. The normal of
+//! triangle `(p1, p2, p3)` is `N = U × V` with `U = p2 − p1`, `V = p3 − p1`
+//! (paper eqs. 11–13), oriented upward; the banking angle is the normal's
+//! tilt from vertical, `θ = acos(N_z / |N|)` (rad). The grid steps are chosen
+//! so that every edge, the diagonal included, is at most the requested
+//! length in 3D.
+
+use super::camber::CamberProfile;
+use super::line::{RunningLine, TrackCoord};
+use glam::{DVec2, DVec3};
+
+/// The triangle under a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceHit {
+    /// Triangle index into [`Surface::triangles`].
+    pub triangle: usize,
+    /// Unit upward normal.
+    pub normal: DVec3,
+    /// Banking angle, rad.
+    pub bank_angle: f64,
+    /// Surface height at the point, m above the inside rail.
+    pub height: f64,
+}
+
+/// The triangulated racing surface.
+#[derive(Debug, Clone)]
+pub struct Surface {
+    stations: usize,
+    lanes: usize,
+    ds: f64,
+    dn: f64,
+    vertices: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    normals: Vec<DVec3>,
+    bank: Vec<f64>,
+}
+
+impl Surface {
+    /// Triangulates the band `0 ≤ n ≤ width` of `line` with edges of at most
+    /// `max_edge` m.
+    pub fn new(line: &RunningLine, width: f64, camber: &CamberProfile, max_edge: f64) -> Self {
+        // Lateral step 0.7·max_edge leaves √(1 − 0.49) ≈ 0.71·max_edge for the
+        // longest along-track edge, which is at the fence, stretched by
+        // 1 + κ_max·(width − d) relative to the running line; a 2 % allowance
+        // covers the height differences the camber adds.
+        let lanes = (width / (0.7 * max_edge)).ceil() as usize;
+        let dn = width / lanes as f64;
+        let kappa_max = line
+            .segments()
+            .iter()
+            .map(|s| s.kappa0.abs().max(s.kappa1.abs()))
+            .fold(0.0, f64::max);
+        let stretch = 1.0 + kappa_max * (width - line.offset()).max(0.0);
+        let along = ((max_edge * max_edge - dn * dn).sqrt() / stretch) / 1.02;
+        let stations = (line.lap() / along).ceil() as usize;
+        let ds = line.lap() / stations as f64;
+        let mut vertices = Vec::with_capacity(stations * (lanes + 1));
+        for i in 0..stations {
+            let s = i as f64 * ds;
+            let c = camber.at(s);
+            for j in 0..=lanes {
+                let n = j as f64 * dn;
+                let p = line.to_world(TrackCoord { s, n });
+                vertices.push(DVec3::new(p.x, p.y, c * n));
+            }
+        }
+        let vid = |i: usize, j: usize| ((i % stations) * (lanes + 1) + j) as u32;
+        let mut triangles = Vec::with_capacity(stations * lanes * 2);
+        for i in 0..stations {
+            for j in 0..lanes {
+                let (a, b, c, d) = (vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1));
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            }
+        }
+        let mut normals = Vec::with_capacity(triangles.len());
+        let mut bank = Vec::with_capacity(triangles.len());
+        for t in &mut triangles {
+            let [p1, p2, p3] = t.map(|v| vertices[v as usize]);
+            let (u, v) = (p2 - p1, p3 - p1);
+            // Eqs. 11-13.
+            let mut n = DVec3::new(u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x);
+            if n.z < 0.0 {
+                n = -n;
+                t.swap(1, 2);
+            }
+            let n = n.normalize();
+            normals.push(n);
+            bank.push(n.z.clamp(-1.0, 1.0).acos());
+        }
+        Self {
+            stations,
+            lanes,
+            ds,
+            dn,
+            vertices,
+            triangles,
+            normals,
+            bank,
+        }
+    }
+
+    /// Vertices, m.
+    pub fn vertices(&self) -> &[DVec3] {
+        &self.vertices
+    }
+
+    /// Triangles as vertex indices, counter-clockwise seen from above.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// Unit normal of triangle `t`.
+    pub fn normal(&self, t: usize) -> DVec3 {
+        self.normals[t]
+    }
+
+    /// The triangle under world point `p`, whose track coordinates are `c`;
+    /// `None` when `p` is off the surface.
+    pub fn locate(&self, p: DVec2, c: TrackCoord) -> Option<SurfaceHit> {
+        let i0 = (c.s / self.ds).floor() as i64;
+        let j0 = (c.n / self.dn).floor() as i64;
+        // The quad in parameter space almost always holds the point; its
+        // neighbours cover the few mm where straight triangle edges and
+        // curved parameter lines disagree.
+        for (di, dj) in [
+            (0, 0),
+            (0, -1),
+            (0, 1),
+            (-1, 0),
+            (1, 0),
+            (-1, -1),
+            (-1, 1),
+            (1, -1),
+            (1, 1),
+        ] {
+            let j = j0 + dj;
+            if j < 0 || j >= self.lanes as i64 {
+                continue;
+            }
+            let i = (i0 + di).rem_euclid(self.stations as i64) as usize;
+            for k in 0..2 {
+                let t = (i * self.lanes + j as usize) * 2 + k;
+                if let Some(height) = self.height_in(t, p) {
+                    return Some(SurfaceHit {
+                        triangle: t,
+                        normal: self.normals[t],
+                        bank_angle: self.bank[t],
+                        height,
+                    });
+                }
+            }
+        }
+        None
+    }
+
+    /// Height at `p` if `p` lies in triangle `t` (plan view), by barycentric
+    /// interpolation.
+    fn height_in(&self, t: usize, p: DVec2) -> Option<f64> {
+        let [a, b, c] = self.triangles[t].map(|v| self.vertices[v as usize]);
+        let (a2, b2, c2) = (a.truncate(), b.truncate(), c.truncate());
+        let det = (b2 - a2).perp_dot(c2 - a2);
+        let l1 = (b2 - p).perp_dot(c2 - p) / det;
+        let l2 = (c2 - p).perp_dot(a2 - p) / det;
+        let l3 = 1.0 - l1 - l2;
+        const EPS: f64 = -1e-9;
+        (l1 >= EPS && l2 >= EPS && l3 >= EPS).then(|| l1 * a.z + l2 * b.z + l3 * c.z)
+    }
+}
