@@ -131,7 +131,7 @@ mod tests {
         writeln!(f.writer(), "half").unwrap();
         drop(f);
         assert_eq!(fs::read_dir(&dir).unwrap().count(), 0, "no temp or partial file left");
-        out.write_with("b.txt", &mut |w: &mut dyn Write| writeln!(w, "whole"))
+        out.write_with("b.txt", |w: &mut dyn Write| writeln!(w, "whole"))
             .unwrap();
         assert_eq!(fs::read_to_string(dir.join("b.txt")).unwrap(), "whole\n");
         // Now non-empty: refused without force, accepted with it.

@@ -53,6 +53,7 @@ fn parse_error(text: &str, file: &str, e: &toml::de::Error) -> InputError {
     }
     let mut err = InputError::file(file, message).at(line, col);
     if !field.is_empty() {
+        err.allowed = allowed_range_of(&field);
         err.field = Some(field);
     }
     err
@@ -102,36 +103,47 @@ fn span_of(table: &DeTable<'_>, path: &str) -> Option<usize> {
     current.map(|v| v.span().start)
 }
 
-/// Dotted path of the innermost key whose value (or key) spans `offset`.
+/// Dotted path of the innermost key whose key or value spans `offset`.
+/// Tables are searched whatever their own span, because a `[table]`
+/// header's span covers only the header.
 fn path_at(table: &DeTable<'_>, offset: usize) -> Option<String> {
     for (key, value) in table.iter() {
-        let in_value = value.span().contains(&offset);
-        if key.span().contains(&offset) || in_value {
-            let name = key.get_ref().to_string();
-            let inner = match value.get_ref() {
-                DeValue::Table(t) if in_value => path_at(t, offset),
-                DeValue::Array(a) if in_value => a.iter().enumerate().find_map(|(i, item)| {
-                    if !item.span().contains(&offset) {
-                        return None;
-                    }
-                    Some(match item.get_ref() {
-                        DeValue::Table(t) => match path_at(t, offset) {
-                            Some(p) => format!("[{i}].{p}"),
-                            None => format!("[{i}]"),
-                        },
-                        _ => format!("[{i}]"),
-                    })
-                }),
-                _ => None,
-            };
-            return Some(match inner {
-                Some(p) if p.starts_with('[') => format!("{name}{p}"),
-                Some(p) => format!("{name}.{p}"),
-                None => name,
-            });
+        let name = key.get_ref().to_string();
+        let inner = match value.get_ref() {
+            DeValue::Table(t) => path_at(t, offset).map(|p| format!(".{p}")),
+            DeValue::Array(a) => a.iter().enumerate().find_map(|(i, item)| match item.get_ref() {
+                DeValue::Table(t) => path_at(t, offset)
+                    .map(|p| format!("[{i}].{p}"))
+                    .or_else(|| item.span().contains(&offset).then(|| format!("[{i}]"))),
+                _ => item.span().contains(&offset).then(|| format!("[{i}]")),
+            }),
+            _ => None,
+        };
+        if let Some(inner) = inner {
+            return Some(format!("{name}{inner}"));
+        }
+        if key.span().contains(&offset) || value.span().contains(&offset) {
+            return Some(name);
         }
     }
     None
+}
+
+/// The allowed range of the number field at `path`, found by asking the
+/// validator about the default scenario with that field set to NaN, so the
+/// ranges are written once, in `validate.rs`.
+fn allowed_range_of(path: &str) -> Option<String> {
+    let mut doc: toml::Table = toml::from_str(DEFAULT_SCENARIO_TOML).ok()?;
+    let mut slot: &mut toml::Value = doc.get_mut(path.split('.').next()?)?;
+    for part in path.split('.').skip(1) {
+        slot = slot.get_mut(part)?;
+    }
+    if !slot.is_float() {
+        return None;
+    }
+    *slot = toml::Value::Float(f64::NAN);
+    let scenario: Scenario = doc.try_into().ok()?;
+    validate(&scenario).err().filter(|p| p.field == path).map(|p| p.allowed)
 }
 
 /// 1-based line and column of byte `offset` in `text`.

@@ -38,8 +38,8 @@ impl UniformGrid {
         for &(_, c, r) in entries {
             grid.for_cells(c, r, |i| counts[i] += 1);
         }
-        for i in 0..nx * ny {
-            grid.offsets[i + 1] = grid.offsets[i] + counts[i];
+        for (i, count) in counts.iter().enumerate() {
+            grid.offsets[i + 1] = grid.offsets[i] + count;
         }
         grid.items = vec![0; grid.offsets[nx * ny] as usize];
         let mut fill = grid.offsets.clone();

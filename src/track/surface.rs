@@ -169,6 +169,6 @@ impl Surface {
         let l2 = (c2 - p).perp_dot(a2 - p) / det;
         let l3 = 1.0 - l1 - l2;
         const EPS: f64 = -1e-9;
-        (l1 >= EPS && l2 >= EPS && l3 >= EPS).then(|| l1 * a.z + l2 * b.z + l3 * c.z)
+        (l1 >= EPS && l2 >= EPS && l3 >= EPS).then_some(l1 * a.z + l2 * b.z + l3 * c.z)
     }
 }
