@@ -8,6 +8,10 @@
 //!   default (the 525 m race at The Meadows);
 //! - [`track`]: the track model (plan view, sections, camber, surface, rails,
 //!   boxes);
+//! - [`sim`]: the race as a `bevy_ecs` world: entities, the nine velocity
+//!   factors, the reducer, the lure, congestion events, snapshots;
+//! - [`race_files`]: the files of a race run (CSV streams, summary, resolved
+//!   scenario);
 //! - [`output`]: output folders and atomic file writes;
 //! - [`export`]: the track as inspectable files (`track.json`, `rails.csv`,
 //!   `surface.obj`);
@@ -20,5 +24,7 @@
 pub mod error;
 pub mod export;
 pub mod output;
+pub mod race_files;
 pub mod scenario;
+pub mod sim;
 pub mod track;

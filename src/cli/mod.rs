@@ -1,6 +1,7 @@
 //! Command-line front end (clap derive): one subcommand per job, each a thin
 //! layer over the library that turns errors into messages and exit codes.
 
+mod race;
 mod track;
 
 use clap::{Parser, Subcommand};
@@ -20,6 +21,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Simulate a race and write its per-tick files and summary.
+    Race(race::RaceArgs),
     /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
     Track(track::TrackArgs),
     /// Print or check scenario files.
@@ -49,6 +52,7 @@ pub(crate) fn load_scenario(path: Option<&Path>) -> Result<Scenario, SimError> {
 pub fn run() -> i32 {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Race(args) => race::run(&args),
         Command::Track(args) => track::run(&args),
         Command::Scenario(args) => run_scenario(&args),
     };

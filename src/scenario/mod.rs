@@ -17,10 +17,12 @@
 //! [`LureSpec::offset_before_start`].
 
 mod load;
+mod model;
 mod runners;
 mod validate;
 
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, load_file, parse_str};
+pub use model::ModelSpec;
 pub use runners::{RunnerCharacter, resolve_runners};
 
 use serde::{Deserialize, Serialize};
@@ -45,6 +47,10 @@ pub struct Scenario {
     pub simulation: SimulationSpec,
     /// What is written where.
     pub outputs: OutputsSpec,
+    /// Calibrated model constants (every field defaults to the calibrated
+    /// value when left out).
+    #[serde(default)]
+    pub model: ModelSpec,
 }
 
 /// The race itself.

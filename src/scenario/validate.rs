@@ -102,7 +102,7 @@ fn fmt_num(v: f64) -> String {
 
 type Check = Result<(), Problem>;
 
-fn problem(field: &str, message: impl Into<String>, allowed: impl fmt::Display) -> Problem {
+pub(crate) fn problem(field: &str, message: impl Into<String>, allowed: impl fmt::Display) -> Problem {
     Problem {
         field: field.to_string(),
         message: message.into(),
@@ -191,6 +191,7 @@ pub fn validate(s: &Scenario) -> Check {
         1000,
         "ticks",
     )?;
+    super::model::validate_model(&s.model)?;
     Ok(())
 }
 

@@ -177,6 +177,29 @@ impl RunningLine {
         on_band.then_some(TrackCoord { s, n })
     }
 
+    /// Like [`Self::to_track`], but Newton starts from `s_guess` (where the
+    /// point was a moment ago) instead of the index: a few iterations for a
+    /// point that moved less than a metre. Falls back to [`Self::to_track`]
+    /// when it does not converge.
+    pub fn to_track_near(&self, p: DVec2, s_guess: f64) -> Option<TrackCoord> {
+        let mut s = self.wrap(s_guess);
+        let mut pose = self.pose(s);
+        for _ in 0..6 {
+            let d = p - pose.point;
+            let g = d.dot(pose.tangent());
+            let dg = -1.0 + pose.curvature * d.dot(pose.inward());
+            let step = g / dg;
+            s = self.wrap(s - step);
+            pose = self.pose(s);
+            if step.abs() < 1e-10 {
+                let n = self.offset - (p - pose.point).dot(pose.inward());
+                let on_band = (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n);
+                return on_band.then_some(TrackCoord { s, n });
+            }
+        }
+        self.to_track(p)
+    }
+
     /// Arc length at lateral offset `n` (m from the inside rail) from `s = 0`
     /// to `s`: `s + (n − d)·(ψ(s) − ψ(0))`, since a parallel curve at
     /// `w = d − n` toward the infield has `ds_w = (1 − κ·w) ds`.

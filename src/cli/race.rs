@@ -1,0 +1,67 @@
+//! `greyhound-sim race`: simulate one race and write its files.
+
+use super::load_scenario;
+use greyhound_sim::error::SimError;
+use greyhound_sim::output::OutputDir;
+use greyhound_sim::race_files::{RaceFiles, write_scenario, write_summary};
+use greyhound_sim::sim::{Race, RaceOutcome};
+use std::path::PathBuf;
+
+/// Arguments of `greyhound-sim race`.
+#[derive(clap::Args)]
+pub struct RaceArgs {
+    /// Scenario file (default: the embedded 525 m race at The Meadows).
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<PathBuf>,
+    /// Seed of every random stream (default: the scenario's `simulation.seed`).
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Output folder (default: the scenario's `outputs.dir`, `race-out`).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Write into a non-empty output folder.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Runs the command.
+pub fn run(args: &RaceArgs) -> Result<(), SimError> {
+    let mut scenario = load_scenario(args.scenario.as_deref())?;
+    if let Some(seed) = args.seed {
+        scenario.simulation.seed = seed;
+    }
+    let dir = args.out.clone().unwrap_or_else(|| PathBuf::from(&scenario.outputs.dir));
+    let out = OutputDir::prepare(&dir, args.force)?;
+    write_scenario(&out, &scenario)?;
+    let mut race = Race::new(&scenario);
+    race.add_recorder(Box::new(RaceFiles::create(&out, scenario.outputs.record_every)?));
+    let result = race.run();
+    let outcome = race.outcome();
+    write_summary(&out, &scenario, &outcome, result.as_ref().err())?;
+    result?;
+    print_table(&scenario.name, scenario.simulation.seed, &outcome);
+    println!("files -> {}", out.path().display());
+    Ok(())
+}
+
+fn print_table(name: &str, seed: u64, o: &RaceOutcome) {
+    println!("{name}, seed {seed}: {} ticks, {:.2} s simulated", o.ticks, o.time_s);
+    println!(
+        "{:>5} {:>4} {:>9} {:>8} {:>10} {:>6} {:>7}",
+        "place", "box", "time s", "margin", "top m/s", "bumps", "checks"
+    );
+    let mut rows: Vec<_> = o.runners.iter().collect();
+    rows.sort_by_key(|r| (r.place.is_none(), r.place, r.box_number));
+    for r in rows {
+        let place = r.place.map_or("-".to_string(), |p| p.to_string());
+        let time = r.finish_time_s.map_or("DNF".to_string(), |t| format!("{t:.3}"));
+        let margin = match (r.finish_time_s, o.winner_time_s) {
+            (Some(t), Some(w)) => format!("+{:.3}", t - w),
+            _ => "-".to_string(),
+        };
+        println!(
+            "{place:>5} {:>4} {time:>9} {margin:>8} {:>10.2} {:>6} {:>7}",
+            r.box_number, r.top_speed_mps, r.bumps, r.checks
+        );
+    }
+}

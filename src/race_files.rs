@@ -1,0 +1,242 @@
+//! The files of a race run: `runners.csv`, `lure.csv`, `race.csv`,
+//! `events.csv` (streamed tick by tick by [`RaceFiles`]), and
+//! `summary.json` and `scenario.toml` (written at the end).
+//!
+//! Every file goes through a temporary name and is renamed into place when
+//! complete. Numbers are written with fixed decimals (6 for state, 4 for
+//! time), so the same race gives the same bytes on every machine.
+
+use crate::error::SimError;
+use crate::output::{AtomicFile, OutputDir};
+use crate::scenario::{RunnerOverride, Scenario, resolve_runners};
+use crate::sim::{RaceOutcome, Recorder, TickSnapshot};
+use serde::Serialize;
+use std::io::Write;
+
+/// Streams the per-tick CSV files of a race.
+pub struct RaceFiles {
+    runners: Option<AtomicFile>,
+    lure: Option<AtomicFile>,
+    race: Option<AtomicFile>,
+    events: Option<AtomicFile>,
+    record_every: u64,
+}
+
+impl RaceFiles {
+    /// Opens the four CSV files in `out`; rows are written every
+    /// `record_every` ticks (events always).
+    pub fn create(out: &OutputDir, record_every: u32) -> Result<Self, SimError> {
+        Ok(Self {
+            runners: Some(out.create("runners.csv")?),
+            lure: Some(out.create("lure.csv")?),
+            race: Some(out.create("race.csv")?),
+            events: Some(out.create("events.csv")?),
+            record_every: u64::from(record_every.max(1)),
+        })
+    }
+}
+
+fn io(file: &AtomicFile, e: std::io::Error) -> SimError {
+    SimError::io(file.path(), e)
+}
+
+fn put(
+    file: &mut Option<AtomicFile>,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), SimError> {
+    let f = file.as_mut().expect("files stay open until finish");
+    let result = write(f.writer());
+    result.map_err(|e| io(f, e))
+}
+
+impl Recorder for RaceFiles {
+    fn begin(&mut self, factor_names: &[&'static str]) -> Result<(), SimError> {
+        put(&mut self.runners, |w| {
+            write!(
+                w,
+                "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished"
+            )?;
+            for name in factor_names {
+                write!(w, ",{name}_x,{name}_y")?;
+            }
+            writeln!(w)
+        })?;
+        put(&mut self.lure, |w| writeln!(w, "tick,t,x,y,speed,distance,separation"))?;
+        put(&mut self.race, |w| {
+            writeln!(w, "tick,t,leader_box,centroid_mean_dist,lure_mean_dist,bumps,checks")
+        })?;
+        put(&mut self.events, |w| {
+            writeln!(w, "tick,t,kind,box_a,box_b,x,y,distance,section")
+        })
+    }
+
+    fn record(&mut self, s: &TickSnapshot) -> Result<(), SimError> {
+        let (tick, t) = (s.tick, s.time);
+        put(&mut self.events, |w| {
+            for e in &s.events {
+                let b = e.box_b.map(|b| b.to_string()).unwrap_or_default();
+                writeln!(
+                    w,
+                    "{},{:.4},{},{},{},{:.6},{:.6},{:.6},{}",
+                    e.tick,
+                    e.time,
+                    e.kind.name(),
+                    e.box_a,
+                    b,
+                    e.position.x,
+                    e.position.y,
+                    e.distance,
+                    e.section
+                )?;
+            }
+            Ok(())
+        })?;
+        if tick % self.record_every != 0 {
+            return Ok(());
+        }
+        put(&mut self.runners, |w| {
+            for r in &s.runners {
+                write!(
+                    w,
+                    "{tick},{t:.4},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
+                    r.box_number,
+                    r.position.x,
+                    r.position.y,
+                    r.velocity.x,
+                    r.velocity.y,
+                    r.speed,
+                    r.heading,
+                    r.yaw_rate,
+                    r.distance,
+                    r.rail_offset,
+                    r.section,
+                    u8::from(r.finished)
+                )?;
+                for f in &r.factors {
+                    write!(w, ",{:.6},{:.6}", f.x, f.y)?;
+                }
+                writeln!(w)?;
+            }
+            Ok(())
+        })?;
+        let l = s.lure;
+        put(&mut self.lure, |w| {
+            writeln!(
+                w,
+                "{tick},{t:.4},{:.6},{:.6},{:.6},{:.6},{:.6}",
+                l.position.x, l.position.y, l.speed, l.distance, l.separation
+            )
+        })?;
+        let r = s.race;
+        put(&mut self.race, |w| {
+            writeln!(
+                w,
+                "{tick},{t:.4},{},{:.6},{:.6},{},{}",
+                r.leader_box, r.centroid_mean_dist, r.lure_mean_dist, r.bumps, r.checks
+            )
+        })
+    }
+
+    fn finish(&mut self) -> Result<(), SimError> {
+        for file in [&mut self.runners, &mut self.lure, &mut self.race, &mut self.events] {
+            if let Some(f) = file.take() {
+                f.commit()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `summary.json`.
+#[derive(Debug, Serialize)]
+pub struct Summary<'a> {
+    /// Scenario name.
+    pub scenario: &'a str,
+    /// Seed used.
+    pub seed: u64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Race distance, m.
+    pub race_distance_m: f64,
+    /// Ticks simulated.
+    pub ticks: u64,
+    /// Race time simulated, s.
+    pub time_s: f64,
+    /// Winning time, s.
+    pub winner_time_s: Option<f64>,
+    /// False when a runtime fault stopped the race early.
+    pub complete: bool,
+    /// The fault, when incomplete.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Whether every runner finished.
+    pub all_finished: bool,
+    /// Bumps in the race.
+    pub bumps: u32,
+    /// Checks in the race.
+    pub checks: u32,
+    /// Per-runner results in box order.
+    pub runners: &'a [crate::sim::RunnerResult],
+}
+
+/// Writes `summary.json`.
+pub fn write_summary(
+    out: &OutputDir,
+    scenario: &Scenario,
+    outcome: &RaceOutcome,
+    error: Option<&SimError>,
+) -> Result<(), SimError> {
+    let summary = Summary {
+        scenario: &scenario.name,
+        seed: scenario.simulation.seed,
+        dt: scenario.simulation.dt,
+        race_distance_m: scenario.race.distance,
+        ticks: outcome.ticks,
+        time_s: outcome.time_s,
+        winner_time_s: outcome.winner_time_s,
+        complete: error.is_none(),
+        error: error.map(ToString::to_string),
+        all_finished: outcome.all_finished,
+        bumps: outcome.runners.iter().map(|r| r.bumps).sum::<u32>() / 2,
+        checks: outcome.runners.iter().map(|r| r.checks).sum(),
+        runners: &outcome.runners,
+    };
+    out.write_with("summary.json", |w| {
+        serde_json::to_writer_pretty(&mut *w, &summary)?;
+        writeln!(w)
+    })
+}
+
+/// The scenario with every runner's character written out as an override,
+/// so the run can be reproduced from its own folder even if the
+/// distributions are edited later.
+pub fn resolved_scenario(scenario: &Scenario) -> Scenario {
+    let mut s = scenario.clone();
+    s.runners.overrides = resolve_runners(scenario)
+        .into_iter()
+        .map(|c| RunnerOverride {
+            box_number: c.box_number,
+            name: Some(c.name),
+            top_speed: Some(c.top_speed),
+            stride_acceleration: Some(c.stride_acceleration),
+            reaction_time: Some(c.reaction_time),
+            rail_offset_habit: Some(c.rail_offset_habit),
+            mass: Some(c.mass),
+            body_radius: Some(c.body_radius),
+        })
+        .collect();
+    s
+}
+
+/// Writes `scenario.toml`: the fully resolved scenario.
+pub fn write_scenario(out: &OutputDir, scenario: &Scenario) -> Result<(), SimError> {
+    let text = toml::to_string(&resolved_scenario(scenario))
+        .map_err(|e| SimError::Runtime(format!("cannot serialise the scenario: {e}")))?;
+    out.write_with("scenario.toml", |w| {
+        writeln!(
+            w,
+            "# The fully resolved scenario of this run: `greyhound-sim race --scenario scenario.toml`"
+        )?;
+        w.write_all(text.as_bytes())
+    })
+}

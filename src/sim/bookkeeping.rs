@@ -1,0 +1,168 @@
+//! Race bookkeeping after the state has moved: sections, top speeds,
+//! finishes, and the congestion events (bumps and checks).
+//!
+//! - **Finish**: a runner's finish time is interpolated linearly to the
+//!   fraction of the tick at which its distance run crossed the race
+//!   distance.
+//! - **Bump**: two runners' collision circles overlap (parry circle-circle
+//!   test). A contact is counted once, at its first tick; the pair must
+//!   separate before it can bump again.
+//! - **Check**: a runner whose speed fell by more than
+//!   `check_speed_drop` within the last `check_window` while the avoidance
+//!   factor did at least half of that braking. Counted once per episode:
+//!   the runner must recover to within half the threshold of its recent
+//!   speed before another check can count.
+
+use super::components::{
+    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Kinematics, RaceClock, RaceLog, RaceParams,
+    RaceProgress, Runner, TrackEntity, TrackGeometry,
+};
+use super::factors::{AvoidanceFactor, bodies_overlap};
+use bevy_ecs::prelude::*;
+use glam::DVec2;
+
+/// Clears the per-tick event list and advances the clock.
+pub fn begin_tick(mut clock: ResMut<RaceClock>, mut log: ResMut<RaceLog>) {
+    clock.tick += 1;
+    clock.time = clock.tick as f64 * clock.dt;
+    log.events.clear();
+}
+
+/// Updates sections, top speeds and finish times.
+pub fn track_progress(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut log: ResMut<RaceLog>,
+    mut runners: Query<(&Kinematics, &mut RaceProgress), With<Runner>>,
+) {
+    let track = &track.track;
+    let mut all = true;
+    for (k, mut p) in &mut runners {
+        let s = p.s;
+        let section = track.section_at(s);
+        p.section = track
+            .sections()
+            .iter()
+            .position(|x| x.start == section.start)
+            .unwrap_or(0);
+        p.top_speed = p.top_speed.max(k.speed);
+        if p.finish_time.is_none() && p.distance >= params.distance {
+            let run = p.distance - p.previous_distance;
+            let frac = if run > 0.0 {
+                (params.distance - p.previous_distance) / run
+            } else {
+                1.0
+            };
+            p.finish_time = Some(clock.time - clock.dt + frac.clamp(0.0, 1.0) * clock.dt);
+        }
+        all &= p.finish_time.is_some();
+    }
+    if all && log.all_finished_at.is_none() {
+        log.all_finished_at = Some(clock.time);
+    }
+}
+
+/// Detects bumps and checks.
+pub fn congestion(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut log: ResMut<RaceLog>,
+    mut runners: Query<
+        (
+            &BoxNumber,
+            &Character,
+            &Kinematics,
+            &RaceProgress,
+            &AvoidanceFactor,
+            &mut Congestion,
+        ),
+        With<Runner>,
+    >,
+) {
+    let track = &track.track;
+    let mut field: Vec<(usize, DVec2, f64, f64, &'static str)> = runners
+        .iter()
+        .map(|(b, c, k, p, _, _)| {
+            (
+                b.0,
+                k.position,
+                c.0.body_radius,
+                p.distance,
+                track.sections()[p.section].name,
+            )
+        })
+        .collect();
+    field.sort_by_key(|f| f.0);
+
+    // Bumps: pairs in contact now, in box order.
+    let mut contacts = Vec::new();
+    for (i, a) in field.iter().enumerate() {
+        for b in &field[i + 1..] {
+            if bodies_overlap(b.1 - a.1, a.2, b.2) {
+                contacts.push((a.0, b.0));
+            }
+        }
+    }
+    let mut bumped: Vec<usize> = Vec::new();
+    for &(a, b) in &contacts {
+        if !log.contacts.contains(&(a, b)) {
+            let fa = field.iter().find(|f| f.0 == a).expect("a is in the field");
+            let fb = field.iter().find(|f| f.0 == b).expect("b is in the field");
+            log.events.push(CongestionEvent {
+                tick: clock.tick,
+                time: clock.time,
+                kind: EventKind::Bump,
+                box_a: a,
+                box_b: Some(b),
+                position: 0.5 * (fa.1 + fb.1),
+                distance: fa.3,
+                section: fa.4,
+            });
+            log.bumps += 1;
+            bumped.extend([a, b]);
+        }
+    }
+    log.contacts = contacts;
+
+    // Checks, one runner at a time, then sorted into box order.
+    let m = &params.model;
+    let window = ((m.check_window / clock.dt).round() as usize).max(1);
+    let mut checks = Vec::new();
+    for (b, _, k, p, avoid, mut cong) in &mut runners {
+        cong.bumps += bumped.iter().filter(|&&x| x == b.0).count() as u32;
+        if !k.started {
+            continue;
+        }
+        let braking = (-avoid.0.dot(DVec2::from_angle(k.heading))).max(0.0);
+        cong.window.push_back((k.speed, braking));
+        if cong.window.len() > window {
+            cong.window.pop_front();
+        }
+        let peak = cong.window.iter().map(|w| w.0).fold(0.0, f64::max);
+        let drop = peak - k.speed;
+        let braked: f64 = cong.window.iter().map(|w| w.1).sum();
+        if cong.in_check {
+            if drop < 0.5 * m.check_speed_drop {
+                cong.in_check = false;
+            }
+        } else if drop > m.check_speed_drop && braked >= 0.5 * drop {
+            cong.in_check = true;
+            cong.checks += 1;
+            checks.push(CongestionEvent {
+                tick: clock.tick,
+                time: clock.time,
+                kind: EventKind::Check,
+                box_a: b.0,
+                box_b: None,
+                position: k.position,
+                distance: p.distance,
+                section: track.sections()[p.section].name,
+            });
+        }
+    }
+    checks.sort_by_key(|e| e.box_a);
+    log.checks += checks.len() as u32;
+    log.events.extend(checks);
+}

@@ -1,0 +1,281 @@
+//! Components and resources of the race world.
+//!
+//! Entities: one track (marker [`TrackEntity`]), one per starting box
+//! ([`StartBoxEntity`]), one per runner ([`Runner`]) and one lure
+//! ([`Lure`]). Resources hold the clock and the model constants. Units are
+//! SI throughout: m, s, m/s, rad, rad/s.
+
+use crate::scenario::{LureSpec, ModelSpec, RunnerCharacter};
+use crate::track::{RaceLayout, StartBox, Track};
+use bevy_ecs::prelude::*;
+use glam::{DVec2, DVec3};
+use rand::rngs::ChaCha8Rng;
+use std::sync::Arc;
+
+/// Marks the track entity.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct TrackEntity;
+
+/// The built track (plan view, surface, rail index) and the race layout on
+/// it, shared read-only by every system.
+#[derive(Component, Debug, Clone)]
+pub struct TrackGeometry {
+    /// The track.
+    pub track: Arc<Track>,
+    /// Start line, finish post, boxes and lure path.
+    pub layout: Arc<RaceLayout>,
+}
+
+/// Marks a starting-box entity.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct StartBoxEntity;
+
+/// A starting box's geometry and whether it has opened.
+#[derive(Component, Debug, Clone, Copy)]
+pub struct StartBoxState {
+    /// Where the box is and which way it faces.
+    pub geometry: StartBox,
+    /// Whether the front has opened (at t = 0).
+    pub open: bool,
+}
+
+/// Marks a runner entity.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct Runner;
+
+/// A runner's box number, 1 at the rail; the stable identity of a runner.
+#[derive(Component, Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct BoxNumber(pub usize);
+
+/// A runner's fixed traits.
+#[derive(Component, Debug, Clone)]
+pub struct Character(pub RunnerCharacter);
+
+/// A runner's kinematic state at the end of the last tick.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct Kinematics {
+    /// Position, m.
+    pub position: DVec2,
+    /// Velocity, m/s.
+    pub velocity: DVec2,
+    /// Speed `|velocity|`, m/s.
+    pub speed: f64,
+    /// Heading (direction of travel), rad, unwrapped.
+    pub heading: f64,
+    /// Yaw rate over the last tick, rad/s (positive: turning left, toward
+    /// the infield on this anticlockwise track).
+    pub yaw_rate: f64,
+    /// Whether the runner has left its box.
+    pub started: bool,
+    /// Time the runner left its box, s.
+    pub start_time: f64,
+}
+
+/// Where a runner is on the track and how far it has run.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct RaceProgress {
+    /// Running-line `s` under the runner, m, in `[0, lap)`.
+    pub s: f64,
+    /// Lateral offset from the inside rail, m.
+    pub rail_offset: f64,
+    /// Distance run along the running line from the start line, m.
+    pub distance: f64,
+    /// `distance` one tick earlier, m (for finish interpolation).
+    pub previous_distance: f64,
+    /// Index of the track section under the runner.
+    pub section: usize,
+    /// Finish time, s, interpolated within the tick; `None` until finished.
+    pub finish_time: Option<f64>,
+    /// Highest speed so far, m/s.
+    pub top_speed: f64,
+}
+
+/// What a runner perceives this tick (written by the sense set).
+#[derive(Component, Debug, Clone, Default)]
+pub struct Senses {
+    /// Point the runner looks at along the lure path, m.
+    pub sight_point: DVec2,
+    /// Direction from the runner to the sight point, rad (unwrapped near
+    /// the runner's heading).
+    pub sight_heading: f64,
+    /// Straight-line distance to the lure, m.
+    pub lure_distance: f64,
+    /// Along-track distance from the runner to the lure, m.
+    pub lure_gap: f64,
+    /// Upward unit normal of the surface triangle under the runner.
+    pub surface_normal: DVec3,
+    /// Banking angle of that triangle, rad.
+    pub bank_angle: f64,
+    /// Index of that triangle, if the runner is on the surface.
+    pub surface_triangle: Option<usize>,
+    /// Hardness multiplier of the surface zone under the runner.
+    pub hardness: f64,
+    /// Friction multiplier of the surface zone under the runner.
+    pub friction: f64,
+    /// Outward unit normal of the track at the runner (toward the fence).
+    pub outward: DVec2,
+    /// Runners within the avoidance radius, by box number.
+    pub neighbours: Vec<Neighbour>,
+}
+
+/// Another runner near this one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Neighbour {
+    /// Its box number.
+    pub box_number: usize,
+    /// Its position relative to this runner, m.
+    pub offset: DVec2,
+    /// Its velocity, m/s.
+    pub velocity: DVec2,
+    /// Its body radius, m.
+    pub radius: f64,
+}
+
+/// The sum of all registered factors this tick: the velocity the reducer
+/// integrates, m/s, before its limits.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct VelocitySum(pub DVec2);
+
+/// A runner's own random stream (v7), seeded from the scenario seed and the
+/// box number.
+#[derive(Component, Debug)]
+pub struct StrideRng {
+    /// The generator.
+    pub rng: ChaCha8Rng,
+    /// Stride thrust variation of the current stride, relative.
+    pub current: f64,
+    /// Phase of the current stride in `[0, 1)`.
+    pub phase: f64,
+}
+
+/// Congestion counters and the state of the check detector.
+#[derive(Component, Debug, Clone, Default)]
+pub struct Congestion {
+    /// Bumps this runner took part in.
+    pub bumps: u32,
+    /// Checks this runner suffered.
+    pub checks: u32,
+    /// Recent (speed, avoidance braking) samples over the check window.
+    pub window: std::collections::VecDeque<(f64, f64)>,
+    /// Whether a check is in progress (not counted again until it clears).
+    pub in_check: bool,
+}
+
+/// Marks the lure entity.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct Lure;
+
+/// Phase of the lure drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LurePhase {
+    /// From the box opening until the separation first reaches the target:
+    /// speed rises at the starting acceleration.
+    #[default]
+    Starting,
+    /// Afterwards: speed follows the rule table at the maintaining
+    /// acceleration.
+    Maintaining,
+}
+
+/// The lure's state.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct LureState {
+    /// Position, m.
+    pub position: DVec2,
+    /// Speed along its path, m/s.
+    pub speed: f64,
+    /// Distance along the running line from the start line, m (negative
+    /// during the run-up).
+    pub distance: f64,
+    /// Along-track distance from the leader to the lure, m.
+    pub separation: f64,
+    /// Drive phase.
+    pub phase: LurePhase,
+}
+
+/// The lure's driving parameters.
+#[derive(Component, Debug, Clone)]
+pub struct LureDrive {
+    /// The scenario's lure section (rule table, accelerations).
+    pub spec: LureSpec,
+    /// Pace of the field the rule table is scaled to: the mean top speed of
+    /// the race's runners, m/s (see `sim::lure`).
+    pub pace: f64,
+}
+
+/// The race clock.
+#[derive(Resource, Debug, Clone, Copy, Default)]
+pub struct RaceClock {
+    /// Ticks completed.
+    pub tick: u64,
+    /// Race time at the end of the current tick, s (0 = boxes open).
+    pub time: f64,
+    /// Time step, s.
+    pub dt: f64,
+}
+
+/// Race-wide parameters the systems read.
+#[derive(Resource, Debug, Clone)]
+pub struct RaceParams {
+    /// Calibrated model constants.
+    pub model: ModelSpec,
+    /// Race distance, m.
+    pub distance: f64,
+    /// Minimum speed once running, m/s.
+    pub min_speed: f64,
+}
+
+/// One congestion event.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CongestionEvent {
+    /// Tick it happened in.
+    pub tick: u64,
+    /// Race time, s.
+    pub time: f64,
+    /// `bump` or `check`.
+    pub kind: EventKind,
+    /// The runner (the one checked, or the lower box of a bump).
+    pub box_a: usize,
+    /// The other runner of a bump.
+    pub box_b: Option<usize>,
+    /// Where, m.
+    pub position: DVec2,
+    /// Distance run by `box_a` when it happened, m.
+    pub distance: f64,
+    /// Track section name.
+    pub section: &'static str,
+}
+
+/// Kind of congestion event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EventKind {
+    /// Two runners' bodies overlapped.
+    Bump,
+    /// A runner was forced to brake by the avoidance factor.
+    Check,
+}
+
+impl EventKind {
+    /// Name used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bump => "bump",
+            Self::Check => "check",
+        }
+    }
+}
+
+/// Race-level bookkeeping: events of this tick, pairs in contact, totals.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct RaceLog {
+    /// Events of the current tick (cleared at the start of each tick).
+    pub events: Vec<CongestionEvent>,
+    /// Pairs `(box_a, box_b)` whose bodies overlap now.
+    pub contacts: Vec<(usize, usize)>,
+    /// Bumps so far.
+    pub bumps: u32,
+    /// Checks so far.
+    pub checks: u32,
+    /// Time the last runner finished, s.
+    pub all_finished_at: Option<f64>,
+}

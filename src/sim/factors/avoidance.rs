@@ -1,0 +1,127 @@
+//! v4, collision avoidance: the clearance vector that keeps a runner off the
+//! runners around it (paper eq. 10).
+//!
+//! For each neighbour within [`ModelSpec::avoidance_radius`] that is not
+//! wholly behind, the relative motion is extrapolated to the time of closest
+//! approach within the horizon `T`; the two bodies (circles of the body
+//! radii plus half the margin each) are tested there with parry's
+//! circle-circle contact. An intrusion of depth `δ` adds
+//! `k·δ·(1 − t*/2T)` m/s toward the conflict to the avoidance vector `a`.
+//! A conflict ahead (forward part `f = û·ĥ > 0` of its direction `û`) is
+//! passed on the outside, as greyhounds do with the rail occupied: its
+//! direction gains `pass_bias·f` toward the rail, so the clearance leans
+//! outward. The clearance vector `c = v·ĥ − a` (eq. 10) changes the relative motion,
+//! so the test is repeated with `c` (under-relaxed by ½) until `c` moves by
+//! less than the tolerance or the iteration cap is hit. The runner cannot
+//! reverse: the forward part of `c` is kept ≥ 0. Its body limits how fast it
+//! can brake or swerve: the contribution is `c − v·ĥ` capped at
+//! [`ModelSpec::avoidance_max_accel`]`·dt`.
+//!
+//! A negative forward component of this factor is braking; the race
+//! bookkeeping turns sustained braking into **checks**.
+//!
+//! [`ModelSpec::avoidance_radius`]: crate::scenario::ModelSpec::avoidance_radius
+//! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
+
+use crate::sim::components::{Character, Kinematics, Neighbour, RaceClock, RaceParams, Runner, Senses};
+use crate::sim::factor::velocity_factor;
+use bevy_ecs::prelude::*;
+use glam::DVec2;
+use parry2d::math::Pose;
+use parry2d::query::details::contact_ball_ball;
+use parry2d::shape::Ball;
+
+velocity_factor!(
+    /// v4: collision-avoidance correction, m/s.
+    AvoidanceFactor,
+    "avoidance"
+);
+
+/// Writes [`AvoidanceFactor`] for every runner.
+pub fn avoidance(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor), With<Runner>>,
+) {
+    let m = &params.model;
+    for (k, Character(c), senses, mut f) in &mut runners {
+        if !k.started || senses.neighbours.is_empty() {
+            f.0 = DVec2::ZERO;
+            continue;
+        }
+        let h = DVec2::from_angle(k.heading);
+        let own = h * k.speed;
+        let mut clearance = own;
+        for _ in 0..m.avoidance_iterations {
+            let avoid: DVec2 = senses
+                .neighbours
+                .iter()
+                .map(|nb| intrusion(nb, clearance, h, c.body_radius, m.avoidance_margin, m.avoidance_horizon))
+                .map(|(dir, depth, t)| {
+                    // A conflict ahead is passed on the outside: the
+                    // avoidance vector leans toward the rail, so the
+                    // clearance vector leans away from it.
+                    let dir = dir - senses.outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
+                    dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
+                })
+                .sum();
+            let mut next = own - avoid;
+            let forward = next.dot(h);
+            if forward < 0.0 {
+                next -= h * forward;
+            }
+            let relaxed = 0.5 * (clearance + next);
+            let moved = relaxed.distance(clearance);
+            clearance = relaxed;
+            if moved < m.avoidance_tolerance {
+                break;
+            }
+        }
+        f.0 = (clearance - own).clamp_length_max(m.avoidance_max_accel * clock.dt);
+    }
+}
+
+/// Predicted intrusion of neighbour `nb` on a runner moving at `velocity`:
+/// unit direction toward the conflict, depth (m) and time of closest
+/// approach (s); zero depth when clear or when `nb` is wholly behind.
+fn intrusion(
+    nb: &Neighbour,
+    velocity: DVec2,
+    heading: DVec2,
+    radius: f64,
+    margin: f64,
+    horizon: f64,
+) -> (DVec2, f64, f64) {
+    if nb.offset.dot(heading) < -(radius + nb.radius) {
+        return (DVec2::ZERO, 0.0, 0.0);
+    }
+    let rel_v = nb.velocity - velocity;
+    let speed2 = rel_v.length_squared();
+    let t = if speed2 > 1e-12 {
+        (-nb.offset.dot(rel_v) / speed2).clamp(0.0, horizon)
+    } else {
+        0.0
+    };
+    let at = nb.offset + rel_v * t;
+    let pose = Pose::translation(at.x as f32, at.y as f32);
+    let a = Ball::new((radius + 0.5 * margin) as f32);
+    let b = Ball::new((nb.radius + 0.5 * margin) as f32);
+    match contact_ball_ball(&pose, &a, &b, 0.0) {
+        Some(contact) if contact.dist < 0.0 => {
+            let dir = if at.length_squared() > 1e-12 {
+                at.normalize()
+            } else {
+                heading
+            };
+            (dir, f64::from(-contact.dist), t)
+        }
+        _ => (DVec2::ZERO, 0.0, 0.0),
+    }
+}
+
+/// Whether two bodies overlap now: parry circle-circle test on the centres'
+/// offset `offset` (m) with radii `ra`, `rb` (m).
+pub fn bodies_overlap(offset: DVec2, ra: f64, rb: f64) -> bool {
+    let pose = Pose::translation(offset.x as f32, offset.y as f32);
+    contact_ball_ball(&pose, &Ball::new(ra as f32), &Ball::new(rb as f32), 0.0).is_some_and(|c| c.dist < 0.0)
+}

@@ -1,0 +1,65 @@
+//! v8, rail offset when lagging: a runner well behind the lure keeps off
+//! the rail to see it better (paper eq. 16).
+//!
+//! Eq. 16: offset = `minimum offset · (distance to lure / C)` with the
+//! minimum offset 0.5 m and C = 5 m ([`ModelSpec::rail_offset_min`],
+//! [`ModelSpec::rail_offset_scale`]), times the runner's own habit (the
+//! behaviour varies from dog to dog). The runner's wanted line is that far
+//! off the rail beyond its body radius; while it is inside that line it is
+//! pushed outward in proportion to the shortfall:
+//!
+//! `v8 = k_o·max(0, r + h·0.5·d/5 − n)·n̂_out·dt` (m/s), `n` the runner's
+//! rail offset, `d` its distance to the lure.
+//!
+//! [`ModelSpec::rail_offset_min`]: crate::scenario::ModelSpec::rail_offset_min
+//! [`ModelSpec::rail_offset_scale`]: crate::scenario::ModelSpec::rail_offset_scale
+
+use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, Senses};
+use crate::sim::factor::velocity_factor;
+use bevy_ecs::prelude::*;
+use glam::DVec2;
+
+velocity_factor!(
+    /// v8: rail offset when lagging, m/s.
+    RailOffsetHabitFactor,
+    "rail_offset_habit"
+);
+
+/// The rail offset (m) runner `c` wants at distance `lure_distance` (m)
+/// from the lure.
+pub fn wanted_offset(body_radius: f64, habit: f64, lure_distance: f64, min: f64, scale: f64) -> f64 {
+    body_radius + habit * min * (lure_distance / scale)
+}
+
+/// Writes [`RailOffsetHabitFactor`] for every runner.
+pub fn rail_offset_habit(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    mut runners: Query<
+        (
+            &Kinematics,
+            &Character,
+            &RaceProgress,
+            &Senses,
+            &mut RailOffsetHabitFactor,
+        ),
+        With<Runner>,
+    >,
+) {
+    let m = &params.model;
+    for (k, Character(c), progress, senses, mut f) in &mut runners {
+        if !k.started {
+            f.0 = DVec2::ZERO;
+            continue;
+        }
+        let wanted = wanted_offset(
+            c.body_radius,
+            c.rail_offset_habit,
+            senses.lure_distance,
+            m.rail_offset_min,
+            m.rail_offset_scale,
+        );
+        let short = (wanted - progress.rail_offset).max(0.0);
+        f.0 = senses.outward * (m.rail_offset_gain * short * clock.dt);
+    }
+}

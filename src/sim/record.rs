@@ -1,0 +1,196 @@
+//! The record set: an immutable snapshot of the tick for recorders.
+//!
+//! [`snapshot`] runs last in the schedule and copies what recorders (the
+//! CSV writers, a renderer, a user's own) may read into [`TickSnapshot`]:
+//! every runner's state and factor contributions (through the
+//! [`FactorRegistry`], so user factors appear like built-in ones), the
+//! lure, the race-level figures and the tick's events. Recorders see only
+//! the snapshot, so they cannot change the simulation.
+
+use super::components::{
+    BoxNumber, CongestionEvent, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceProgress, Runner, TrackEntity,
+    TrackGeometry,
+};
+use super::factor::FactorRegistry;
+use bevy_ecs::prelude::*;
+use glam::DVec2;
+
+/// One runner in a snapshot.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunnerRow {
+    /// Box number.
+    pub box_number: usize,
+    /// Position, m.
+    pub position: DVec2,
+    /// Velocity, m/s.
+    pub velocity: DVec2,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Heading, rad (unwrapped).
+    pub heading: f64,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: f64,
+    /// Distance run from the start line, m.
+    pub distance: f64,
+    /// Lateral offset from the inside rail, m.
+    pub rail_offset: f64,
+    /// Track section name.
+    pub section: &'static str,
+    /// Whether it has finished.
+    pub finished: bool,
+    /// Factor contributions in registry order, m/s.
+    pub factors: Vec<DVec2>,
+}
+
+/// The lure in a snapshot.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LureRow {
+    /// Position, m.
+    pub position: DVec2,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Distance from the start line along the running line, m.
+    pub distance: f64,
+    /// Along-track distance from the leader to the lure, m.
+    pub separation: f64,
+}
+
+/// Race-level figures in a snapshot.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RaceRow {
+    /// Box of the runner with the most distance run.
+    pub leader_box: usize,
+    /// Mean distance of the running (started, unfinished) runners from
+    /// their centroid, m; all runners once none is running.
+    pub centroid_mean_dist: f64,
+    /// Mean straight-line distance of the runners from the lure, m.
+    pub lure_mean_dist: f64,
+    /// Bumps so far.
+    pub bumps: u32,
+    /// Checks so far.
+    pub checks: u32,
+}
+
+/// Everything recorders may read about one tick.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct TickSnapshot {
+    /// Tick number (0 = the boxes opening).
+    pub tick: u64,
+    /// Race time, s.
+    pub time: f64,
+    /// Runners in box order.
+    pub runners: Vec<RunnerRow>,
+    /// The lure.
+    pub lure: LureRow,
+    /// Race-level figures.
+    pub race: RaceRow,
+    /// Congestion events of this tick.
+    pub events: Vec<CongestionEvent>,
+}
+
+/// Fills the [`TickSnapshot`] resource from the world.
+pub fn snapshot(world: &mut World) {
+    let mut snap = world.remove_resource::<TickSnapshot>().unwrap_or_default();
+    let clock = *world.resource::<RaceClock>();
+    snap.tick = clock.tick;
+    snap.time = clock.time;
+    let registry = world.resource::<FactorRegistry>().clone();
+    let sections: Vec<&'static str> = {
+        let mut q = world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
+        q.single(world)
+            .map(|t| t.track.sections().iter().map(|s| s.name).collect())
+            .unwrap_or_default()
+    };
+    let mut entities: Vec<(usize, Entity)> = world
+        .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
+        .iter(world)
+        .map(|(e, b)| (b.0, e))
+        .collect();
+    entities.sort_unstable();
+    snap.runners.resize_with(entities.len(), RunnerRow::default);
+    for (row, &(box_number, e)) in snap.runners.iter_mut().zip(&entities) {
+        let entity = world.entity(e);
+        let k = entity.get::<Kinematics>().copied().unwrap_or_default();
+        let p = entity.get::<RaceProgress>().copied().unwrap_or_default();
+        row.box_number = box_number;
+        row.position = k.position;
+        row.velocity = k.velocity;
+        row.speed = k.speed;
+        row.heading = k.heading;
+        row.yaw_rate = k.yaw_rate;
+        row.distance = p.distance;
+        row.rail_offset = p.rail_offset;
+        row.section = sections.get(p.section).copied().unwrap_or("");
+        row.finished = p.finish_time.is_some();
+        row.factors.clear();
+        row.factors.extend(
+            registry
+                .entries()
+                .iter()
+                .map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)),
+        );
+    }
+    let lure = world
+        .query_filtered::<&LureState, With<Lure>>()
+        .single(world)
+        .copied()
+        .unwrap_or_default();
+    snap.lure = LureRow {
+        position: lure.position,
+        speed: lure.speed,
+        distance: lure.distance,
+        separation: lure.separation,
+    };
+    let log = world.resource::<RaceLog>();
+    snap.events.clone_from(&log.events);
+    let leader = snap
+        .runners
+        .iter()
+        .fold(None::<&RunnerRow>, |best, r| match best {
+            Some(b) if b.distance >= r.distance => Some(b),
+            _ => Some(r),
+        })
+        .map_or(0, |r| r.box_number);
+    let running: Vec<DVec2> = snap
+        .runners
+        .iter()
+        .filter(|r| !r.finished && r.speed > 0.0)
+        .map(|r| r.position)
+        .collect();
+    let pack: Vec<DVec2> = if running.is_empty() {
+        snap.runners.iter().map(|r| r.position).collect()
+    } else {
+        running
+    };
+    let n = pack.len().max(1) as f64;
+    let centroid = pack.iter().copied().sum::<DVec2>() / n;
+    let lure_mean = snap
+        .runners
+        .iter()
+        .map(|r| r.position.distance(lure.position))
+        .sum::<f64>()
+        / snap.runners.len().max(1) as f64;
+    snap.race = RaceRow {
+        leader_box: leader,
+        centroid_mean_dist: pack.iter().map(|p| p.distance(centroid)).sum::<f64>() / n,
+        lure_mean_dist: lure_mean,
+        bumps: log.bumps,
+        checks: log.checks,
+    };
+    world.insert_resource(snap);
+}
+
+/// Something that consumes every tick's snapshot (a file writer, a
+/// renderer, a user's own analysis).
+pub trait Recorder {
+    /// Called once before the first tick with the factor names in column
+    /// order.
+    fn begin(&mut self, factor_names: &[&'static str]) -> Result<(), crate::error::SimError>;
+    /// Called for tick 0 (the boxes opening) and after every tick.
+    fn record(&mut self, snapshot: &TickSnapshot) -> Result<(), crate::error::SimError>;
+    /// Called once when the race ends, also after a runtime fault (the
+    /// files written so far are kept).
+    fn finish(&mut self) -> Result<(), crate::error::SimError> {
+        Ok(())
+    }
+}

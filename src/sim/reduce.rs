@@ -1,0 +1,129 @@
+//! The reduce set: sum the factors, apply the limits, integrate.
+//!
+//! [`clear_sum`] zeroes each runner's [`VelocitySum`]; one
+//! [`accumulate`](super::factor::accumulate) system per registered factor
+//! adds its contribution, in registration order (so the floating-point sum
+//! is the same every run); [`integrate`] then applies the limits and steps
+//! the state with explicit Euler (paper eq. 19, `S_new = S_old + v·dt`):
+//!
+//! - speed `|V|` clamped to `[min_speed, 1.1·v_top]` (m/s);
+//! - heading change clamped to `±max_yaw_rate·dt` (rad);
+//! - the rails are solid: a runner whose body would cross the inside rail
+//!   or the fence is put back against it and loses the velocity component
+//!   into it (the rail-avoidance factor normally keeps it clear).
+//!
+//! A non-finite velocity stops the race: the fault is stored in
+//! [`RuntimeFault`] with the tick and the runner, and the driver names the
+//! factor that produced it.
+
+use super::components::{Character, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, VelocitySum};
+use super::components::{TrackEntity, TrackGeometry};
+use super::sense::unwrap_near;
+use crate::track::TrackCoord;
+use bevy_ecs::prelude::*;
+use glam::DVec2;
+
+/// A runtime fault found by the reducer.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct RuntimeFault {
+    /// `(tick, box number, what)` of the first fault.
+    pub fault: Option<(u64, usize, String)>,
+}
+
+/// Zeroes every runner's velocity sum.
+pub fn clear_sum(mut sums: Query<&mut VelocitySum, With<Runner>>) {
+    for mut sum in &mut sums {
+        sum.0 = DVec2::ZERO;
+    }
+}
+
+/// Starts runners whose reaction time has passed, then limits and
+/// integrates every started runner.
+#[allow(clippy::type_complexity)]
+pub fn integrate(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut fault: ResMut<RuntimeFault>,
+    mut runners: Query<(&Character, &VelocitySum, &mut Kinematics, &mut RaceProgress), With<Runner>>,
+) {
+    let dt = clock.dt;
+    let line = track.track.line();
+    let width = track.track.width();
+    let lap = line.lap();
+    for (Character(c), sum, mut k, mut progress) in &mut runners {
+        if !k.started {
+            // The boxes open at t = 0; the runner leaves `reaction_time` later.
+            if clock.time + 1e-9 >= c.reaction_time {
+                k.started = true;
+                k.start_time = c.reaction_time;
+            }
+            continue;
+        }
+        let v = sum.0;
+        if !v.is_finite() {
+            if fault.fault.is_none() {
+                fault.fault = Some((clock.tick, c.box_number, format!("velocity sum {v}")));
+            }
+            continue;
+        }
+        let max_turn = params.model.max_yaw_rate * dt;
+        let raw = v.length();
+        let heading = if raw > 1e-9 {
+            let wanted = unwrap_near(v.y.atan2(v.x), k.heading);
+            k.heading + (wanted - k.heading).clamp(-max_turn, max_turn)
+        } else {
+            k.heading
+        };
+        let speed = raw.clamp(params.min_speed, 1.1 * c.top_speed);
+        let mut velocity = DVec2::from_angle(heading) * speed;
+        let mut position = k.position + velocity * dt;
+        let Some(mut coord) = line.to_track_near(position, progress.s) else {
+            if fault.fault.is_none() {
+                fault.fault = Some((clock.tick, c.box_number, format!("left the track at {position}")));
+            }
+            continue;
+        };
+        let (lo, hi) = (c.body_radius, width - c.body_radius);
+        if coord.n < lo || coord.n > hi {
+            coord.n = coord.n.clamp(lo, hi);
+            position = line.to_world(coord);
+            let outward = -line.pose(coord.s).inward();
+            let into = if coord.n <= lo { -outward } else { outward };
+            let push = velocity.dot(into);
+            if push > 0.0 {
+                velocity -= into * push;
+            }
+        }
+        // Sliding along a rail turns the runner with it, but no faster than
+        // the hard turn-rate limit.
+        let speed = velocity.length();
+        let new_heading = if speed > 1e-9 {
+            let along = unwrap_near(velocity.y.atan2(velocity.x), heading);
+            k.heading + (along - k.heading).clamp(-max_turn, max_turn)
+        } else {
+            heading
+        };
+        let velocity = DVec2::from_angle(new_heading) * speed;
+        let mut ds = coord.s - progress.s;
+        if ds > 0.5 * lap {
+            ds -= lap;
+        } else if ds < -0.5 * lap {
+            ds += lap;
+        }
+        k.yaw_rate = (new_heading - k.heading) / dt;
+        k.heading = new_heading;
+        k.speed = speed;
+        k.velocity = velocity;
+        k.position = position;
+        progress.s = coord.s;
+        progress.rail_offset = coord.n;
+        progress.previous_distance = progress.distance;
+        progress.distance += ds;
+    }
+}
+
+/// Track coordinates of a world point for a runner that is not moving yet.
+pub fn coord_of(track: &TrackGeometry, p: DVec2) -> Option<TrackCoord> {
+    track.track.to_track(p)
+}

@@ -1,0 +1,106 @@
+//! The sense set: what each runner perceives before the factors run.
+//!
+//! Per runner: the surface triangle under it (normal, banking angle), the
+//! surface zone, the track's outward normal, the other runners within the
+//! avoidance radius (in box order, so the result never depends on query
+//! order), the lure's distance, and the **sight point**.
+//!
+//! The sight point. A runner chasing the lure on a bend cannot run the
+//! straight line to it: that line crosses the infield (MODEL.md, v2). Real
+//! dogs follow the rail, so the sight point is taken *along the lure path*:
+//! the point `L = clamp(v·sight_time, sight_min, sight_max)` m ahead of the
+//! runner along the running line (no further than the lure itself), at a
+//! lateral offset moved from the runner's own toward the lure path by at most
+//! `lane_change·L` m. Pursuing a point that lies on the track ahead makes the
+//! path bend with the track (a pure-pursuit follower); the lane-change cap
+//! makes runners from wide boxes drift toward the rail over the run to the
+//! first bend instead of diving across the field.
+
+use super::components::{
+    Character, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
+    TrackGeometry,
+};
+use bevy_ecs::prelude::*;
+use glam::{DVec2, DVec3};
+use std::f64::consts::{PI, TAU};
+
+use crate::track::TrackCoord;
+
+/// Returns `angle` shifted by whole turns to lie within π of `near`, rad.
+pub fn unwrap_near(angle: f64, near: f64) -> f64 {
+    angle - TAU * ((angle - near + PI) / TAU).floor()
+}
+
+/// Writes [`Senses`] for every runner.
+pub fn sense(
+    params: Res<RaceParams>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    lure: Single<&LureState, With<Lure>>,
+    others: Query<(&Kinematics, &Character), With<Runner>>,
+    mut runners: Query<(&Kinematics, &Character, &RaceProgress, &mut Senses), With<Runner>>,
+) {
+    let m = &params.model;
+    let geometry = *track;
+    let track = &geometry.track;
+    let layout = &geometry.layout;
+    let lure = *lure;
+    let mut field: Vec<(usize, DVec2, DVec2, f64)> = others
+        .iter()
+        .map(|(k, c)| (c.0.box_number, k.position, k.velocity, c.0.body_radius))
+        .collect();
+    field.sort_by_key(|f| f.0);
+    for (k, Character(c), progress, mut senses) in &mut runners {
+        let coord = TrackCoord {
+            s: progress.s,
+            n: progress.rail_offset,
+        };
+        match track.surface().locate(k.position, coord) {
+            Some(hit) => {
+                senses.surface_normal = hit.normal;
+                senses.bank_angle = hit.bank_angle;
+                senses.surface_triangle = Some(hit.triangle);
+            }
+            None => {
+                senses.surface_normal = DVec3::Z;
+                senses.bank_angle = 0.0;
+                senses.surface_triangle = None;
+            }
+        }
+        let condition = track.condition_at(progress.s);
+        senses.hardness = condition.hardness;
+        senses.friction = condition.friction;
+        senses.outward = -track.line().pose(progress.s).inward();
+        senses.lure_distance = k.position.distance(lure.position);
+        senses.lure_gap = lure.distance - progress.distance;
+
+        let look = (k.speed * m.sight_time).clamp(m.sight_min, m.sight_max);
+        let look = if senses.lure_gap > 1.0 {
+            look.min(senses.lure_gap)
+        } else {
+            look
+        };
+        let rail_line = layout.lure_offset.max(c.body_radius + m.rail_line_clearance);
+        let lane = (rail_line - progress.rail_offset).clamp(-m.lane_change * look, m.lane_change * look);
+        let sight = track.to_world(TrackCoord {
+            s: progress.s + look,
+            n: progress.rail_offset + lane,
+        });
+        senses.sight_point = sight;
+        let to_sight = sight - k.position;
+        senses.sight_heading = unwrap_near(to_sight.y.atan2(to_sight.x), k.heading);
+
+        senses.neighbours.clear();
+        let r2 = m.avoidance_radius * m.avoidance_radius;
+        for &(box_number, position, velocity, radius) in &field {
+            let offset = position - k.position;
+            if box_number != c.box_number && offset.length_squared() <= r2 {
+                senses.neighbours.push(Neighbour {
+                    box_number,
+                    offset,
+                    velocity,
+                    radius,
+                });
+            }
+        }
+    }
+}
