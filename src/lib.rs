@@ -10,6 +10,8 @@
 //!   boxes);
 //! - [`sim`]: the race as a `bevy_ecs` world: entities, the nine velocity
 //!   factors, the reducer, the lure, congestion events, snapshots;
+//! - [`figures`]: the paper's published figures computed from a race
+//!   folder (shared by the calibration tests and reports);
 //! - [`race_files`]: the files of a race run (CSV streams, summary, resolved
 //!   scenario);
 //! - [`output`]: output folders and atomic file writes;
@@ -23,6 +25,7 @@
 
 pub mod error;
 pub mod export;
+pub mod figures;
 pub mod output;
 pub mod race_files;
 pub mod scenario;

@@ -160,6 +160,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn default_scenario_model_section_matches_the_calibrated_defaults() {
+        let s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
+        assert_eq!(s.model, crate::scenario::ModelSpec::default());
+        let without: String = DEFAULT_SCENARIO_TOML
+            .split("\n[model]")
+            .next()
+            .expect("text before [model]")
+            .to_string();
+        let t = parse_str(&without, "no-model.toml").expect("the section is optional");
+        assert_eq!(t.model, s.model);
+    }
+
+    #[test]
     fn default_scenario_parses_and_validates() {
         let s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
         assert_eq!(s.race.distance, 525.0);

@@ -110,7 +110,7 @@ impl Default for ModelSpec {
     fn default() -> Self {
         Self {
             fatigue_rate: 0.12,
-            fatigue_onset: 5.0,
+            fatigue_onset: 4.0,
             sight_time: 0.7,
             sight_min: 4.0,
             sight_max: 16.0,
@@ -133,7 +133,7 @@ impl Default for ModelSpec {
             rail_radius: 1.2,
             rail_gain: 6.0,
             stride_frequency: 3.5,
-            stride_variation: 0.05,
+            stride_variation: 0.02,
             hardness_gain: 0.5,
             rail_offset_min: 0.5,
             rail_offset_scale: 5.0,

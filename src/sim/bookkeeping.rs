@@ -64,6 +64,7 @@ pub fn track_progress(
 }
 
 /// Detects bumps and checks.
+#[allow(clippy::type_complexity)]
 pub fn congestion(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,

@@ -1,0 +1,340 @@
+//! The race as a program: determinism, outputs, congestion events, the
+//! runtime guard, and extension by a user factor.
+
+use glam::DVec2;
+use greyhound_sim::output::OutputDir;
+use greyhound_sim::race_files::{RaceFiles, write_scenario, write_summary};
+use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario, parse_str};
+use greyhound_sim::sim::components::{Kinematics, Runner};
+use greyhound_sim::sim::{Race, VelocityFactor};
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("greyhound-sim-race-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn default_scenario() -> Scenario {
+    parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).unwrap()
+}
+
+/// Runs `race` on `scenario` into `dir` the way the CLI does.
+fn run_into(mut race: Race, scenario: &Scenario, dir: &Path) -> Result<(), greyhound_sim::error::SimError> {
+    let out = OutputDir::prepare(dir, true).unwrap();
+    write_scenario(&out, scenario).unwrap();
+    race.add_recorder(Box::new(
+        RaceFiles::create(&out, scenario.outputs.record_every).unwrap(),
+    ));
+    let result = race.run();
+    let outcome = race.outcome();
+    write_summary(&out, scenario, &outcome, result.as_ref().err()).unwrap();
+    result.map(|_| ())
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+#[test]
+fn same_seed_gives_byte_identical_files_and_another_seed_does_not() {
+    let s = default_scenario();
+    let (a, b, c) = (scratch("det-a"), scratch("det-b"), scratch("det-c"));
+    run_into(Race::new(&s), &s, &a).unwrap();
+    run_into(Race::new(&s), &s, &b).unwrap();
+    let mut other = s.clone();
+    other.simulation.seed += 1;
+    run_into(Race::new(&other), &other, &c).unwrap();
+    for name in [
+        "runners.csv",
+        "lure.csv",
+        "race.csv",
+        "events.csv",
+        "summary.json",
+        "scenario.toml",
+    ] {
+        assert_eq!(
+            read(&a, name),
+            read(&b, name),
+            "{name} differs between two runs of one seed"
+        );
+    }
+    assert_ne!(read(&a, "runners.csv"), read(&c, "runners.csv"));
+    for d in [a, b, c] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn output_columns_ticks_and_summary() {
+    let s = default_scenario();
+    let dir = scratch("columns");
+    run_into(Race::new(&s), &s, &dir).unwrap();
+    let runners = read(&dir, "runners.csv");
+    let header = runners.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished,\
+         stride_x,stride_y,lure_sight_x,lure_sight_y,steering_x,steering_y,avoidance_x,avoidance_y,\
+         camber_x,camber_y,rail_avoidance_x,rail_avoidance_y,surface_x,surface_y,\
+         rail_offset_habit_x,rail_offset_habit_y"
+    );
+    assert_eq!(
+        read(&dir, "lure.csv").lines().next().unwrap(),
+        "tick,t,x,y,speed,distance,separation"
+    );
+    assert_eq!(
+        read(&dir, "race.csv").lines().next().unwrap(),
+        "tick,t,leader_box,centroid_mean_dist,lure_mean_dist,bumps,checks"
+    );
+    assert_eq!(
+        read(&dir, "events.csv").lines().next().unwrap(),
+        "tick,t,kind,box_a,box_b,x,y,distance,section"
+    );
+    let summary: serde_json::Value = serde_json::from_str(&read(&dir, "summary.json")).unwrap();
+    let ticks = summary["ticks"].as_u64().unwrap();
+    // One row per tick per runner, ticks 0..=ticks.
+    assert_eq!(runners.lines().count() as u64, 1 + 8 * (ticks + 1));
+    assert_eq!(read(&dir, "lure.csv").lines().count() as u64, ticks + 2);
+    assert_eq!(summary["complete"], true);
+    assert_eq!(summary["dt"], 0.01);
+    assert_eq!(summary["race_distance_m"], 525.0);
+    let winner = summary["winner_time_s"].as_f64().unwrap();
+    assert!((27.0..33.0).contains(&winner), "winning time {winner} s");
+    // The race ends one run-out second after the last finish.
+    let last = summary["runners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["finish_time_s"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    let end = summary["time_s"].as_f64().unwrap();
+    assert!((end - last - 1.0).abs() <= 0.011, "end {end} s, last finish {last} s");
+    let mut places: Vec<u64> = summary["runners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["place"].as_u64().unwrap())
+        .collect();
+    places.sort_unstable();
+    assert_eq!(places, (1..=8).collect::<Vec<_>>());
+    // The winner's finish time is interpolated inside its finishing tick,
+    // where its distance crosses 525 m.
+    let rows: Vec<Vec<&str>> = runners.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let winner_box = summary["runners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["place"] == 1)
+        .unwrap()["box"]
+        .as_u64()
+        .unwrap()
+        .to_string();
+    let crossing = rows
+        .iter()
+        .filter(|r| r[2] == winner_box)
+        .find(|r| r[10].parse::<f64>().unwrap() >= 525.0)
+        .unwrap();
+    let t_cross: f64 = crossing[1].parse().unwrap();
+    assert!(
+        winner <= t_cross && winner > t_cross - 0.01,
+        "{winner} vs tick at {t_cross}"
+    );
+    // The resolved scenario reproduces the race from its own folder.
+    let again = greyhound_sim::scenario::load_file(&dir.join("scenario.toml")).unwrap();
+    let dir2 = scratch("columns-again");
+    run_into(Race::new(&again), &again, &dir2).unwrap();
+    assert_eq!(read(&dir, "runners.csv"), read(&dir2, "runners.csv"));
+    std::fs::remove_dir_all(dir).unwrap();
+    std::fs::remove_dir_all(dir2).unwrap();
+}
+
+#[test]
+fn a_crowded_start_records_bumps() {
+    // Boxes packed tight and angled hard at the rail, weak avoidance: the field collides.
+    let mut s = default_scenario();
+    s.boxes.spacing = 0.72;
+    s.boxes.angle = 20.0;
+    s.model.avoidance_gain = 0.5;
+    let dir = scratch("crowded");
+    run_into(Race::new(&s), &s, &dir).unwrap();
+    let events = read(&dir, "events.csv");
+    let bumps: Vec<&str> = events.lines().filter(|l| l.contains(",bump,")).collect();
+    assert!(bumps.len() >= 3, "a crowded start bumps: {events}");
+    // Every bump names two different boxes (lower first) and a section.
+    for b in &bumps {
+        let f: Vec<&str> = b.split(',').collect();
+        let (a, c): (usize, usize) = (f[3].parse().unwrap(), f[4].parse().unwrap());
+        assert!(a < c);
+        assert!(["home_straight", "first_bend", "back_straight", "second_bend"].contains(&f[8]));
+    }
+    // A contact counts once: no pair bumps on two consecutive ticks.
+    let keyed: Vec<(u64, &str, &str)> = bumps
+        .iter()
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[0].parse().unwrap(), f[3], f[4])
+        })
+        .collect();
+    for (t, a, b) in &keyed {
+        assert!(!keyed.iter().any(|(t2, a2, b2)| *t2 == t + 1 && a2 == a && b2 == b));
+    }
+    // The totals in summary.json and race.csv agree with events.csv.
+    let summary: serde_json::Value = serde_json::from_str(&read(&dir, "summary.json")).unwrap();
+    assert_eq!(summary["bumps"].as_u64().unwrap() as usize, bumps.len());
+    let per_runner: u64 = summary["runners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["bumps"].as_u64().unwrap())
+        .sum();
+    assert_eq!(
+        per_runner as usize,
+        2 * bumps.len(),
+        "each bump counts for both runners"
+    );
+    let last = read(&dir, "race.csv").lines().last().unwrap().to_string();
+    assert_eq!(last.split(',').nth(5).unwrap().parse::<usize>().unwrap(), bumps.len());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_slow_dog_on_the_rail_checks_the_field_behind_it() {
+    // Box 1 leaves first but tops out at 16 m/s; the others dive for the
+    // rail and, told not to pass, must brake behind it.
+    let mut s = default_scenario();
+    s.runners.overrides = vec![greyhound_sim::scenario::RunnerOverride {
+        box_number: 1,
+        top_speed: Some(16.0),
+        reaction_time: Some(0.05),
+        ..Default::default()
+    }];
+    s.model.avoidance_pass_bias = 0.0;
+    s.model.lane_change = 1.0;
+    let dir = scratch("checks");
+    run_into(Race::new(&s), &s, &dir).unwrap();
+    let events = read(&dir, "events.csv");
+    let checks: Vec<Vec<String>> = events
+        .lines()
+        .filter(|l| l.contains(",check,"))
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert!(!checks.is_empty(), "runners are checked: {events}");
+    for c in &checks {
+        assert_ne!(c[3], "1", "the slow leader is not the one checked");
+        assert_eq!(c[4], "", "a check names one runner");
+    }
+    // A check is a real loss of speed: more than 1 m/s within 0.5 s in runners.csv.
+    let runners = read(&dir, "runners.csv");
+    let c = &checks[0];
+    let tick: u64 = c[0].parse().unwrap();
+    let speed_at = |t: u64| -> f64 {
+        runners
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .find(|f| f[0] == t.to_string() && f[2] == c[3])
+            .map(|f| f[7].parse().unwrap())
+            .unwrap()
+    };
+    let peak = (tick - 50..tick).map(speed_at).fold(0.0, f64::max);
+    assert!(peak - speed_at(tick) > 1.0, "speed fell {peak} -> {}", speed_at(tick));
+    let summary: serde_json::Value = serde_json::from_str(&read(&dir, "summary.json")).unwrap();
+    assert_eq!(summary["checks"].as_u64().unwrap() as usize, checks.len());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// A user factor that turns non-finite at 2 s.
+#[derive(bevy_ecs::component::Component, Default, Clone, Copy)]
+struct Faulty(DVec2);
+
+impl VelocityFactor for Faulty {
+    const NAME: &'static str = "faulty";
+    fn velocity(&self) -> DVec2 {
+        self.0
+    }
+}
+
+fn faulty(
+    clock: bevy_ecs::system::Res<greyhound_sim::sim::components::RaceClock>,
+    mut q: bevy_ecs::system::Query<(&greyhound_sim::sim::components::BoxNumber, &mut Faulty)>,
+) {
+    for (b, mut f) in &mut q {
+        f.0 = if b.0 == 3 && clock.time >= 2.0 {
+            DVec2::NAN
+        } else {
+            DVec2::ZERO
+        };
+    }
+}
+
+#[test]
+fn a_non_finite_factor_stops_the_race_and_is_named() {
+    let s = default_scenario();
+    let dir = scratch("nan");
+    let mut race = Race::new(&s);
+    race.add_factor::<Faulty, _>(faulty);
+    let err = run_into(race, &s, &dir).unwrap_err().to_string();
+    assert!(err.contains("tick 200"), "{err}");
+    assert!(err.contains("box 3"), "{err}");
+    assert!(err.contains("factor `faulty`"), "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&read(&dir, "summary.json")).unwrap();
+    assert_eq!(summary["complete"], false);
+    assert!(summary["error"].as_str().unwrap().contains("faulty"));
+    // The files written so far are kept, with the custom factor's columns.
+    let runners = read(&dir, "runners.csv");
+    assert!(runners.lines().next().unwrap().ends_with(",faulty_x,faulty_y"));
+    assert_eq!(runners.lines().count(), 1 + 8 * 200);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// A user factor: a constant push toward the fence for box 1.
+#[derive(bevy_ecs::component::Component, Default, Clone, Copy)]
+struct Swerve(DVec2);
+
+impl VelocityFactor for Swerve {
+    const NAME: &'static str = "swerve";
+    fn velocity(&self) -> DVec2 {
+        self.0
+    }
+}
+
+fn swerve(
+    clock: bevy_ecs::system::Res<greyhound_sim::sim::components::RaceClock>,
+    mut q: bevy_ecs::system::Query<(&greyhound_sim::sim::components::BoxNumber, &Kinematics, &mut Swerve)>,
+) {
+    for (b, k, mut f) in &mut q {
+        let on = b.0 == 1 && k.started && (2.0..3.0).contains(&clock.time);
+        f.0 = if on {
+            DVec2::new(0.0, -3.0 * clock.dt)
+        } else {
+            DVec2::ZERO
+        };
+    }
+}
+
+#[test]
+fn a_user_factor_is_one_system_and_one_call() {
+    let s = default_scenario();
+    let mut plain = Race::new(&s);
+    let mut custom = Race::new(&s);
+    custom.add_factor::<Swerve, _>(swerve);
+    let mut max_gap: f64 = 0.0;
+    while plain.step().unwrap() && custom.step().unwrap() {
+        let a = &plain.snapshot().runners[0];
+        let b = &custom.snapshot().runners[0];
+        max_gap = max_gap.max(a.position.distance(b.position));
+        assert_eq!(
+            b.factors.len(),
+            9,
+            "the custom factor is recorded with the built-in ones"
+        );
+    }
+    assert!(max_gap > 0.5, "the swerve moved box 1 by {max_gap:.2} m");
+    let n = custom
+        .world_mut()
+        .query_filtered::<&Swerve, bevy_ecs::query::With<Runner>>()
+        .iter(custom.world())
+        .count();
+    assert_eq!(n, 8, "every runner carries the factor component");
+}
