@@ -136,7 +136,7 @@ pub fn congestion(
         if !k.started {
             continue;
         }
-        let braking = (-avoid.0.dot(DVec2::from_angle(k.heading))).max(0.0);
+        let braking = (-avoid.0.dot(k.direction)).max(0.0);
         cong.window.push_back((k.speed, braking));
         if cong.window.len() > window {
             cong.window.pop_front();

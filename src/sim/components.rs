@@ -62,6 +62,8 @@ pub struct Kinematics {
     pub speed: f64,
     /// Heading (direction of travel), rad, unwrapped.
     pub heading: f64,
+    /// Unit vector of the heading, `(cos ψ, sin ψ)` (cached for the factors).
+    pub direction: DVec2,
     /// Yaw rate over the last tick, rad/s (positive: turning left, toward
     /// the infield on this anticlockwise track).
     pub yaw_rate: f64,
@@ -98,6 +100,8 @@ pub struct Senses {
     /// Direction from the runner to the sight point, rad (unwrapped near
     /// the runner's heading).
     pub sight_heading: f64,
+    /// Unit vector toward the sight point.
+    pub sight_direction: DVec2,
     /// Straight-line distance to the lure, m.
     pub lure_distance: f64,
     /// Along-track distance from the runner to the lure, m.

@@ -6,7 +6,7 @@ use super::components::*;
 use super::factor::{FactorRegistry, VelocityFactor, accumulate};
 use super::factors::*;
 use super::lure::drive_lure;
-use super::record::{Recorder, TickSnapshot, snapshot};
+use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, record, snapshot};
 use super::reduce::{RuntimeFault, clear_sum, integrate};
 use super::sense::sense;
 use super::{AccumulateSlot, RaceSystems, ReduceSystems};
@@ -16,6 +16,7 @@ use crate::track::{RaceLayout, Track, TrackCoord};
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleConfigs, SingleThreadedExecutor};
 use bevy_ecs::system::ScheduleSystem;
+use glam::DVec2;
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rand_distr::{Distribution, Uniform};
@@ -98,6 +99,7 @@ impl Race {
         world.insert_resource(RuntimeFault::default());
         world.insert_resource(FactorRegistry::default());
         world.insert_resource(TickSnapshot::default());
+        world.insert_resource(SnapshotEveryTick(false));
 
         for b in &layout.boxes {
             world.spawn((
@@ -121,6 +123,7 @@ impl Race {
                 Kinematics {
                     position: b.position,
                     heading: b.heading,
+                    direction: DVec2::from_angle(b.heading),
                     ..Default::default()
                 },
                 RaceProgress {
@@ -190,7 +193,7 @@ impl Race {
             integrate.in_set(ReduceSystems::Integrate),
             drive_lure.in_set(RaceSystems::Lure),
             (track_progress, congestion).chain().in_set(RaceSystems::Bookkeeping),
-            snapshot.in_set(RaceSystems::Record),
+            record.in_set(RaceSystems::Record),
         ));
         let mut race = Self {
             world,
@@ -273,8 +276,14 @@ impl Race {
         &mut self.world
     }
 
-    /// The latest snapshot.
-    pub fn snapshot(&self) -> &TickSnapshot {
+    /// The snapshot of the current tick (built now if the race has no
+    /// recorders, which skip it otherwise).
+    pub fn snapshot(&mut self) -> &TickSnapshot {
+        let tick = self.world.resource::<RaceClock>().tick;
+        let fresh = self.world.resource::<SnapshotEveryTick>().0 && self.started;
+        if !fresh || self.world.resource::<TickSnapshot>().tick != tick {
+            snapshot(&mut self.world);
+        }
         self.world.resource::<TickSnapshot>()
     }
 
@@ -288,6 +297,8 @@ impl Race {
         self.schedule
             .initialize(&mut self.world)
             .map_err(|e| SimError::Runtime(format!("the race schedule does not build: {e}")))?;
+        let every_tick = !self.recorders.is_empty();
+        self.world.insert_resource(SnapshotEveryTick(every_tick));
         snapshot(&mut self.world);
         let names: Vec<&'static str> = self.world.resource::<FactorRegistry>().names().collect();
         for r in &mut self.recorders {
@@ -299,6 +310,9 @@ impl Race {
     }
 
     fn feed_recorders(&mut self) -> Result<(), SimError> {
+        if self.recorders.is_empty() {
+            return Ok(());
+        }
         let snap = self.world.resource::<TickSnapshot>();
         for r in &mut self.recorders {
             r.record(snap)?;

@@ -88,6 +88,18 @@ pub struct TickSnapshot {
     pub events: Vec<CongestionEvent>,
 }
 
+/// Whether the record set fills the snapshot every tick (on while any
+/// recorder is attached; a race without recorders builds it on demand).
+#[derive(Resource, Debug, Clone, Copy, Default)]
+pub struct SnapshotEveryTick(pub bool);
+
+/// The record-set system: fills the snapshot when [`SnapshotEveryTick`] is on.
+pub fn record(world: &mut World) {
+    if world.get_resource::<SnapshotEveryTick>().is_some_and(|s| s.0) {
+        snapshot(world);
+    }
+}
+
 /// Fills the [`TickSnapshot`] resource from the world.
 pub fn snapshot(world: &mut World) {
     let mut snap = world.remove_resource::<TickSnapshot>().unwrap_or_default();

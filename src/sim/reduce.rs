@@ -104,7 +104,8 @@ pub fn integrate(
         } else {
             heading
         };
-        let velocity = DVec2::from_angle(new_heading) * speed;
+        let direction = DVec2::from_angle(new_heading);
+        let velocity = direction * speed;
         let mut ds = coord.s - progress.s;
         if ds > 0.5 * lap {
             ds -= lap;
@@ -113,6 +114,7 @@ pub fn integrate(
         }
         k.yaw_rate = (new_heading - k.heading) / dt;
         k.heading = new_heading;
+        k.direction = direction;
         k.speed = speed;
         k.velocity = velocity;
         k.position = position;

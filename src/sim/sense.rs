@@ -88,6 +88,7 @@ pub fn sense(
         senses.sight_point = sight;
         let to_sight = sight - k.position;
         senses.sight_heading = unwrap_near(to_sight.y.atan2(to_sight.x), k.heading);
+        senses.sight_direction = to_sight.normalize_or(k.direction);
 
         senses.neighbours.clear();
         let r2 = m.avoidance_radius * m.avoidance_radius;

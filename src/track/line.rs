@@ -41,12 +41,14 @@ pub struct Pose {
     pub heading: f64,
     /// Curvature, 1/m (positive: turning toward the infield).
     pub curvature: f64,
+    /// Unit tangent, `(cos ψ, sin ψ)`.
+    pub direction: DVec2,
 }
 
 impl Pose {
     /// Unit tangent (direction of travel).
     pub fn tangent(&self) -> DVec2 {
-        DVec2::from_angle(self.heading)
+        self.direction
     }
     /// Unit normal toward the infield (the inside rail side).
     pub fn inward(&self) -> DVec2 {
@@ -132,8 +134,10 @@ impl RunningLine {
         let s = if (0.0..=self.lap).contains(&s) { s } else { self.wrap(s) };
         let seg = self.segment_at(s);
         let u = s - seg.s0;
+        let (point, direction) = seg.position_and_direction(u);
         Pose {
-            point: seg.position(u),
+            point,
+            direction,
             heading: seg.heading(u),
             curvature: seg.curvature(u),
         }

@@ -44,6 +44,8 @@ pub struct Segment {
     pub kappa1: f64,
     /// Clothoid only: positions every [`NODE_STEP`] from the start.
     nodes: Vec<DVec2>,
+    /// `(cos ψ0, sin ψ0)`, cached: position lookups are on every tick's path.
+    dir0: DVec2,
 }
 
 #[allow(clippy::excessive_precision)] // the published 16-digit values
@@ -66,6 +68,7 @@ impl Segment {
             kappa0,
             kappa1,
             nodes: Vec::new(),
+            dir0: DVec2::from_angle(heading0),
         };
         if kind == SegmentKind::Clothoid {
             let n = (length / NODE_STEP).ceil() as usize;
@@ -93,18 +96,25 @@ impl Segment {
 
     /// Position at local arc length `u`, m.
     pub fn position(&self, u: f64) -> DVec2 {
+        self.position_and_direction(u).0
+    }
+
+    /// Position (m) and unit tangent at local arc length `u`, with one
+    /// `sin_cos` for an arc and none for a straight.
+    pub fn position_and_direction(&self, u: f64) -> (DVec2, DVec2) {
         let u = u.clamp(0.0, self.length);
         match self.kind {
-            SegmentKind::Straight => self.start + u * DVec2::from_angle(self.heading0),
+            SegmentKind::Straight => (self.start + u * self.dir0, self.dir0),
             SegmentKind::Arc => {
                 let k = self.kappa0;
-                let h1 = self.heading0 + k * u;
-                self.start + DVec2::new(h1.sin() - self.heading0.sin(), self.heading0.cos() - h1.cos()) / k
+                let (sin, cos) = (self.heading0 + k * u).sin_cos();
+                let p = self.start + DVec2::new(sin - self.dir0.y, self.dir0.x - cos) / k;
+                (p, DVec2::new(cos, sin))
             }
             SegmentKind::Clothoid => {
                 let i = ((u / NODE_STEP) as usize).min(self.nodes.len() - 1);
                 let a = i as f64 * NODE_STEP;
-                self.nodes[i] + self.integrate(a, u)
+                (self.nodes[i] + self.integrate(a, u), DVec2::from_angle(self.heading(u)))
             }
         }
     }

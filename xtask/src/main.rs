@@ -5,6 +5,10 @@
 //!   and `cargo test --workspace`. This is the README's test command and
 //!   what `.ci/run` runs.
 //! - `ci`: the same as `test`.
+//! - `bench`: the speed benchmarks: criterion's `race_525` (one default race
+//!   without files; target <= 10 ms CPU per race on the 2-core reference
+//!   machine) and a timed release run of `greyhound-sim race` with all its
+//!   per-tick files.
 
 use std::process::{Command, ExitCode};
 
@@ -16,9 +20,10 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("test" | "ci") => test(),
+        Some("bench") => bench(),
         Some("-h" | "--help") | None => {
             println!(
-                "usage: cargo xtask <test|ci>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test"
+                "usage: cargo xtask <test|ci|bench>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  criterion race_525 and a timed release race with files"
             );
             Ok(())
         }
@@ -38,6 +43,36 @@ fn test() -> Result<(), String> {
     cargo(&["fmt", "--all", "--check"])?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     cargo(&["test", "--workspace"])
+}
+
+fn bench() -> Result<(), String> {
+    cargo(&["bench", "--bench", "race_525"])?;
+    cargo(&["build", "--release", "--bin", "greyhound-sim"])?;
+    let dir = std::env::temp_dir().join("greyhound-sim-xtask-bench");
+    let exe = std::path::Path::new("target/release/greyhound-sim");
+    let start = std::time::Instant::now();
+    let status = Command::new(exe)
+        .args(["race", "--force", "--out"])
+        .arg(&dir)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    let wall = start.elapsed();
+    if !status.success() {
+        return Err(format!("the timed race failed ({status})"));
+    }
+    let bytes: u64 = std::fs::read_dir(&dir)
+        .map_err(|e| e.to_string())?
+        .filter_map(|e| e.ok()?.metadata().ok())
+        .map(|m| m.len())
+        .sum();
+    println!(
+        "xtask bench: default race with per-tick files: {:.1} ms wall, {:.1} MB written",
+        wall.as_secs_f64() * 1e3,
+        bytes as f64 / 1e6
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(())
 }
 
 fn cargo(args: &[&str]) -> Result<(), String> {

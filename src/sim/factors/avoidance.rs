@@ -49,7 +49,7 @@ pub fn avoidance(
             f.0 = DVec2::ZERO;
             continue;
         }
-        let h = DVec2::from_angle(k.heading);
+        let h = k.direction;
         let own = h * k.speed;
         let mut clearance = own;
         for _ in 0..m.avoidance_iterations {

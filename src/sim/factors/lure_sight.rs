@@ -44,8 +44,8 @@ pub fn lure_sight(
             f.0 = DVec2::ZERO;
             continue;
         }
-        let h = DVec2::from_angle(k.heading);
-        let sight = k.speed * (DVec2::from_angle(senses.sight_heading) - h);
+        let h = k.direction;
+        let sight = k.speed * (senses.sight_direction - h);
         // The turn centre is on the left for ω > 0: outward is to the right.
         let outward = -k.yaw_rate.signum() * h.perp();
         let centrifugal = outward * (m.centrifugal_gain * k.speed * k.yaw_rate.abs() * dt);

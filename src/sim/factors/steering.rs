@@ -38,6 +38,6 @@ pub fn steering(
         let rate = ((senses.sight_heading - k.heading) / m.steering_lag)
             .clamp(-m.steering_max_yaw_rate, m.steering_max_yaw_rate);
         let turned = DVec2::from_angle(k.heading + rate * clock.dt);
-        f.0 = k.speed * (turned - DVec2::from_angle(senses.sight_heading));
+        f.0 = k.speed * (turned - senses.sight_direction);
     }
 }

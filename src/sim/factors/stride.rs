@@ -40,6 +40,6 @@ pub fn stride(
         let running = (clock.time - k.start_time - m.fatigue_onset).max(0.0);
         let v_eq = (c.top_speed - m.fatigue_rate * running).max(0.0);
         let thrust = c.stride_acceleration * v_eq / c.top_speed;
-        f.0 = DVec2::from_angle(k.heading) * (k.speed + thrust * clock.dt);
+        f.0 = k.direction * (k.speed + thrust * clock.dt);
     }
 }

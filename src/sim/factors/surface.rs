@@ -43,6 +43,6 @@ pub fn surface(
             stride.current = m.stride_variation * z;
         }
         let relative = stride.current + m.hardness_gain * (senses.hardness - 1.0);
-        f.0 = DVec2::from_angle(k.heading) * (c.stride_acceleration * relative * clock.dt);
+        f.0 = k.direction * (c.stride_acceleration * relative * clock.dt);
     }
 }

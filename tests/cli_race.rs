@@ -1,0 +1,105 @@
+//! `greyhound-sim race` as a user runs it: the result table, the files, the
+//! seed flag, and bad input (exit code 2, nothing written).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("greyhound-sim-cli-race-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn race_prints_the_table_and_writes_every_file() {
+    let dir = scratch("ok");
+    let out = dir.join("race-out");
+    let run = bin().args(["race", "--seed", "7", "--out"]).arg(&out).output().unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(stdout.contains("seed 7"), "{stdout}");
+    assert!(stdout.contains("place  box"), "{stdout}");
+    // Eight result rows, places 1..8.
+    let rows: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.split_whitespace().next().is_some_and(|w| w.parse::<u32>().is_ok()))
+        .collect();
+    assert_eq!(rows.len(), 8, "{stdout}");
+    for name in [
+        "runners.csv",
+        "lure.csv",
+        "race.csv",
+        "events.csv",
+        "summary.json",
+        "scenario.toml",
+    ] {
+        assert!(out.join(name).is_file(), "{name} written");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "no temporary files left");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["seed"], 7);
+    // The resolved scenario records the seed that was used.
+    let resolved = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(resolved.contains("seed = 7"));
+    // A second run into the same folder is refused without --force.
+    let again = bin().args(["race", "--out"]).arg(&out).output().unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn race_rejects_bad_input_with_exit_code_2() {
+    let dir = scratch("bad");
+    let out = dir.join("out");
+    // A [model] constant out of range names the field and its range.
+    let file = dir.join("bad-model.toml");
+    std::fs::write(&file, DEFAULT.replacen("steering_lag = 0.3", "steering_lag = -1.0", 1)).unwrap();
+    let run = bin()
+        .arg("race")
+        .arg("--scenario")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("model.steering_lag"), "{stderr}");
+    assert!(stderr.contains("(0, 5] s"), "{stderr}");
+    assert!(!out.exists(), "nothing written for a bad scenario");
+    // A seed that is not a number is a usage error.
+    let run = bin()
+        .args(["race", "--seed", "abc", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    assert!(!out.exists());
+    // A missing scenario file is named.
+    let missing = dir.join("nope.toml");
+    let run = bin()
+        .arg("race")
+        .arg("--scenario")
+        .arg(&missing)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("nope.toml"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
