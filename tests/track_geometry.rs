@@ -272,3 +272,22 @@ fn surface_zones_apply_where_they_are() {
     assert_eq!(track.condition_at(5.0).hardness, 1.2, "zone wraps past the lap");
     assert_eq!(track.condition_at(100.0).friction, 1.0);
 }
+
+#[test]
+fn closed_form_projection_agrees_with_newton() {
+    // `to_track_near` (closed form on straights and arcs) and `to_track`
+    // (index + Newton) agree within 1 µm on points all round the track.
+    let track = Track::new(&default_scenario().track);
+    let line = track.line();
+    for i in 0..2000 {
+        let s = i as f64 * line.lap() / 2000.0;
+        let n = -0.5 + (i % 17) as f64 * 0.45;
+        let p = line.to_world(TrackCoord { s, n });
+        let a = line.to_track(p).unwrap();
+        let b = line
+            .to_track_near(p, s + 0.7)
+            .unwrap_or_else(|| panic!("no projection at s {s}, n {n}"));
+        let ds = (a.s - b.s).abs().min(line.lap() - (a.s - b.s).abs());
+        assert!(ds < 1e-6 && (a.n - b.n).abs() < 1e-6, "at s {s}, n {n}: {a:?} vs {b:?}");
+    }
+}

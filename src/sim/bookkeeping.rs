@@ -138,17 +138,24 @@ pub fn congestion(
         }
         let braking = (-avoid.0.dot(k.direction)).max(0.0);
         cong.window.push_back((k.speed, braking));
-        if cong.window.len() > window {
-            cong.window.pop_front();
+        cong.braked += braking;
+        if cong.window.len() > window
+            && let Some((_, old)) = cong.window.pop_front()
+        {
+            cong.braked -= old;
+        }
+        // A check needs the avoidance factor to have braked by at least
+        // half the threshold within the window; most ticks stop here.
+        if !cong.in_check && cong.braked < 0.5 * m.check_speed_drop {
+            continue;
         }
         let peak = cong.window.iter().map(|w| w.0).fold(0.0, f64::max);
         let drop = peak - k.speed;
-        let braked: f64 = cong.window.iter().map(|w| w.1).sum();
         if cong.in_check {
             if drop < 0.5 * m.check_speed_drop {
                 cong.in_check = false;
             }
-        } else if drop > m.check_speed_drop && braked >= 0.5 * drop {
+        } else if drop > m.check_speed_drop && cong.braked >= 0.5 * drop {
             cong.in_check = true;
             cong.checks += 1;
             checks.push(CongestionEvent {

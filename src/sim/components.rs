@@ -86,6 +86,8 @@ pub struct RaceProgress {
     pub previous_distance: f64,
     /// Index of the track section under the runner.
     pub section: usize,
+    /// Unit tangent of the running line at the runner's `s`.
+    pub track_direction: DVec2,
     /// Finish time, s, interpolated within the tick; `None` until finished.
     pub finish_time: Option<f64>,
     /// Highest speed so far, m/s.
@@ -163,6 +165,8 @@ pub struct Congestion {
     pub window: std::collections::VecDeque<(f64, f64)>,
     /// Whether a check is in progress (not counted again until it clears).
     pub in_check: bool,
+    /// Sum of the avoidance braking over the window, m/s.
+    pub braked: f64,
 }
 
 /// Marks the lure entity.

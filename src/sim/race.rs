@@ -130,6 +130,7 @@ impl Race {
                     s: b.coord.s,
                     rail_offset: b.coord.n,
                     section: track_section(&track, b.coord),
+                    track_direction: track.line().pose(b.coord.s).direction,
                     ..Default::default()
                 },
                 Senses::default(),

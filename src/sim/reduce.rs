@@ -78,7 +78,7 @@ pub fn integrate(
         let speed = raw.clamp(params.min_speed, 1.1 * c.top_speed);
         let mut velocity = DVec2::from_angle(heading) * speed;
         let mut position = k.position + velocity * dt;
-        let Some(mut coord) = line.to_track_near(position, progress.s) else {
+        let Some((mut coord, track_direction)) = line.project_near(position, progress.s) else {
             if fault.fault.is_none() {
                 fault.fault = Some((clock.tick, c.box_number, format!("left the track at {position}")));
             }
@@ -88,7 +88,7 @@ pub fn integrate(
         if coord.n < lo || coord.n > hi {
             coord.n = coord.n.clamp(lo, hi);
             position = line.to_world(coord);
-            let outward = -line.pose(coord.s).inward();
+            let outward = -track_direction.perp();
             let into = if coord.n <= lo { -outward } else { outward };
             let push = velocity.dot(into);
             if push > 0.0 {
@@ -119,6 +119,7 @@ pub fn integrate(
         k.velocity = velocity;
         k.position = position;
         progress.s = coord.s;
+        progress.track_direction = track_direction;
         progress.rail_offset = coord.n;
         progress.previous_distance = progress.distance;
         progress.distance += ds;

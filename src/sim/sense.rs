@@ -38,17 +38,20 @@ pub fn sense(
     lure: Single<&LureState, With<Lure>>,
     others: Query<(&Kinematics, &Character), With<Runner>>,
     mut runners: Query<(&Kinematics, &Character, &RaceProgress, &mut Senses), With<Runner>>,
+    mut field: Local<Vec<(usize, DVec2, DVec2, f64)>>,
 ) {
     let m = &params.model;
     let geometry = *track;
     let track = &geometry.track;
     let layout = &geometry.layout;
     let lure = *lure;
-    let mut field: Vec<(usize, DVec2, DVec2, f64)> = others
-        .iter()
-        .map(|(k, c)| (c.0.box_number, k.position, k.velocity, c.0.body_radius))
-        .collect();
-    field.sort_by_key(|f| f.0);
+    field.clear();
+    field.extend(
+        others
+            .iter()
+            .map(|(k, c)| (c.0.box_number, k.position, k.velocity, c.0.body_radius)),
+    );
+    field.sort_unstable_by_key(|f| f.0);
     for (k, Character(c), progress, mut senses) in &mut runners {
         let coord = TrackCoord {
             s: progress.s,
@@ -69,7 +72,7 @@ pub fn sense(
         let condition = track.condition_at(progress.s);
         senses.hardness = condition.hardness;
         senses.friction = condition.friction;
-        senses.outward = -track.line().pose(progress.s).inward();
+        senses.outward = -progress.track_direction.perp();
         senses.lure_distance = k.position.distance(lure.position);
         senses.lure_gap = lure.distance - progress.distance;
 
@@ -92,7 +95,7 @@ pub fn sense(
 
         senses.neighbours.clear();
         let r2 = m.avoidance_radius * m.avoidance_radius;
-        for &(box_number, position, velocity, radius) in &field {
+        for &(box_number, position, velocity, radius) in field.iter() {
             let offset = position - k.position;
             if box_number != c.box_number && offset.length_squared() <= r2 {
                 senses.neighbours.push(Neighbour {

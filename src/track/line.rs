@@ -186,6 +186,36 @@ impl RunningLine {
     /// point that moved less than a metre. Falls back to [`Self::to_track`]
     /// when it does not converge.
     pub fn to_track_near(&self, p: DVec2, s_guess: f64) -> Option<TrackCoord> {
+        self.project_near(p, s_guess).map(|(c, _)| c)
+    }
+
+    /// [`Self::to_track_near`] that also returns the running line's unit
+    /// tangent at the foot point.
+    pub fn project_near(&self, p: DVec2, s_guess: f64) -> Option<(TrackCoord, DVec2)> {
+        // Straights and arcs project in closed form: try the segment under
+        // the guess, then its neighbours.
+        let i = self
+            .segments
+            .partition_point(|seg| seg.s0 <= self.wrap(s_guess))
+            .saturating_sub(1);
+        let count = self.segments.len();
+        for k in [i, (i + 1) % count, (i + count - 1) % count] {
+            let seg = &self.segments[k];
+            if let Some((u, left, tangent)) = seg.project(p)
+                && (-1e-9..=seg.length + 1e-9).contains(&u)
+            {
+                let n = self.offset - left;
+                // A straight's line also passes the far side of the track:
+                // only a foot point on the band counts.
+                if (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n) {
+                    let coord = TrackCoord {
+                        s: self.wrap(seg.s0 + u.clamp(0.0, seg.length)),
+                        n,
+                    };
+                    return Some((coord, tangent));
+                }
+            }
+        }
         let mut s = self.wrap(s_guess);
         let mut pose = self.pose(s);
         for _ in 0..6 {
@@ -198,10 +228,11 @@ impl RunningLine {
             if step.abs() < 1e-10 {
                 let n = self.offset - (p - pose.point).dot(pose.inward());
                 let on_band = (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n);
-                return on_band.then_some(TrackCoord { s, n });
+                return on_band.then_some((TrackCoord { s, n }, pose.direction));
             }
         }
-        self.to_track(p)
+        let c = self.to_track(p)?;
+        Some((c, self.pose(c.s).direction))
     }
 
     /// Arc length at lateral offset `n` (m from the inside rail) from `s = 0`

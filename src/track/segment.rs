@@ -132,6 +132,35 @@ impl Segment {
         sum * half
     }
 
+    /// Closed-form projection of `p` onto a straight or an arc: the local
+    /// arc length `u` of the foot point (unclamped, so it may fall outside
+    /// `[0, length]`), the signed distance of `p` toward the infield (left
+    /// of the direction of travel), m, and the unit tangent at the foot
+    /// point. `None` for a clothoid, which needs an iterative projection.
+    pub fn project(&self, p: DVec2) -> Option<(f64, f64, DVec2)> {
+        match self.kind {
+            SegmentKind::Straight => {
+                let d = p - self.start;
+                Some((d.dot(self.dir0), d.dot(self.dir0.perp()), self.dir0))
+            }
+            SegmentKind::Arc => {
+                // Centre on the left of the start, at radius 1/κ.
+                let r = 1.0 / self.kappa0;
+                let centre = self.start + self.dir0.perp() * r;
+                let from = p - centre;
+                let start_from = self.start - centre;
+                // Angle swept from the start point, in (−π, π].
+                let swept = start_from.perp_dot(from).atan2(start_from.dot(from));
+                let dist = from.length();
+                // Anticlockwise about the centre: the tangent is the radial
+                // direction turned left.
+                let tangent = (from / dist).perp();
+                Some((swept * r, r - dist, tangent))
+            }
+            SegmentKind::Clothoid => None,
+        }
+    }
+
     /// Position at the end, m.
     pub fn end(&self) -> DVec2 {
         self.position(self.length)
