@@ -14,6 +14,8 @@
 //!   folder (shared by the calibration tests and reports);
 //! - [`race_files`]: the files of a race run (CSV streams, summary, resolved
 //!   scenario);
+//! - [`render`]: headless replay frames (offscreen `wgpu`), PNG sequences
+//!   and MP4 video;
 //! - [`output`]: output folders and atomic file writes;
 //! - [`export`]: the track as inspectable files (`track.json`, `rails.csv`,
 //!   `surface.obj`);
@@ -28,6 +30,7 @@ pub mod export;
 pub mod figures;
 pub mod output;
 pub mod race_files;
+pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod track;

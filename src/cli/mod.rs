@@ -1,7 +1,9 @@
 //! Command-line front end (clap derive): one subcommand per job, each a thin
 //! layer over the library that turns errors into messages and exit codes.
 
+mod frames;
 mod race;
+mod render;
 mod track;
 
 use clap::{Parser, Subcommand};
@@ -23,6 +25,8 @@ struct Cli {
 enum Command {
     /// Simulate a race and write its per-tick files and summary.
     Race(race::RaceArgs),
+    /// Render a replay (PNG frames, optional MP4) from a race folder.
+    Render(render::RenderArgs),
     /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
     Track(track::TrackArgs),
     /// Print or check scenario files.
@@ -53,6 +57,7 @@ pub fn run() -> i32 {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Race(args) => race::run(&args),
+        Command::Render(args) => render::run(&args),
         Command::Track(args) => track::run(&args),
         Command::Scenario(args) => run_scenario(&args),
     };

@@ -1,9 +1,11 @@
 //! `greyhound-sim race`: simulate one race and write its files.
 
+use super::frames::FrameArgs;
 use super::load_scenario;
-use greyhound_sim::error::SimError;
+use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
 use greyhound_sim::race_files::{RaceFiles, write_scenario, write_summary};
+use greyhound_sim::render::{FrameRecorder, Replay};
 use greyhound_sim::sim::{Race, RaceOutcome};
 use std::path::PathBuf;
 
@@ -22,26 +24,45 @@ pub struct RaceArgs {
     /// Write into a non-empty output folder.
     #[arg(long)]
     force: bool,
+    /// Render frames while simulating, into DIR/frames/ (and DIR/race.mp4 with --video).
+    #[arg(long)]
+    frames: bool,
+    #[command(flatten)]
+    frame_args: FrameArgs,
 }
 
 /// Runs the command.
 pub fn run(args: &RaceArgs) -> Result<(), SimError> {
+    if args.frame_args.video && !args.frames {
+        return Err(InputError::file("--video", "needs --frames (or use `greyhound-sim render DIR --video`)").into());
+    }
     let mut scenario = load_scenario(args.scenario.as_deref())?;
     if let Some(seed) = args.seed {
         scenario.simulation.seed = seed;
+    }
+    if args.frames {
+        // No adapter: say so before anything is written.
+        greyhound_sim::render::gpu()?;
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from(&scenario.outputs.dir));
     let out = OutputDir::prepare(&dir, args.force)?;
     write_scenario(&out, &scenario)?;
     let mut race = Race::new(&scenario);
     race.add_recorder(Box::new(RaceFiles::create(&out, scenario.outputs.record_every)?));
+    let mut video_error = None;
+    if args.frames {
+        let (options, error) = args.frame_args.options();
+        video_error = error;
+        let replay = Replay::new(&out, &scenario, options, scenario.simulation.time_limit)?;
+        race.add_recorder(Box::new(FrameRecorder::new(replay)));
+    }
     let result = race.run();
     let outcome = race.outcome();
     write_summary(&out, &scenario, &outcome, result.as_ref().err())?;
     result?;
     print_table(&scenario.name, scenario.simulation.seed, &outcome);
     println!("files -> {}", out.path().display());
-    Ok(())
+    video_error.map_or(Ok(()), Err)
 }
 
 fn print_table(name: &str, seed: u64, o: &RaceOutcome) {

@@ -163,6 +163,7 @@ mod tests {
     fn default_scenario_model_section_matches_the_calibrated_defaults() {
         let s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
         assert_eq!(s.model, crate::scenario::ModelSpec::default());
+        assert_eq!(s.render, crate::scenario::RenderSpec::default());
         let without: String = DEFAULT_SCENARIO_TOML
             .split("\n[model]")
             .next()

@@ -18,11 +18,13 @@
 
 mod load;
 mod model;
+mod render;
 mod runners;
 mod validate;
 
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, load_file, parse_str};
 pub use model::ModelSpec;
+pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runners::{RunnerCharacter, resolve_runners};
 
 use serde::{Deserialize, Serialize};
@@ -51,6 +53,9 @@ pub struct Scenario {
     /// value when left out).
     #[serde(default)]
     pub model: ModelSpec,
+    /// How replays look (rug colours, trails); defaults to Australian rugs.
+    #[serde(default)]
+    pub render: RenderSpec,
 }
 
 /// The race itself.

@@ -192,6 +192,7 @@ pub fn validate(s: &Scenario) -> Check {
         "ticks",
     )?;
     super::model::validate_model(&s.model)?;
+    super::render::validate_render(&s.render)?;
     Ok(())
 }
 

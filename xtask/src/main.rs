@@ -5,6 +5,8 @@
 //!   and `cargo test --workspace`. This is the README's test command and
 //!   what `.ci/run` runs.
 //! - `ci`: the same as `test`.
+//! - `golden`: regenerate `tests/golden/frame.png`, the reference of the
+//!   golden-image test (never done by the test itself).
 //! - `bench`: the speed benchmarks: criterion's `race_525` (one default race
 //!   without files; target <= 10 ms CPU per race on the 2-core reference
 //!   machine) and a timed release run of `greyhound-sim race` with all its
@@ -21,9 +23,10 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test" | "ci") => test(),
         Some("bench") => bench(),
+        Some("golden") => cargo(&["run", "--example", "write_golden", "--", "tests/golden/frame.png"]),
         Some("-h" | "--help") | None => {
             println!(
-                "usage: cargo xtask <test|ci|bench>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  criterion race_525 and a timed release race with files"
+                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  criterion race_525 and a timed release race with files\n  golden regenerate the golden-image reference tests/golden/frame.png"
             );
             Ok(())
         }

@@ -1,0 +1,31 @@
+//! `greyhound-sim render DIR`: render a replay from a race folder's own
+//! files, without re-simulating.
+
+use super::frames::FrameArgs;
+use greyhound_sim::error::{InputError, SimError};
+use greyhound_sim::render::replay_folder;
+use std::path::PathBuf;
+
+/// Arguments of `greyhound-sim render`.
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    /// A folder written by `greyhound-sim race` (scenario.toml, runners.csv, lure.csv, events.csv).
+    #[arg(value_name = "DIR")]
+    dir: PathBuf,
+    #[command(flatten)]
+    frames: FrameArgs,
+}
+
+/// Runs the command.
+pub fn run(args: &RenderArgs) -> Result<(), SimError> {
+    if !args.dir.is_dir() {
+        return Err(InputError::file(args.dir.display().to_string(), "no such race folder").into());
+    }
+    let (options, video_error) = args.frames.options();
+    let frames = replay_folder(&args.dir, options)?;
+    println!("{frames} frames -> {}", args.dir.join("frames").display());
+    if options.video {
+        println!("video -> {}", args.dir.join("race.mp4").display());
+    }
+    video_error.map_or(Ok(()), Err)
+}

@@ -1,0 +1,353 @@
+//! The frame pipeline: sample the race every `1/fps` s of race time
+//! (interpolating between ticks), render, read back, and encode on another
+//! thread (PNG files, and raw frames piped to `ffmpeg` for a video), through
+//! a bounded channel so memory stays flat however long the race.
+
+use super::camera::{Camera, CameraKind};
+use super::mesh::Mesh;
+use super::renderer::FrameRenderer;
+use super::scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
+use crate::error::{InputError, SimError};
+use crate::output::{AtomicFile, OutputDir};
+use crate::scenario::Scenario;
+use crate::track::{RaceLayout, Track};
+use glam::DVec2;
+use std::collections::VecDeque;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::thread::JoinHandle;
+
+/// What to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    /// Frames per second of race time.
+    pub fps: u32,
+    /// Frame width and height, px.
+    pub size: (u32, u32),
+    /// Camera.
+    pub camera: CameraKind,
+    /// Also write `race.mp4`.
+    pub video: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            fps: 50,
+            size: (1280, 720),
+            camera: CameraKind::Overview,
+            video: false,
+        }
+    }
+}
+
+/// The Debian package that provides `ffmpeg`.
+pub const FFMPEG_PACKAGE: &str = "ffmpeg";
+
+/// Whether `ffmpeg` is on the PATH.
+pub fn have_ffmpeg() -> bool {
+    Command::new("ffmpeg")
+        .arg("-version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+struct Encoder {
+    tx: Option<SyncSender<(u64, Vec<u8>)>>,
+    thread: Option<JoinHandle<Result<u64, SimError>>>,
+}
+
+fn encode_loop(
+    rx: Receiver<(u64, Vec<u8>)>,
+    frames_dir: PathBuf,
+    size: (u32, u32),
+    mut ffmpeg: Option<(Child, ChildStdin)>,
+) -> Result<u64, SimError> {
+    let mut count = 0;
+    let mut failure = None;
+    for (index, pixels) in rx {
+        if failure.is_some() {
+            continue;
+        }
+        let path = frames_dir.join(format!("frame_{index:06}.png"));
+        let result = (|| {
+            let mut file = AtomicFile::create(&path)?;
+            let encoder = image::codecs::png::PngEncoder::new(file.writer());
+            image::ImageEncoder::write_image(encoder, &pixels, size.0, size.1, image::ExtendedColorType::Rgba8)
+                .map_err(|e| SimError::Runtime(format!("{}: PNG encoding failed: {e}", path.display())))?;
+            file.commit()?;
+            if let Some((_, stdin)) = ffmpeg.as_mut() {
+                stdin
+                    .write_all(&pixels)
+                    .map_err(|e| SimError::Runtime(format!("ffmpeg stopped taking frames: {e}")))?;
+            }
+            Ok::<(), SimError>(())
+        })();
+        match result {
+            Ok(()) => count += 1,
+            Err(e) => failure = Some(e),
+        }
+    }
+    if let Some((mut child, stdin)) = ffmpeg.take() {
+        drop(stdin);
+        let status = child
+            .wait()
+            .map_err(|e| SimError::Runtime(format!("ffmpeg did not finish: {e}")))?;
+        if !status.success() && failure.is_none() {
+            failure = Some(SimError::Runtime(format!("ffmpeg failed ({status})")));
+        }
+    }
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(count),
+    }
+}
+
+/// Renders a race, one tick at a time, into `DIR/frames/` (and
+/// `DIR/race.mp4`).
+pub struct Replay {
+    renderer: FrameRenderer,
+    camera: Camera,
+    layout: Arc<RaceLayout>,
+    rugs: Rugs,
+    options: RenderOptions,
+    previous: Option<(f64, Vec<RunnerPose>, DVec2)>,
+    next_frame: u64,
+    trails: Vec<VecDeque<(f64, DVec2)>>,
+    bumps: Vec<(DVec2, f64)>,
+    mesh: Mesh,
+    encoder: Encoder,
+    video_path: Option<(PathBuf, PathBuf)>,
+    missing_ffmpeg: bool,
+    progress: Option<indicatif::ProgressBar>,
+}
+
+impl Replay {
+    /// Prepares the renderer for `scenario`'s track; frames go to
+    /// `out/frames/`. `expected_time` (s) sizes the progress bar.
+    pub fn new(
+        out: &OutputDir,
+        scenario: &Scenario,
+        options: RenderOptions,
+        expected_time: f64,
+    ) -> Result<Self, SimError> {
+        if !(1..=1000).contains(&options.fps) {
+            return Err(InputError::field(
+                "command line",
+                "--fps",
+                format!("{} is out of range", options.fps),
+                "1..=1000 frames per second",
+            )
+            .into());
+        }
+        let track = Track::new(&scenario.track);
+        let layout = Arc::new(RaceLayout::new(
+            &track,
+            scenario.race.distance,
+            &scenario.boxes,
+            &scenario.lure,
+        ));
+        let renderer = FrameRenderer::new(options.size.0, options.size.1, &track_mesh(&track, &layout))?;
+        let frames_dir = out.path().join("frames");
+        std::fs::create_dir_all(&frames_dir).map_err(|e| SimError::io(&frames_dir, e))?;
+        let mut missing_ffmpeg = false;
+        let mut video_path = None;
+        let ffmpeg = if options.video {
+            if have_ffmpeg() {
+                let tmp = out.path().join(".race.mp4.tmp");
+                let (w, h) = options.size;
+                let mut child = Command::new("ffmpeg")
+                    .args(["-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba", "-s"])
+                    .arg(format!("{w}x{h}"))
+                    .arg("-r")
+                    .arg(options.fps.to_string())
+                    .args(["-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"])
+                    .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-r"])
+                    .arg(options.fps.to_string())
+                    .args(["-f", "mp4"])
+                    .arg(&tmp)
+                    .stdin(Stdio::piped())
+                    .stdout(Stdio::null())
+                    .spawn()
+                    .map_err(|e| SimError::Runtime(format!("cannot start ffmpeg: {e}")))?;
+                let stdin = child.stdin.take().expect("piped stdin");
+                video_path = Some((tmp, out.path().join("race.mp4")));
+                Some((child, stdin))
+            } else {
+                missing_ffmpeg = true;
+                None
+            }
+        } else {
+            None
+        };
+        let (tx, rx) = sync_channel(2);
+        let size = options.size;
+        let thread = std::thread::spawn(move || encode_loop(rx, frames_dir, size, ffmpeg));
+        let mut lo = DVec2::splat(f64::MAX);
+        let mut hi = DVec2::splat(f64::MIN);
+        for p in track.rails().points() {
+            lo = lo.min(p.position);
+            hi = hi.max(p.position);
+        }
+        let total = (expected_time * f64::from(options.fps)).floor() as u64 + 1;
+        let progress = std::io::stderr().is_terminal().then(|| {
+            let bar = indicatif::ProgressBar::new(total);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{spinner} frames {pos}/{len} {wide_bar} {per_sec} eta {eta}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            bar
+        });
+        Ok(Self {
+            renderer,
+            camera: Camera::new(options.camera, options.size, (lo, hi)),
+            layout,
+            rugs: Rugs::new(&scenario.render),
+            options,
+            previous: None,
+            next_frame: 0,
+            trails: Vec::new(),
+            bumps: Vec::new(),
+            mesh: Mesh::default(),
+            encoder: Encoder {
+                tx: Some(tx),
+                thread: Some(thread),
+            },
+            video_path,
+            missing_ffmpeg,
+            progress,
+        })
+    }
+
+    /// Feeds the race state at `time` (s): runners in box order, the lure,
+    /// and bumps that began this tick. Renders every frame whose time falls
+    /// after the previous tick and at or before this one.
+    pub fn push_tick(
+        &mut self,
+        time: f64,
+        runners: Vec<RunnerPose>,
+        lure: DVec2,
+        new_bumps: &[DVec2],
+    ) -> Result<(), SimError> {
+        for &p in new_bumps {
+            self.bumps.push((p, time));
+        }
+        let fps = f64::from(self.options.fps);
+        let (t0, before, lure0) = match self.previous.take() {
+            Some(prev) => prev,
+            None => (time, runners.clone(), lure),
+        };
+        loop {
+            let tf = self.next_frame as f64 / fps;
+            if tf > time + 1e-9 {
+                break;
+            }
+            let w = if time > t0 {
+                ((tf - t0) / (time - t0)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let poses: Vec<RunnerPose> = before
+                .iter()
+                .zip(&runners)
+                .map(|(a, b)| RunnerPose {
+                    box_number: b.box_number,
+                    position: a.position.lerp(b.position, w),
+                    heading: a.heading + (b.heading - a.heading) * w,
+                    speed: a.speed + (b.speed - a.speed) * w,
+                    distance: a.distance + (b.distance - a.distance) * w,
+                })
+                .collect();
+            self.render_frame(tf, poses, lure0.lerp(lure, w))?;
+        }
+        self.previous = Some((time, runners, lure));
+        Ok(())
+    }
+
+    fn render_frame(&mut self, time: f64, runners: Vec<RunnerPose>, lure: DVec2) -> Result<(), SimError> {
+        if self.trails.len() != runners.len() {
+            self.trails = vec![VecDeque::new(); runners.len()];
+        }
+        let keep = self.rugs.trail_seconds;
+        for (trail, pose) in self.trails.iter_mut().zip(&runners) {
+            trail.push_back((time, pose.position));
+            while trail.front().is_some_and(|(t, _)| *t < time - keep) {
+                trail.pop_front();
+            }
+        }
+        self.bumps.retain(|(_, t)| time - t <= 1.0);
+        let centroid = runners.iter().map(|r| r.position).sum::<DVec2>() / runners.len().max(1) as f64;
+        let view = self.camera.view(centroid, 1.0 / f64::from(self.options.fps));
+        let state = FrameState {
+            time,
+            runners,
+            lure,
+            trails: self
+                .trails
+                .iter()
+                .map(|t| t.iter().map(|(_, p)| *p).collect())
+                .collect(),
+            bumps: self.bumps.iter().map(|(p, t)| (*p, (time - t).max(0.0))).collect(),
+        };
+        self.mesh.clear();
+        frame_mesh(&mut self.mesh, &state, &self.layout, &self.rugs, &view);
+        let index = self.next_frame;
+        self.next_frame += 1;
+        if let Some(pixels) = self.renderer.submit(&view, &self.mesh)? {
+            self.send(index - 1, pixels)?;
+        }
+        if let Some(bar) = &self.progress {
+            bar.inc(1);
+        }
+        Ok(())
+    }
+
+    fn send(&mut self, index: u64, pixels: Vec<u8>) -> Result<(), SimError> {
+        let tx = self.encoder.tx.as_ref().expect("open until finish");
+        if tx.send((index, pixels)).is_err() {
+            // The encoder stopped: its error comes out of `finish`.
+            return self.finish().map(|_| ());
+        }
+        Ok(())
+    }
+
+    /// Flushes the last frame, waits for the encoder, moves the video into
+    /// place. Returns the number of frames written.
+    pub fn finish(&mut self) -> Result<u64, SimError> {
+        if let Some(pixels) = self.renderer.flush()?
+            && let Some(tx) = self.encoder.tx.as_ref()
+        {
+            let _ = tx.send((self.next_frame - 1, pixels));
+        }
+        self.encoder.tx = None;
+        let count = match self.encoder.thread.take() {
+            Some(t) => t
+                .join()
+                .map_err(|_| SimError::Runtime("the frame encoder panicked".into()))??,
+            None => 0,
+        };
+        if let Some(bar) = self.progress.take() {
+            bar.finish_and_clear();
+        }
+        if let Some((tmp, path)) = self.video_path.take() {
+            std::fs::rename(&tmp, &path).map_err(|e| SimError::io(&path, e))?;
+        }
+        if self.missing_ffmpeg {
+            self.missing_ffmpeg = false;
+            return Err(InputError::file(
+                "--video",
+                format!(
+                    "ffmpeg is not on the PATH, so no race.mp4 was written ({count} frames were); \
+                     install the Debian package `{FFMPEG_PACKAGE}`"
+                ),
+            )
+            .into());
+        }
+        Ok(count)
+    }
+}

@@ -1,0 +1,71 @@
+//! A fixed race state for the golden-image test: the default track, eight
+//! runners at fixed places on the first bend with trails, the lure and one
+//! bump marker, seen by the overview camera. Used by `tests/render.rs` and
+//! regenerated only by `cargo xtask golden`.
+
+use super::camera::{Camera, CameraKind};
+use super::mesh::Mesh;
+use super::renderer::FrameRenderer;
+use super::scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
+use crate::error::SimError;
+use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+use crate::track::{RaceLayout, Track, TrackCoord};
+use glam::DVec2;
+
+/// Size of the golden frame, px (width not a multiple of 64 on purpose).
+pub const GOLDEN_SIZE: (u32, u32) = (300, 170);
+
+/// Renders the golden frame: tight RGBA8 rows, top first.
+pub fn golden_frame() -> Result<Vec<u8>, SimError> {
+    let scenario = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME)?;
+    let track = Track::new(&scenario.track);
+    let layout = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
+    let line = track.line();
+    let runners: Vec<RunnerPose> = (1..=8)
+        .map(|b| {
+            let s = 120.0 - 2.5 * b as f64;
+            let c = TrackCoord {
+                s,
+                n: 0.8 + 0.7 * (b % 4) as f64,
+            };
+            RunnerPose {
+                box_number: b,
+                position: line.to_world(c),
+                heading: line.pose(s).heading,
+                speed: 18.0,
+                distance: 100.0 - 2.5 * b as f64,
+            }
+        })
+        .collect();
+    let trails = runners
+        .iter()
+        .map(|r| {
+            (0..10)
+                .map(|i| r.position - DVec2::from_angle(r.heading) * (i as f64 * 1.8))
+                .rev()
+                .collect()
+        })
+        .collect();
+    let state = FrameState {
+        time: 6.5,
+        lure: line.to_world(TrackCoord { s: 132.0, n: -0.3 }),
+        bumps: vec![(runners[2].position, 0.2)],
+        runners,
+        trails,
+    };
+    let mut lo = DVec2::splat(f64::MAX);
+    let mut hi = DVec2::splat(f64::MIN);
+    for p in track.rails().points() {
+        lo = lo.min(p.position);
+        hi = hi.max(p.position);
+    }
+    let mut camera = Camera::new(CameraKind::Overview, GOLDEN_SIZE, (lo, hi));
+    let view = camera.view(DVec2::ZERO, 0.02);
+    let mut renderer = FrameRenderer::new(GOLDEN_SIZE.0, GOLDEN_SIZE.1, &track_mesh(&track, &layout))?;
+    let mut mesh = Mesh::default();
+    frame_mesh(&mut mesh, &state, &layout, &Rugs::new(&scenario.render), &view);
+    renderer.submit(&view, &mesh)?;
+    renderer
+        .flush()?
+        .ok_or_else(|| SimError::Runtime("the golden frame was not read back".into()))
+}

@@ -1,0 +1,85 @@
+//! Headless replay rendering: top-down frames of a race drawn with an
+//! offscreen `wgpu` render pass (WGSL in `shaders/`), read back and written
+//! as a PNG sequence and, on request, an H.264 MP4 through `ffmpeg`.
+//!
+//! The renderer only ever sees a [`FrameState`]: an immutable picture
+//! extracted from the simulation's per-tick snapshot (by [`FrameRecorder`])
+//! or read from a race folder's files ([`replay_folder`]), so rendering
+//! cannot change a race's results.
+
+mod camera;
+mod font;
+mod frames;
+mod golden;
+mod gpu;
+mod mesh;
+mod renderer;
+mod replay_files;
+mod scene;
+
+pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, View};
+pub use frames::{FFMPEG_PACKAGE, RenderOptions, Replay, have_ffmpeg};
+pub use golden::{GOLDEN_SIZE, golden_frame};
+pub use gpu::{ADAPTER_PACKAGES, Gpu, gpu};
+pub use mesh::{Mesh, Vertex};
+pub use renderer::{FrameRenderer, padded_row_bytes, unpad_rows};
+pub use replay_files::replay_folder;
+pub use scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
+
+use crate::error::SimError;
+use crate::sim::components::EventKind;
+use crate::sim::{Recorder, TickSnapshot};
+
+/// A recorder that renders the race while it is simulated.
+pub struct FrameRecorder {
+    replay: Replay,
+    frames: u64,
+}
+
+impl FrameRecorder {
+    /// Wraps a prepared [`Replay`].
+    pub fn new(replay: Replay) -> Self {
+        Self { replay, frames: 0 }
+    }
+
+    /// Frames written (after the race).
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+}
+
+/// The renderer's picture of a snapshot.
+pub fn poses_of(snapshot: &TickSnapshot) -> Vec<RunnerPose> {
+    snapshot
+        .runners
+        .iter()
+        .map(|r| RunnerPose {
+            box_number: r.box_number,
+            position: r.position,
+            heading: r.heading,
+            speed: r.speed,
+            distance: r.distance,
+        })
+        .collect()
+}
+
+impl Recorder for FrameRecorder {
+    fn begin(&mut self, _factor_names: &[&'static str]) -> Result<(), SimError> {
+        Ok(())
+    }
+
+    fn record(&mut self, s: &TickSnapshot) -> Result<(), SimError> {
+        let bumps: Vec<_> = s
+            .events
+            .iter()
+            .filter(|e| e.kind == EventKind::Bump)
+            .map(|e| e.position)
+            .collect();
+        self.replay.push_tick(s.time, poses_of(s), s.lure.position, &bumps)
+    }
+
+    fn finish(&mut self) -> Result<(), SimError> {
+        self.frames = self.replay.finish()?;
+        Ok(())
+    }
+}
