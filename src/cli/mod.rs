@@ -2,6 +2,7 @@
 //! layer over the library that turns errors into messages and exit codes.
 
 mod frames;
+mod inspect;
 mod race;
 mod render;
 mod track;
@@ -25,6 +26,8 @@ struct Cli {
 enum Command {
     /// Simulate a race and write its per-tick files and summary.
     Race(race::RaceArgs),
+    /// Re-simulate to a tick and print every component of the chosen entities.
+    Inspect(inspect::InspectArgs),
     /// Render a replay (PNG frames, optional MP4) from a race folder.
     Render(render::RenderArgs),
     /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
@@ -58,6 +61,7 @@ pub fn run() -> i32 {
     let result = match cli.command {
         Command::Race(args) => race::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Inspect(args) => inspect::run(&args),
         Command::Track(args) => track::run(&args),
         Command::Scenario(args) => run_scenario(&args),
     };

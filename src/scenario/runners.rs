@@ -51,7 +51,7 @@ fn draw(d: &Distribution, rng: &mut ChaCha8Rng) -> f64 {
 }
 
 /// The characters of all runners, in box order. Each box has its own random
-/// stream (seed, stream = [`CHARACTER_STREAM`], word position by box), so a
+/// stream (seed, stream = `CHARACTER_STREAM` = 1, word position by box), so a
 /// runner's draw does not depend on how many runners come before it.
 pub fn resolve_runners(s: &Scenario) -> Vec<RunnerCharacter> {
     let r = &s.runners;

@@ -44,15 +44,15 @@ pub struct StartBoxState {
 pub struct Runner;
 
 /// A runner's box number, 1 at the rail; the stable identity of a runner.
-#[derive(Component, Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Component, Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 pub struct BoxNumber(pub usize);
 
 /// A runner's fixed traits.
-#[derive(Component, Debug, Clone)]
+#[derive(Component, Debug, Clone, serde::Serialize)]
 pub struct Character(pub RunnerCharacter);
 
 /// A runner's kinematic state at the end of the last tick.
-#[derive(Component, Debug, Clone, Copy, Default)]
+#[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
 pub struct Kinematics {
     /// Position, m.
     pub position: DVec2,
@@ -74,7 +74,7 @@ pub struct Kinematics {
 }
 
 /// Where a runner is on the track and how far it has run.
-#[derive(Component, Debug, Clone, Copy, Default)]
+#[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
 pub struct RaceProgress {
     /// Running-line `s` under the runner, m, in `[0, lap)`.
     pub s: f64,
@@ -95,7 +95,7 @@ pub struct RaceProgress {
 }
 
 /// What a runner perceives this tick (written by the sense set).
-#[derive(Component, Debug, Clone, Default)]
+#[derive(Component, Debug, Clone, Default, serde::Serialize)]
 pub struct Senses {
     /// Point the runner looks at along the lure path, m.
     pub sight_point: DVec2,
@@ -125,7 +125,7 @@ pub struct Senses {
 }
 
 /// Another runner near this one.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Neighbour {
     /// Its box number.
     pub box_number: usize,
@@ -155,13 +155,14 @@ pub struct StrideRng {
 }
 
 /// Congestion counters and the state of the check detector.
-#[derive(Component, Debug, Clone, Default)]
+#[derive(Component, Debug, Clone, Default, serde::Serialize)]
 pub struct Congestion {
     /// Bumps this runner took part in.
     pub bumps: u32,
     /// Checks this runner suffered.
     pub checks: u32,
     /// Recent (speed, avoidance braking) samples over the check window.
+    #[serde(skip)]
     pub window: std::collections::VecDeque<(f64, f64)>,
     /// Whether a check is in progress (not counted again until it clears).
     pub in_check: bool,
@@ -174,7 +175,7 @@ pub struct Congestion {
 pub struct Lure;
 
 /// Phase of the lure drive.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub enum LurePhase {
     /// From the box opening until the separation first reaches the target:
     /// speed rises at the starting acceleration.
@@ -186,7 +187,7 @@ pub enum LurePhase {
 }
 
 /// The lure's state.
-#[derive(Component, Debug, Clone, Copy, Default)]
+#[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
 pub struct LureState {
     /// Position, m.
     pub position: DVec2,

@@ -21,6 +21,7 @@ pub mod bookkeeping;
 pub mod components;
 pub mod factor;
 pub mod factors;
+pub mod inspect;
 pub mod lure;
 mod race;
 pub mod record;
@@ -28,7 +29,7 @@ pub mod reduce;
 pub mod sense;
 
 pub use factor::{FactorRegistry, VelocityFactor};
-pub use race::{Race, RaceOutcome, RunnerResult};
+pub use race::{EntitySelector, Race, RaceOutcome, RunnerResult};
 pub use record::{Recorder, TickSnapshot};
 
 use bevy_ecs::schedule::SystemSet;

@@ -5,6 +5,7 @@ use super::bookkeeping::{begin_tick, congestion, track_progress};
 use super::components::*;
 use super::factor::{FactorRegistry, VelocityFactor, accumulate};
 use super::factors::*;
+use super::inspect::InspectRegistry;
 use super::lure::drive_lure;
 use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, record, snapshot};
 use super::reduce::{RuntimeFault, clear_sum, integrate};
@@ -26,6 +27,17 @@ use std::sync::Arc;
 /// Random stream of the per-runner stride variation (v7); box `k` uses word
 /// position `k·2^32` of it.
 pub const STRIDE_STREAM: u64 = 2;
+
+/// Which entities [`Race::inspect`] shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EntitySelector {
+    /// The runner from this box.
+    Box(usize),
+    /// The lure.
+    Lure,
+    /// Every runner, then the lure.
+    All,
+}
 
 /// One runner's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -98,6 +110,7 @@ impl Race {
         world.insert_resource(RaceLog::default());
         world.insert_resource(RuntimeFault::default());
         world.insert_resource(FactorRegistry::default());
+        world.insert_resource(InspectRegistry::with_builtins());
         world.insert_resource(TickSnapshot::default());
         world.insert_resource(SnapshotEveryTick(false));
 
@@ -246,6 +259,14 @@ impl Race {
                 .configure_sets(AccumulateSlot(slot - 1).before(AccumulateSlot(slot)));
         }
         self.schedule.add_systems(accumulate::<F>.in_set(AccumulateSlot(slot)));
+        self.world
+            .resource_mut::<InspectRegistry>()
+            .register_reader(F::NAME, |e| {
+                e.get::<F>().map(|f| {
+                    let v = f.velocity();
+                    serde_json::json!({ "x": v.x, "y": v.y })
+                })
+            });
         self
     }
 
@@ -259,6 +280,77 @@ impl Race {
         let configs: ScheduleConfigs<ScheduleSystem> = systems.into_configs();
         self.schedule.add_systems(configs.in_set(set));
         self
+    }
+
+    /// Makes component `C` inspectable under `name` (see [`Race::inspect`]).
+    pub fn register_inspect<C: Component + serde::Serialize>(&mut self, name: &'static str) -> &mut Self {
+        self.world.resource_mut::<InspectRegistry>().register::<C>(name);
+        self
+    }
+
+    /// Ticks completed so far.
+    pub fn tick(&self) -> u64 {
+        self.world.resource::<RaceClock>().tick
+    }
+
+    /// Race time now, s.
+    pub fn time(&self) -> f64 {
+        self.world.resource::<RaceClock>().time
+    }
+
+    /// Every inspectable component of the selected entities, as JSON
+    /// objects labelled `box:N` or `lure`, in box order then the lure.
+    pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
+        let registry = self.world.resource::<InspectRegistry>().clone();
+        let sections: Vec<&'static str> = {
+            let mut q = self.world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
+            q.single(&self.world)
+                .map(|t| t.track.sections().iter().map(|s| s.name).collect())
+                .unwrap_or_default()
+        };
+        let mut runners: Vec<(usize, Entity)> = self
+            .world
+            .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
+            .iter(&self.world)
+            .map(|(e, b)| (b.0, e))
+            .collect();
+        runners.sort_unstable();
+        let lure: Vec<Entity> = self
+            .world
+            .query_filtered::<Entity, With<Lure>>()
+            .iter(&self.world)
+            .collect();
+        let mut chosen: Vec<(String, Entity)> = Vec::new();
+        match selector {
+            EntitySelector::Box(n) => chosen.extend(
+                runners
+                    .iter()
+                    .filter(|r| r.0 == n)
+                    .map(|r| (format!("box:{}", r.0), r.1)),
+            ),
+            EntitySelector::Lure => chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e))),
+            EntitySelector::All => {
+                chosen.extend(runners.iter().map(|r| (format!("box:{}", r.0), r.1)));
+                chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e)));
+            }
+        }
+        let clock = *self.world.resource::<RaceClock>();
+        chosen
+            .into_iter()
+            .map(|(label, e)| {
+                let entity = self.world.entity(e);
+                let mut map = registry.inspect(&entity);
+                if let Some(p) = entity.get::<RaceProgress>() {
+                    map.insert("section".into(), sections.get(p.section).copied().unwrap_or("").into());
+                }
+                if let Some(sum) = super::inspect::velocity_sum(&entity) {
+                    map.insert("velocity_sum".into(), sum);
+                }
+                map.insert("tick".into(), clock.tick.into());
+                map.insert("t".into(), clock.time.into());
+                (label, serde_json::Value::Object(map))
+            })
+            .collect()
     }
 
     /// Attaches a recorder; it sees every tick from tick 0.

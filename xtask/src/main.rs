@@ -1,8 +1,8 @@
 //! Project automation, run as `cargo xtask <command>` (see `.cargo/config.toml`).
 //!
 //! - `test`: install the system packages the tests need (when root with
-//!   apt), then `cargo fmt --check`, `cargo clippy --all-targets -D warnings`
-//!   and `cargo test --workspace`. This is the README's test command and
+//!   apt), then `cargo fmt --check`, `cargo clippy --all-targets -D warnings`,
+//!   `cargo doc` with warnings as errors, and `cargo test --workspace`. This is the README's test command and
 //!   what `.ci/run` runs.
 //! - `ci`: the same as `test`.
 //! - `golden`: regenerate `tests/golden/frame.png`, the reference of the
@@ -45,6 +45,7 @@ fn test() -> Result<(), String> {
     ensure_system_packages()?;
     cargo(&["fmt", "--all", "--check"])?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
+    cargo_with_env(&["doc", "--no-deps", "--lib"], ("RUSTDOCFLAGS", "-D warnings"))?;
     cargo(&["test", "--workspace"])
 }
 
@@ -79,10 +80,15 @@ fn bench() -> Result<(), String> {
 }
 
 fn cargo(args: &[&str]) -> Result<(), String> {
+    cargo_with_env(args, ("GREYHOUND_XTASK", "1"))
+}
+
+fn cargo_with_env(args: &[&str], env: (&str, &str)) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     eprintln!("xtask: cargo {}", args.join(" "));
     let status = Command::new(cargo)
         .args(args)
+        .env(env.0, env.1)
         .status()
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if status.success() {

@@ -1,0 +1,210 @@
+//! `greyhound-sim inspect`: re-simulate to a tick and print every component
+//! of the chosen entities (the race is deterministic, so it is the same race
+//! as `greyhound-sim race` with that seed).
+
+use super::load_scenario;
+use greyhound_sim::error::{InputError, SimError};
+use greyhound_sim::sim::{EntitySelector, Race};
+use serde_json::Value;
+use std::path::PathBuf;
+
+/// Arguments of `greyhound-sim inspect`.
+#[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("when").args(["tick", "time", "watch"]).required(true)))]
+pub struct InspectArgs {
+    /// Scenario file (default: the embedded 525 m race at The Meadows).
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<PathBuf>,
+    /// Seed (default: the scenario's).
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// The tick to stop at (0 = the boxes opening), a whole number.
+    #[arg(long, value_name = "N")]
+    tick: Option<u64>,
+    /// The race time to stop at, s (rounded to the nearest tick).
+    #[arg(long, value_name = "T")]
+    time: Option<f64>,
+    /// Which entities: `box:N`, `lure` or `all`.
+    #[arg(long, value_name = "ENTITY", default_value = "all")]
+    entity: String,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Print one line per tick for this entity (`box:N` or `lure`) between --from and --to.
+    #[arg(long, value_name = "ENTITY", requires_all = ["from", "to"])]
+    watch: Option<String>,
+    /// Start of the watch window, s.
+    #[arg(long, value_name = "T1")]
+    from: Option<f64>,
+    /// End of the watch window, s.
+    #[arg(long, value_name = "T2")]
+    to: Option<f64>,
+}
+
+fn selector(text: &str, runners: usize, flag: &str) -> Result<EntitySelector, SimError> {
+    let bad = || {
+        SimError::Input(InputError::field(
+            "command line",
+            flag,
+            format!("`{text}` is not an entity"),
+            format!("box:1..=box:{runners}, lure, all"),
+        ))
+    };
+    match text {
+        "lure" => Ok(EntitySelector::Lure),
+        "all" => Ok(EntitySelector::All),
+        _ => {
+            let n: usize = text.strip_prefix("box:").and_then(|n| n.parse().ok()).ok_or_else(bad)?;
+            if (1..=runners).contains(&n) {
+                Ok(EntitySelector::Box(n))
+            } else {
+                Err(bad())
+            }
+        }
+    }
+}
+
+fn tick_of(time: f64, dt: f64, flag: &str) -> Result<u64, SimError> {
+    if !time.is_finite() || time < 0.0 {
+        return Err(InputError::field(
+            "command line",
+            flag,
+            format!("{time} s is not a race time"),
+            "a time >= 0 s",
+        )
+        .into());
+    }
+    Ok((time / dt).round() as u64)
+}
+
+/// Steps `race` to `tick`; an error when the race ends first.
+fn run_to(race: &mut Race, tick: u64, flag: &str) -> Result<(), SimError> {
+    while race.tick() < tick {
+        if !race.step()? && race.tick() < tick {
+            {
+                return Err(InputError::field(
+                    "command line",
+                    flag,
+                    format!("tick {tick} is after the end of the race"),
+                    format!("0..={} (the race ends at t = {:.2} s)", race.tick(), race.time()),
+                )
+                .into());
+            }
+        }
+    }
+    Ok(())
+}
+
+fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, String)>) {
+    match v {
+        Value::Object(map) => {
+            for (k, v) in map {
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten(&key, v, out);
+            }
+        }
+        Value::Array(items) if items.iter().all(|i| !i.is_object() && !i.is_array()) => {
+            let parts: Vec<String> = items.iter().map(scalar).collect();
+            out.push((prefix.to_string(), format!("[{}]", parts.join(", "))));
+        }
+        Value::Array(items) => {
+            for (i, v) in items.iter().enumerate() {
+                flatten(&format!("{prefix}[{i}]"), v, out);
+            }
+        }
+        other => out.push((prefix.to_string(), scalar(other))),
+    }
+}
+
+fn scalar(v: &Value) -> String {
+    match v {
+        Value::Number(n) if n.is_f64() => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &InspectArgs) -> Result<(), SimError> {
+    let mut scenario = load_scenario(args.scenario.as_deref())?;
+    if let Some(seed) = args.seed {
+        scenario.simulation.seed = seed;
+    }
+    let dt = scenario.simulation.dt;
+    let runners = scenario.runners.count;
+    let mut race = Race::new(&scenario);
+    if let Some(watch) = &args.watch {
+        let who = selector(watch, runners, "--watch")?;
+        let (from, to) = (args.from.unwrap_or(0.0), args.to.unwrap_or(0.0));
+        let (t1, t2) = (tick_of(from, dt, "--from")?, tick_of(to, dt, "--to")?);
+        if t2 < t1 {
+            return Err(InputError::field(
+                "command line",
+                "--to",
+                format!("{to} s is before --from"),
+                format!(">= {from} s"),
+            )
+            .into());
+        }
+        run_to(&mut race, t1, "--from")?;
+        println!("tick,t,entity,x,y,speed,heading,yaw_rate,distance,rail_offset,section");
+        loop {
+            for (label, v) in race.inspect(who) {
+                let k = &v["kinematics"];
+                let p = &v["progress"];
+                let l = &v["lure"];
+                let pick = |a: &Value, b: &Value| if a.is_null() { b.clone() } else { a.clone() };
+                let pos = pick(&k["position"], &l["position"]);
+                println!(
+                    "{},{:.4},{label},{},{},{},{},{},{},{},{}",
+                    race.tick(),
+                    race.time(),
+                    scalar(&pos[0]),
+                    scalar(&pos[1]),
+                    scalar(&pick(&k["speed"], &l["speed"])),
+                    scalar(&k["heading"]),
+                    scalar(&k["yaw_rate"]),
+                    scalar(&pick(&p["distance"], &l["distance"])),
+                    scalar(&p["rail_offset"]),
+                    scalar(&v["section"])
+                );
+            }
+            if race.tick() >= t2 {
+                break;
+            }
+            let next = race.tick() + 1;
+            run_to(&mut race, next, "--to")?;
+        }
+        return Ok(());
+    }
+    let who = selector(&args.entity, runners, "--entity")?;
+    let tick = match (args.tick, args.time) {
+        (Some(t), _) => t,
+        (None, Some(time)) => tick_of(time, dt, "--time")?,
+        (None, None) => 0,
+    };
+    run_to(&mut race, tick, if args.tick.is_some() { "--tick" } else { "--time" })?;
+    let found = race.inspect(who);
+    if args.json {
+        let map: serde_json::Map<String, Value> = found.into_iter().collect();
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&Value::Object(map)).unwrap_or_default()
+        );
+        return Ok(());
+    }
+    for (label, v) in found {
+        println!("{label} at tick {} (t = {:.2} s)", race.tick(), race.time());
+        let mut rows = Vec::new();
+        flatten("", &v, &mut rows);
+        let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
+        for (k, v) in rows {
+            println!("  {k:<width$}  {v}");
+        }
+    }
+    Ok(())
+}
