@@ -24,6 +24,8 @@
 //!   exceeds the lure's lead);
 //! - `lure_speed_separation_r`: Pearson r of lure speed and separation
 //!   after 3 s;
+//! - `separation_mean_distance_r`: Pearson r of the separation and the
+//!   runners' mean distance from the lure after 2 s;
 //! - `close_pair_fraction`: the share of runner-pair-ticks with centres
 //!   closer than a quarter of the two radii summed;
 //! - `non_finite`: the count of NaN or infinite numbers in `runners.csv`.
@@ -58,6 +60,9 @@ pub struct RaceFigures {
     pub lure_margin_min: f64,
     /// Pearson r of lure speed and separation after 3 s.
     pub lure_speed_separation_r: f64,
+    /// Pearson r of the lure's separation and the runners' mean distance
+    /// from the lure after 2 s.
+    pub separation_mean_distance_r: f64,
     /// Runners that finished.
     pub finished: usize,
     /// Runners in the race.
@@ -263,6 +268,10 @@ impl RaceFigures {
         let ls: Vec<f64> = late.iter().map(|&i| lure_speed[i]).collect();
         let lsep: Vec<f64> = late.iter().map(|&i| sep[i]).collect();
         f.lure_speed_separation_r = pearson(&ls, &lsep);
+        let after2: Vec<usize> = (0..lt.len()).filter(|&i| lt[i] > 2.0).collect();
+        let s2: Vec<f64> = after2.iter().map(|&i| sep[i]).collect();
+        let d2: Vec<f64> = after2.iter().map(|&i| mean_dist[i]).collect();
+        f.separation_mean_distance_r = pearson(&s2, &d2);
 
         let (mut close, mut pairs) = (0usize, 0usize);
         let ticks = series.iter().map(|s| s.t.len()).min().unwrap_or(0);

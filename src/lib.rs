@@ -12,6 +12,7 @@
 //!   factors, the reducer, the lure, congestion events, snapshots;
 //! - [`figures`]: the paper's published figures computed from a race
 //!   folder (shared by the calibration tests and reports);
+//! - [`validation`]: the published figures against N races of a scenario;
 //! - [`race_files`]: the files of a race run (CSV streams, summary, resolved
 //!   scenario);
 //! - [`render`]: headless replay frames (offscreen `wgpu`), PNG sequences
@@ -34,3 +35,4 @@ pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod track;
+pub mod validation;

@@ -181,3 +181,15 @@ fn all_finish_avoidance_works_and_no_nan() {
         assert_eq!(f.non_finite, 0, "seed {seed}: non-finite numbers in runners.csv");
     }
 }
+
+#[test]
+fn the_validation_table_passes_on_the_same_races() {
+    // `greyhound-sim validate` uses the same function: the two cannot disagree.
+    let figures: Vec<RaceFigures> = figures().iter().map(|(_, f)| f.clone()).collect();
+    let rows = greyhound_sim::validation::validate(&figures);
+    assert_eq!(rows.len(), 12);
+    for r in &rows {
+        assert!(r.pass, "{}: mean {:.3} outside {:?}", r.figure, r.mean, r.tolerance);
+        assert!(r.p5 <= r.mean && r.mean <= r.p95 + 1e-12);
+    }
+}

@@ -6,6 +6,7 @@ mod inspect;
 mod race;
 mod render;
 mod track;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use greyhound_sim::error::SimError;
@@ -30,6 +31,8 @@ enum Command {
     Inspect(inspect::InspectArgs),
     /// Render a replay (PNG frames, optional MP4) from a race folder.
     Render(render::RenderArgs),
+    /// Run N races and compare the paper's published figures with them.
+    Validate(validate::ValidateArgs),
     /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
     Track(track::TrackArgs),
     /// Print or check scenario files.
@@ -63,6 +66,11 @@ pub fn run() -> i32 {
         Command::Render(args) => render::run(&args),
         Command::Inspect(args) => inspect::run(&args),
         Command::Track(args) => track::run(&args),
+        Command::Validate(args) => match validate::run(&args) {
+            Ok(true) => Ok(()),
+            Ok(false) => return 1,
+            Err(e) => Err(e),
+        },
         Command::Scenario(args) => run_scenario(&args),
     };
     match result {

@@ -1,0 +1,58 @@
+//! `greyhound-sim validate`: N races of a scenario against the paper's
+//! published figures.
+
+use super::load_scenario;
+use greyhound_sim::error::SimError;
+use greyhound_sim::output::OutputDir;
+use greyhound_sim::validation::{markdown, simulate, validate};
+use std::path::PathBuf;
+
+/// Arguments of `greyhound-sim validate`.
+#[derive(clap::Args)]
+pub struct ValidateArgs {
+    /// Scenario file (default: the embedded 525 m race at The Meadows).
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<PathBuf>,
+    /// Number of races (seeds from the scenario's seed up), 1..=100000.
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    races: u64,
+    /// Output folder for validation.md and validation.json.
+    #[arg(long, value_name = "DIR", default_value = "validation-out")]
+    out: PathBuf,
+    /// Write into a non-empty output folder.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Runs the command; `Ok(false)` when a figure fails.
+pub fn run(args: &ValidateArgs) -> Result<bool, SimError> {
+    let scenario = load_scenario(args.scenario.as_deref())?;
+    let out = OutputDir::prepare(&args.out, args.force)?;
+    let figures = simulate(&scenario, args.races, out.path())?;
+    let rows = validate(&figures);
+    let title = format!(
+        "{} ({} races from seed {})",
+        scenario.name, args.races, scenario.simulation.seed
+    );
+    let md = markdown(&title, &rows);
+    print!("{md}");
+    out.write_with("validation.md", |w| w.write_all(md.as_bytes()))?;
+    out.write_with("validation.json", |w| {
+        let doc = serde_json::json!({
+            "scenario": scenario.name,
+            "races": args.races,
+            "first_seed": scenario.simulation.seed,
+            "all_pass": rows.iter().all(|r| r.pass),
+            "rows": rows,
+        });
+        serde_json::to_writer_pretty(&mut *w, &doc)?;
+        writeln!(w)
+    })?;
+    let failed: Vec<&str> = rows.iter().filter(|r| !r.pass).map(|r| r.figure).collect();
+    if failed.is_empty() {
+        Ok(true)
+    } else {
+        eprintln!("validation failed: {}", failed.join("; "));
+        Ok(false)
+    }
+}
