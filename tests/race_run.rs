@@ -338,3 +338,35 @@ fn a_user_factor_is_one_system_and_one_call() {
         .count();
     assert_eq!(n, 8, "every runner carries the factor component");
 }
+
+#[derive(bevy_ecs::component::Component, Default)]
+struct Shared(f64);
+
+fn writer_a(mut q: bevy_ecs::system::Query<&mut Shared>) {
+    for mut s in &mut q {
+        s.0 += 1.0;
+    }
+}
+
+fn writer_b(mut q: bevy_ecs::system::Query<&mut Shared>) {
+    for mut s in &mut q {
+        s.0 *= 2.0;
+    }
+}
+
+#[test]
+fn an_unordered_conflicting_pair_fails_to_build() {
+    // Ambiguity detection is an error: two systems writing the same
+    // component with no order between them would make the result depend on
+    // the executor, so the schedule refuses to build.
+    let s = default_scenario();
+    let mut race = Race::new(&s);
+    race.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b));
+    let err = race.step().unwrap_err().to_string();
+    assert!(err.contains("schedule does not build"), "{err}");
+    // Ordered, the same pair is fine.
+    let mut ordered = Race::new(&s);
+    use bevy_ecs::schedule::IntoScheduleConfigs;
+    ordered.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b).chain());
+    assert!(ordered.step().unwrap());
+}
