@@ -75,14 +75,14 @@ pub struct RaceFigures {
 
 /// A CSV file as columns by header name (numbers only; other cells are NaN
 /// and counted).
-struct Table {
+pub(crate) struct Table {
     columns: HashMap<String, Vec<f64>>,
     text: HashMap<String, Vec<String>>,
     non_finite: usize,
 }
 
 impl Table {
-    fn read(path: &Path, text_columns: &[&str]) -> Result<Self, SimError> {
+    pub(crate) fn read(path: &Path, text_columns: &[&str]) -> Result<Self, SimError> {
         let data = std::fs::read_to_string(path).map_err(|e| SimError::io(path, e))?;
         let mut lines = data.lines();
         let header: Vec<String> = lines
@@ -114,13 +114,17 @@ impl Table {
         })
     }
 
-    fn col(&self, name: &str) -> &[f64] {
+    pub(crate) fn col(&self, name: &str) -> &[f64] {
         self.columns.get(name).map_or(&[], Vec::as_slice)
+    }
+
+    pub(crate) fn text(&self, name: &str) -> &[String] {
+        self.text.get(name).map_or(&[], Vec::as_slice)
     }
 }
 
 /// Least-squares slope of `y` on `x`.
-fn slope(x: &[f64], y: &[f64]) -> f64 {
+pub fn slope(x: &[f64], y: &[f64]) -> f64 {
     let n = x.len() as f64;
     let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
     let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();

@@ -17,6 +17,8 @@
 //!   scenario);
 //! - [`render`]: headless replay frames (offscreen `wgpu`), PNG sequences
 //!   and MP4 video;
+//! - [`plots`]: the paper's figures of one race as PNG plots;
+//! - [`report`]: the self-contained `report.html` of a race;
 //! - [`output`]: output folders and atomic file writes;
 //! - [`export`]: the track as inspectable files (`track.json`, `rails.csv`,
 //!   `surface.obj`);
@@ -30,8 +32,10 @@ pub mod error;
 pub mod export;
 pub mod figures;
 pub mod output;
+pub mod plots;
 pub mod race_files;
 pub mod render;
+pub mod report;
 pub mod scenario;
 pub mod sim;
 pub mod track;

@@ -24,6 +24,12 @@ pub struct RaceArgs {
     /// Write into a non-empty output folder.
     #[arg(long)]
     force: bool,
+    /// Skip the plots in DIR/plots/.
+    #[arg(long)]
+    no_plots: bool,
+    /// The runner highlighted in plots/yaw_rate.png (default: the winner).
+    #[arg(long, value_name = "N")]
+    focus_box: Option<usize>,
     /// Render frames while simulating, into DIR/frames/ (and DIR/race.mp4 with --video).
     #[arg(long)]
     frames: bool,
@@ -37,6 +43,17 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         return Err(InputError::file("--video", "needs --frames (or use `greyhound-sim render DIR --video`)").into());
     }
     let mut scenario = load_scenario(args.scenario.as_deref())?;
+    if let Some(b) = args.focus_box
+        && !(1..=scenario.runners.count).contains(&b)
+    {
+        return Err(InputError::field(
+            "command line",
+            "--focus-box",
+            format!("box {b} is not in the race"),
+            format!("1..={}", scenario.runners.count),
+        )
+        .into());
+    }
     if let Some(seed) = args.seed {
         scenario.simulation.seed = seed;
     }
@@ -60,6 +77,10 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     let outcome = race.outcome();
     write_summary(&out, &scenario, &outcome, result.as_ref().err())?;
     result?;
+    if !args.no_plots {
+        greyhound_sim::plots::write_plots(out.path(), args.focus_box)?;
+        greyhound_sim::report::write_report(out.path())?;
+    }
     print_table(&scenario.name, scenario.simulation.seed, &outcome);
     println!("files -> {}", out.path().display());
     video_error.map_or(Ok(()), Err)

@@ -15,8 +15,8 @@
 use std::process::{Command, ExitCode};
 
 /// Debian packages the test suite needs: a Vulkan software adapter for the
-/// renderer, and ffmpeg for video output.
-const SYSTEM_PACKAGES: [&str; 3] = ["mesa-vulkan-drivers", "libvulkan1", "ffmpeg"];
+/// renderer, ffmpeg for video output, and Chromium for the report test.
+const SYSTEM_PACKAGES: [&str; 4] = ["mesa-vulkan-drivers", "libvulkan1", "ffmpeg", "chromium"];
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -1,0 +1,120 @@
+//! Plots and the race report: valid, non-blank PNGs of the stated size,
+//! identical bytes when drawn twice, and a report that opens in headless
+//! Chromium with all its images and no script errors.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
+}
+
+fn race(dir: &Path, extra: &[&str]) {
+    let o = bin()
+        .args(["race", "--seed", "4", "--out"])
+        .arg(dir)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("greyhound-sim-plots-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn every_plot_is_a_varied_png_and_drawn_identically_twice() {
+    let (a, b) = (scratch("a"), scratch("b"));
+    race(&a, &[]);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    let winner = summary["runners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["place"] == 1)
+        .unwrap()["box"]
+        .as_u64()
+        .unwrap();
+    let other = if winner == 1 { "2" } else { "1" };
+    race(&b, &["--focus-box", other]);
+    for name in greyhound_sim::plots::PLOT_FILES {
+        let path = a.join("plots").join(name);
+        let img = image::open(&path).unwrap_or_else(|e| panic!("{name}: {e}")).to_rgb8();
+        assert_eq!((img.width(), img.height()), greyhound_sim::plots::PLOT_SIZE, "{name}");
+        // Not blank: the variance of the grey level is well above a flat image's 0.
+        let grey: Vec<f64> = img
+            .pixels()
+            .map(|p| f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2]))
+            .collect();
+        let mean = grey.iter().sum::<f64>() / grey.len() as f64;
+        let var = grey.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / grey.len() as f64;
+        assert!(var > 500.0, "{name}: variance {var:.1}");
+        if name != "yaw_rate.png" {
+            let same = std::fs::read(&path).unwrap() == std::fs::read(b.join("plots").join(name)).unwrap();
+            assert!(same, "{name} differs between two drawings of the same race");
+        }
+    }
+    // The focus box changes the yaw-rate plot.
+    let same =
+        std::fs::read(a.join("plots/yaw_rate.png")).unwrap() == std::fs::read(b.join("plots/yaw_rate.png")).unwrap();
+    assert!(!same, "--focus-box changes the highlighted runner");
+    // --no-plots skips them, and the report.
+    let c = scratch("c");
+    race(&c, &["--no-plots"]);
+    assert!(!c.join("plots").exists() && !c.join("report.html").exists());
+    // A focus box outside the race is an input error.
+    let o = bin()
+        .args(["race", "--focus-box", "9", "--out"])
+        .arg(scratch("d"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    for d in [a, b, c] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn the_report_opens_in_headless_chromium_with_every_image() {
+    let dir = scratch("report");
+    race(&dir, &[]);
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "self-contained: no network"
+    );
+    assert_eq!(html.matches("data:image/png;base64,").count(), 10);
+    let chromium = ["chromium", "chromium-browser"]
+        .into_iter()
+        .find(|c| {
+            Command::new(c)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+        .expect(
+            "Chromium is needed for this test: Debian package `chromium` (installed by `cargo xtask test` as root)",
+        );
+    let profile = dir.join("profile");
+    let o = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--virtual-time-budget=10000",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("file://{}", dir.join("report.html").display()))
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(dom.contains("data-images=\"10\""), "{}", &dom[..dom.len().min(400)]);
+    assert!(dom.contains("data-images-loaded=\"10\""), "all images decoded");
+    assert!(dom.contains("data-errors=\"0\""), "no script errors");
+    std::fs::remove_dir_all(dir).unwrap();
+}
