@@ -4,6 +4,7 @@
 //!
 //! The crate is a library with a command-line front end (`src/main.rs`).
 //! Modules:
+//! - [`batch`]: many races in parallel, shards, merges, design comparisons;
 //! - [`scenario`]: the TOML scenario format, its validation and the embedded
 //!   default (the 525 m race at The Meadows);
 //! - [`track`]: the track model (plan view, sections, camber, surface, rails,
@@ -28,6 +29,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod error;
 pub mod export;
 pub mod figures;

@@ -1,6 +1,7 @@
 //! Command-line front end (clap derive): one subcommand per job, each a thin
 //! layer over the library that turns errors into messages and exit codes.
 
+mod batch;
 mod frames;
 mod inspect;
 mod race;
@@ -35,6 +36,12 @@ enum Command {
     Validate(validate::ValidateArgs),
     /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
     Track(track::TrackArgs),
+    /// Run many races in parallel: results.csv, sections.csv, summary.json with 95% CIs.
+    Batch(batch::BatchArgs),
+    /// Combine batch shard folders into one.
+    Merge(batch::MergeArgs),
+    /// Run two scenarios on the same seeds and report paired differences.
+    Compare(batch::CompareArgs),
     /// Print or check scenario files.
     Scenario(ScenarioArgs),
 }
@@ -64,6 +71,9 @@ pub fn run() -> i32 {
     let result = match cli.command {
         Command::Race(args) => race::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Batch(args) => batch::run(&args),
+        Command::Merge(args) => batch::run_merge(&args),
+        Command::Compare(args) => batch::run_compare(&args),
         Command::Inspect(args) => inspect::run(&args),
         Command::Track(args) => track::run(&args),
         Command::Validate(args) => match validate::run(&args) {

@@ -104,3 +104,31 @@ pub fn scatter(area: &Area, title: &str, x_label: &str, y_label: &str, pts: &[(f
         .draw()?;
     Ok(())
 }
+
+/// Horizontal bars of `rows` (label, value, lo, hi) with interval whiskers.
+pub fn interval_bars(area: &Area, title: &str, rows: &[(String, f64, f64, f64)]) -> DrawResult {
+    let lo = rows.iter().map(|r| r.2.min(r.1)).fold(0.0_f64, f64::min);
+    let hi = rows.iter().map(|r| r.3.max(r.1)).fold(0.0_f64, f64::max);
+    let pad = 0.1 * (hi - lo).max(1e-3);
+    let n = rows.len().max(1);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 24))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(260)
+        .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..n as f64)?;
+    chart
+        .configure_mesh()
+        .y_labels(n)
+        .y_label_formatter(&|y| rows.get(*y as usize).map_or(String::new(), |r| r.0.clone()))
+        .x_desc("B - A (95 % interval)")
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    chart.draw_series(LineSeries::new([(0.0, 0.0), (0.0, n as f64)], BLACK.stroke_width(1)))?;
+    for (i, r) in rows.iter().enumerate() {
+        let y = i as f64 + 0.5;
+        chart.draw_series([Rectangle::new([(0.0, y - 0.3), (r.1, y + 0.3)], BLUE.mix(0.6).filled())])?;
+        chart.draw_series(LineSeries::new([(r.2, y), (r.3, y)], BLACK.stroke_width(2)))?;
+    }
+    Ok(())
+}

@@ -51,6 +51,10 @@ pub struct ModelSpec {
     /// Hard turn-rate limit applied by the reducer to the summed velocity,
     /// rad/s (only bumps and avoidance swerves reach it).
     pub max_yaw_rate: f64,
+    /// Speed below which the hard turn-rate limit shrinks in proportion,
+    /// m/s: a greyhound driving out of the box in its first strides cannot
+    /// pivot, so it leaves along its box heading.
+    pub turn_speed: f64,
     /// Centrifugal term of v2 (paper eq. 6): the outward push is
     /// `centrifugal_gain · v²/R` (m/s², R the runner's own path radius);
     /// dimensionless. Below 1 because the dog leans into the bend: only the
@@ -119,6 +123,7 @@ impl Default for ModelSpec {
             steering_lag: 0.3,
             steering_max_yaw_rate: 0.5,
             max_yaw_rate: 2.0,
+            turn_speed: 5.0,
             centrifugal_gain: 0.2,
             bank_friction_gain: 0.05,
             camber_gain: 0.3,
@@ -146,7 +151,7 @@ impl Default for ModelSpec {
 
 /// Range checks of every `[model]` field.
 pub(crate) fn validate_model(m: &ModelSpec) -> Result<(), Problem> {
-    let checks: [(&str, f64, Interval); 29] = [
+    let checks: [(&str, f64, Interval); 30] = [
         (
             "model.fatigue_rate",
             m.fatigue_rate,
@@ -180,6 +185,11 @@ pub(crate) fn validate_model(m: &ModelSpec) -> Result<(), Problem> {
             "model.max_yaw_rate",
             m.max_yaw_rate,
             Interval::open_closed(0.0, 10.0, "rad/s"),
+        ),
+        (
+            "model.turn_speed",
+            m.turn_speed,
+            Interval::open_closed(0.0, 20.0, "m/s"),
         ),
         (
             "model.centrifugal_gain",

@@ -47,6 +47,9 @@ pub fn track_progress(
             .position(|x| x.start == section.start)
             .unwrap_or(0);
         p.top_speed = p.top_speed.max(k.speed);
+        if p.finish_time.is_none() {
+            p.max_abs_yaw_rate = p.max_abs_yaw_rate.max(k.yaw_rate.abs());
+        }
         if p.finish_time.is_none() && p.distance >= params.distance {
             let run = p.distance - p.previous_distance;
             let frac = if run > 0.0 {
@@ -132,7 +135,9 @@ pub fn congestion(
     let window = ((m.check_window / clock.dt).round() as usize).max(1);
     let mut checks = Vec::new();
     for (b, _, k, p, avoid, mut cong) in &mut runners {
-        cong.bumps += bumped.iter().filter(|&&x| x == b.0).count() as u32;
+        let new_bumps = bumped.iter().filter(|&&x| x == b.0).count() as u32;
+        cong.bumps += new_bumps;
+        cong.by_section[p.section.min(3)][0] += new_bumps;
         if !k.started {
             continue;
         }
@@ -158,6 +163,7 @@ pub fn congestion(
         } else if drop > m.check_speed_drop && cong.braked >= 0.5 * drop {
             cong.in_check = true;
             cong.checks += 1;
+            cong.by_section[p.section.min(3)][1] += 1;
             checks.push(CongestionEvent {
                 tick: clock.tick,
                 time: clock.time,

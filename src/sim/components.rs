@@ -92,6 +92,8 @@ pub struct RaceProgress {
     pub finish_time: Option<f64>,
     /// Highest speed so far, m/s.
     pub top_speed: f64,
+    /// Largest |yaw rate| before finishing, rad/s.
+    pub max_abs_yaw_rate: f64,
 }
 
 /// What a runner perceives this tick (written by the sense set).
@@ -161,6 +163,8 @@ pub struct Congestion {
     pub bumps: u32,
     /// Checks this runner suffered.
     pub checks: u32,
+    /// Bumps and checks by track section index (`[bumps, checks]`).
+    pub by_section: [[u32; 2]; 4],
     /// Recent (speed, avoidance braking) samples over the check window.
     #[serde(skip)]
     pub window: std::collections::VecDeque<(f64, f64)>,

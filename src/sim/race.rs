@@ -57,6 +57,12 @@ pub struct RunnerResult {
     pub bumps: u32,
     /// Checks it suffered.
     pub checks: u32,
+    /// Largest |yaw rate| before finishing, rad/s.
+    pub max_abs_yaw_rate: f64,
+    /// Bumps and checks by section, in the track's section order
+    /// (`[bumps, checks]`).
+    #[serde(skip)]
+    pub by_section: [[u32; 2]; 4],
 }
 
 /// How a race went.
@@ -89,7 +95,12 @@ impl Race {
     /// Builds the world of `scenario` (validated) with the eight built-in
     /// factors registered.
     pub fn new(scenario: &Scenario) -> Self {
-        let track = Arc::new(Track::new(&scenario.track));
+        Self::with_track(scenario, Arc::new(Track::new(&scenario.track)))
+    }
+
+    /// Like [`Race::new`] with the scenario's track already built (many
+    /// races on one track share it).
+    pub fn with_track(scenario: &Scenario, track: Arc<Track>) -> Self {
         let layout = Arc::new(RaceLayout::new(
             &track,
             scenario.race.distance,
@@ -513,6 +524,8 @@ impl Race {
                         top_speed_mps: p.top_speed,
                         bumps: cong.bumps,
                         checks: cong.checks,
+                        max_abs_yaw_rate: p.max_abs_yaw_rate,
+                        by_section: cong.by_section,
                     },
                     p.finish_time,
                 )

@@ -7,7 +7,8 @@
 //! the state with explicit Euler (paper eq. 19, `S_new = S_old + v·dt`):
 //!
 //! - speed `|V|` clamped to `[min_speed, 1.1·v_top]` (m/s);
-//! - heading change clamped to `±max_yaw_rate·dt` (rad);
+//! - heading change clamped to `±max_yaw_rate·min(1, v/turn_speed)·dt`
+//!   (rad): no pivoting at a standstill;
 //! - the rails are solid: a runner whose body would cross the inside rail
 //!   or the fence is put back against it and loses the velocity component
 //!   into it (the rail-avoidance factor normally keeps it clear).
@@ -67,7 +68,7 @@ pub fn integrate(
             }
             continue;
         }
-        let max_turn = params.model.max_yaw_rate * dt;
+        let max_turn = params.model.max_yaw_rate * (k.speed / params.model.turn_speed).min(1.0) * dt;
         let raw = v.length();
         let heading = if raw > 1e-9 {
             let wanted = unwrap_near(v.y.atan2(v.x), k.heading);

@@ -1,0 +1,116 @@
+//! Two scenarios on the same seeds (common random numbers): the paired
+//! difference B − A of each metric, with its 95 % interval.
+
+use super::stats::{Estimate, mean_ci};
+use crate::error::SimError;
+use crate::scenario::Scenario;
+use crate::sim::{Race, RaceOutcome};
+use crate::track::Track;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::sync::Arc;
+
+/// One compared metric.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CompareRow {
+    /// Metric name.
+    pub metric: String,
+    /// Mean under A.
+    pub a: f64,
+    /// Mean under B.
+    pub b: f64,
+    /// Paired difference B − A with its 95 % interval.
+    pub difference: Estimate,
+}
+
+/// Per-race metrics, in a fixed order: win (0/1) per box, winning time,
+/// bumps, checks, first-bend bumps, first-bend checks.
+fn metrics(o: &RaceOutcome, runners: usize, first_bend: Option<usize>) -> Vec<f64> {
+    let mut m: Vec<f64> = (1..=runners)
+        .map(|b| {
+            f64::from(u8::from(
+                o.runners.iter().any(|r| r.box_number == b && r.place == Some(1)),
+            ))
+        })
+        .collect();
+    m.push(o.winner_time_s.unwrap_or(f64::NAN));
+    m.push(f64::from(o.runners.iter().map(|r| r.bumps).sum::<u32>() / 2));
+    m.push(f64::from(o.runners.iter().map(|r| r.checks).sum::<u32>()));
+    let fb = |k: usize| first_bend.map_or(0, |i| o.runners.iter().map(|r| r.by_section[i][k]).sum::<u32>());
+    m.push(f64::from(fb(0) / 2));
+    m.push(f64::from(fb(1)));
+    m
+}
+
+fn run_all(s: &Scenario, seeds: &[u64], pool: &rayon::ThreadPool) -> Result<Vec<Vec<f64>>, SimError> {
+    let track = Arc::new(Track::new(&s.track));
+    let first_bend = track.sections().iter().position(|x| x.name == "first_bend");
+    pool.install(|| {
+        seeds
+            .par_iter()
+            .map(|&seed| {
+                let mut sc = s.clone();
+                sc.simulation.seed = seed;
+                let mut race = Race::with_track(&sc, Arc::clone(&track));
+                let o = race
+                    .run()
+                    .map_err(|e| SimError::Runtime(format!("{}: seed {seed}: {e}", s.name)))?;
+                Ok(metrics(&o, s.runners.count, first_bend))
+            })
+            .collect()
+    })
+}
+
+/// Compares `a` and `b` over `races` seeds from `first_seed` on `threads`
+/// threads. Both must have the same number of runners.
+pub fn compare(
+    a: &Scenario,
+    b: &Scenario,
+    races: u64,
+    first_seed: u64,
+    threads: usize,
+) -> Result<Vec<CompareRow>, SimError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SimError::Runtime(format!("cannot start {threads} threads: {e}")))?;
+    let seeds: Vec<u64> = (0..races).map(|k| first_seed.wrapping_add(k)).collect();
+    let ma = run_all(a, &seeds, &pool)?;
+    let mb = run_all(b, &seeds, &pool)?;
+    let runners = a.runners.count;
+    let mut names: Vec<String> = (1..=runners).map(|b| format!("win share box {b}")).collect();
+    names.extend(
+        [
+            "winning time (s)",
+            "bumps per race",
+            "checks per race",
+            "first-bend bumps per race",
+            "first-bend checks per race",
+        ]
+        .map(String::from),
+    );
+    Ok(names
+        .into_iter()
+        .enumerate()
+        .map(|(k, metric)| {
+            let col = |m: &[Vec<f64>]| m.iter().map(|r| r[k]).collect::<Vec<f64>>();
+            let (xa, xb) = (col(&ma), col(&mb));
+            let diff: Vec<f64> = xa
+                .iter()
+                .zip(&xb)
+                .map(|(x, y)| y - x)
+                .filter(|d| d.is_finite())
+                .collect();
+            let mean = |v: &[f64]| {
+                let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+                f.iter().sum::<f64>() / f.len().max(1) as f64
+            };
+            CompareRow {
+                metric,
+                a: mean(&xa),
+                b: mean(&xb),
+                difference: mean_ci(&diff),
+            }
+        })
+        .collect())
+}

@@ -1,0 +1,157 @@
+//! `summary.json` of a batch, accumulated row by row from the rows as
+//! written (so a merge of shards reproduces it exactly).
+
+use super::stats::{Estimate, mean_ci, wilson};
+use crate::error::SimError;
+use crate::output::OutputDir;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Running sums over the races.
+#[derive(Debug, Clone)]
+pub struct Accumulator {
+    wins: Vec<u64>,
+    places: Vec<Vec<f64>>,
+    winning_times: BTreeMap<u64, f64>,
+    sections: Vec<String>,
+    by_section: Vec<(Vec<f64>, Vec<f64>)>,
+    races: u64,
+}
+
+/// Per box: win share and mean place.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoxSummary {
+    /// Box number.
+    #[serde(rename = "box")]
+    pub box_number: usize,
+    /// Share of races won (Wilson 95 % interval).
+    pub win_share: Estimate,
+    /// Mean place (normal 95 % interval).
+    pub mean_place: Estimate,
+}
+
+/// Per section: bumps and checks per race.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SectionSummary {
+    /// Section name.
+    pub section: String,
+    /// Bumps per race.
+    pub bumps_per_race: Estimate,
+    /// Checks per race.
+    pub checks_per_race: Estimate,
+}
+
+/// The batch summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BatchSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Races in the summary.
+    pub races: u64,
+    /// First seed of the batch.
+    pub first_seed: u64,
+    /// Shard `[i, k]`, if one.
+    pub shard: Option<(u64, u64)>,
+    /// False when stopped early (Ctrl-C); `races` says how many ran.
+    pub complete: bool,
+    /// Per box.
+    pub boxes: Vec<BoxSummary>,
+    /// Mean winning time, s.
+    pub winning_time_s: Estimate,
+    /// Per section, in track order.
+    pub sections: Vec<SectionSummary>,
+}
+
+impl Accumulator {
+    /// An empty accumulator for `runners` boxes and the named sections.
+    pub fn new(runners: usize, sections: &[impl AsRef<str>]) -> Self {
+        Self {
+            wins: vec![0; runners],
+            places: vec![Vec::new(); runners],
+            winning_times: BTreeMap::new(),
+            sections: sections.iter().map(|s| s.as_ref().to_string()).collect(),
+            by_section: vec![(Vec::new(), Vec::new()); sections.len()],
+            races: 0,
+        }
+    }
+
+    /// Adds `results.csv` rows (one race or more).
+    pub fn add_results(&mut self, rows: &str) {
+        for line in rows.lines() {
+            let f: Vec<&str> = line.split(',').collect();
+            if f.len() < 4 {
+                continue;
+            }
+            let (seed, b): (u64, usize) = (f[0].parse().unwrap_or(0), f[1].parse().unwrap_or(0));
+            if b == 0 || b > self.places.len() {
+                continue;
+            }
+            if let Ok(place) = f[2].parse::<u64>() {
+                self.places[b - 1].push(place as f64);
+                if place == 1 {
+                    self.wins[b - 1] += 1;
+                    if let Ok(t) = f[3].parse::<f64>() {
+                        self.winning_times.insert(seed, t);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds `sections.csv` rows; each race's rows count it once.
+    pub fn add_sections(&mut self, rows: &str) {
+        for line in rows.lines() {
+            let f: Vec<&str> = line.split(',').collect();
+            if f.len() < 4 {
+                continue;
+            }
+            if let Some(i) = self.sections.iter().position(|s| *s == f[1]) {
+                self.by_section[i].0.push(f[2].parse().unwrap_or(0.0));
+                self.by_section[i].1.push(f[3].parse().unwrap_or(0.0));
+                if i == 0 {
+                    self.races += 1;
+                }
+            }
+        }
+    }
+
+    /// The summary so far.
+    pub fn summary(&self, scenario: &str, first_seed: u64, shard: Option<(u64, u64)>, complete: bool) -> BatchSummary {
+        let times: Vec<f64> = self.winning_times.values().copied().collect();
+        BatchSummary {
+            scenario: scenario.to_string(),
+            races: self.races,
+            first_seed,
+            shard,
+            complete,
+            boxes: (0..self.wins.len())
+                .map(|i| BoxSummary {
+                    box_number: i + 1,
+                    win_share: wilson(self.wins[i], self.races),
+                    mean_place: mean_ci(&self.places[i]),
+                })
+                .collect(),
+            winning_time_s: mean_ci(&times),
+            sections: self
+                .sections
+                .iter()
+                .zip(&self.by_section)
+                .map(|(name, (b, c))| SectionSummary {
+                    section: name.clone(),
+                    bumps_per_race: mean_ci(b),
+                    checks_per_race: mean_ci(c),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl BatchSummary {
+    /// Writes `summary.json` into `out`.
+    pub fn write(&self, out: &OutputDir) -> Result<(), SimError> {
+        out.write_with("summary.json", |w| {
+            serde_json::to_writer_pretty(&mut *w, self)?;
+            writeln!(w)
+        })
+    }
+}

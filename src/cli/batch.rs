@@ -1,0 +1,219 @@
+//! `greyhound-sim batch`, `merge` and `compare`: many races, shards, and
+//! design comparisons on common random numbers.
+
+use super::load_scenario;
+use greyhound_sim::batch::{CompareRow, Seeds, compare, merge, parse_shard, run_batch};
+use greyhound_sim::error::{InputError, SimError};
+use greyhound_sim::output::OutputDir;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Arguments of `greyhound-sim batch`.
+#[derive(clap::Args)]
+pub struct BatchArgs {
+    /// Scenario file (default: the embedded 525 m race at The Meadows).
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<PathBuf>,
+    /// Number of races, 1..=100000000 (seeds S, S+1, ...).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    races: u64,
+    /// First seed (default: the scenario's).
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// Worker threads (default: all cores), 1..=1024.
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    threads: Option<u64>,
+    /// Run only the I-th of K interleaved slices of the seeds (1 <= I <= K).
+    #[arg(long, value_name = "I/K")]
+    shard: Option<String>,
+    /// Output folder for results.csv, sections.csv, summary.json.
+    #[arg(long, value_name = "DIR", default_value = "batch-out")]
+    out: PathBuf,
+    /// Write into a non-empty output folder.
+    #[arg(long)]
+    force: bool,
+}
+
+fn threads(t: Option<u64>) -> usize {
+    t.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    )
+}
+
+/// Runs `batch`.
+pub fn run(args: &BatchArgs) -> Result<(), SimError> {
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let scenario = load_scenario(args.scenario.as_deref())?;
+    let out = OutputDir::prepare(&args.out, args.force)?;
+    let seeds = Seeds {
+        races: args.races,
+        first: args.seed.unwrap_or(scenario.simulation.seed),
+        shard,
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        // A second Ctrl-C while stopping is left to the default handler
+        // being unavailable: the flag is simply set again.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
+    }
+    let total = seeds.iter().count() as u64;
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = indicatif::ProgressBar::new(total);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("races {pos}/{len} {wide_bar} {per_sec} eta {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let started = std::time::Instant::now();
+    let run = run_batch(&scenario, seeds, threads(args.threads), &out, &stop, &|done| {
+        if let Some(b) = &bar {
+            b.set_position(done);
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let secs = started.elapsed().as_secs_f64();
+    println!(
+        "{} races in {secs:.1} s ({:.0} races/s){}",
+        run.races,
+        run.races as f64 / secs.max(1e-9),
+        if run.interrupted {
+            " - stopped early, summary covers these"
+        } else {
+            ""
+        }
+    );
+    println!("{:>4} {:>20} {:>20}", "box", "win share (95% CI)", "mean place");
+    for b in &run.summary.boxes {
+        println!(
+            "{:>4} {:>6.3} [{:.3}, {:.3}] {:>6.2} [{:.2}, {:.2}]",
+            b.box_number,
+            b.win_share.value,
+            b.win_share.lo,
+            b.win_share.hi,
+            b.mean_place.value,
+            b.mean_place.lo,
+            b.mean_place.hi
+        );
+    }
+    println!("files -> {}", out.path().display());
+    Ok(())
+}
+
+/// Arguments of `greyhound-sim merge`.
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// Shard folders written by `batch --shard`.
+    #[arg(value_name = "DIR", required = true)]
+    dirs: Vec<PathBuf>,
+    /// Output folder for the merged results.
+    #[arg(long, value_name = "DIR", default_value = "batch-merged")]
+    out: PathBuf,
+    /// Write into a non-empty output folder.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Runs `merge`.
+pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
+    for d in &args.dirs {
+        if !d.is_dir() {
+            return Err(InputError::file(d.display().to_string(), "no such batch folder").into());
+        }
+    }
+    let out = OutputDir::prepare(&args.out, args.force)?;
+    let dirs: Vec<&std::path::Path> = args.dirs.iter().map(PathBuf::as_path).collect();
+    let s = merge(&dirs, &out)?;
+    println!(
+        "{} races from {} folders -> {}",
+        s.races,
+        dirs.len(),
+        out.path().display()
+    );
+    Ok(())
+}
+
+/// Arguments of `greyhound-sim compare`.
+#[derive(clap::Args)]
+pub struct CompareArgs {
+    /// Scenario A.
+    #[arg(value_name = "A.toml")]
+    a: PathBuf,
+    /// Scenario B.
+    #[arg(value_name = "B.toml")]
+    b: PathBuf,
+    /// Races per scenario (the same seeds for both), 1..=10000000.
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    races: u64,
+    /// First seed (default: A's).
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    threads: Option<u64>,
+    /// Output folder for compare.md, compare.json, compare.png.
+    #[arg(long, value_name = "DIR", default_value = "compare-out")]
+    out: PathBuf,
+    /// Write into a non-empty output folder.
+    #[arg(long)]
+    force: bool,
+}
+
+fn table(rows: &[CompareRow]) -> String {
+    let mut s = String::from("| metric | A | B | B - A | 95 % CI |\n|---|---|---|---|---|\n");
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {:.4} | {:.4} | {:+.4} | [{:+.4}, {:+.4}] |\n",
+            r.metric, r.a, r.b, r.difference.value, r.difference.lo, r.difference.hi
+        ));
+    }
+    s
+}
+
+/// Runs `compare`.
+pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
+    let a = load_scenario(Some(&args.a))?;
+    let b = load_scenario(Some(&args.b))?;
+    if a.runners.count != b.runners.count {
+        return Err(InputError::field(
+            args.b.display().to_string(),
+            "runners.count",
+            format!(
+                "{} runners against {} in {}",
+                b.runners.count,
+                a.runners.count,
+                args.a.display()
+            ),
+            "the same number of runners in both scenarios",
+        )
+        .into());
+    }
+    let out = OutputDir::prepare(&args.out, args.force)?;
+    let first = args.seed.unwrap_or(a.simulation.seed);
+    let rows = compare(&a, &b, args.races, first, threads(args.threads))?;
+    let md = format!(
+        "# {} (A) vs {} (B)\n\n{} races each on seeds {first}..{} (common random numbers).\n\n{}",
+        a.name,
+        b.name,
+        args.races,
+        first + args.races - 1,
+        table(&rows)
+    );
+    print!("{md}");
+    out.write_with("compare.md", |w| w.write_all(md.as_bytes()))?;
+    out.write_with("compare.json", |w| {
+        let doc =
+            serde_json::json!({ "a": a.name, "b": b.name, "races": args.races, "first_seed": first, "rows": rows });
+        serde_json::to_writer_pretty(&mut *w, &doc)?;
+        writeln!(w)
+    })?;
+    greyhound_sim::plots::write_compare_plot(out.path(), &format!("{} vs {}", a.name, b.name), &rows)?;
+    println!("files -> {}", out.path().display());
+    Ok(())
+}

@@ -1,0 +1,196 @@
+//! `batch`, `merge` and `compare`: results independent of the thread count,
+//! shards that merge into the single-machine run, a comparison of a scenario
+//! with itself, the example design pairs, and bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("greyhound-sim-batch-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A short race (100 m) so debug-build tests stay quick.
+fn short_scenario(dir: &Path) -> PathBuf {
+    let file = dir.join("short.toml");
+    std::fs::write(&file, DEFAULT.replacen("distance = 525.0 ", "distance = 100.0 ", 1)).unwrap();
+    file
+}
+
+fn ok(o: Output) -> Output {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap()
+}
+
+#[test]
+fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
+    let dir = scratch("threads");
+    let sc = short_scenario(&dir);
+    let batch = |out: &str, extra: &[&str]| {
+        ok(bin()
+            .args(["batch", "--races", "10", "--seed", "40", "--scenario"])
+            .arg(&sc)
+            .arg("--out")
+            .arg(dir.join(out))
+            .args(extra)
+            .output()
+            .unwrap())
+    };
+    batch("t1", &["--threads", "1"]);
+    batch("t2", &["--threads", "2"]);
+    for f in ["results.csv", "sections.csv", "summary.json"] {
+        assert_eq!(
+            read(&dir.join("t1").join(f)),
+            read(&dir.join("t2").join(f)),
+            "{f}: 1 vs 2 threads"
+        );
+    }
+    let results = read(&dir.join("t1/results.csv"));
+    assert_eq!(results.lines().count(), 1 + 10 * 8);
+    assert!(results.starts_with(
+        "seed,box,place,finish_time_s,top_speed_mps,bumps,checks,max_abs_yaw_rate,first_bend_bumps,first_bend_checks\n40,1,"
+    ));
+    assert_eq!(read(&dir.join("t1/sections.csv")).lines().count(), 1 + 10 * 4);
+    let summary: serde_json::Value = serde_json::from_str(&read(&dir.join("t1/summary.json"))).unwrap();
+    assert_eq!(summary["races"], 10);
+    assert_eq!(summary["complete"], true);
+    let shares: f64 = summary["boxes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["win_share"]["value"].as_f64().unwrap())
+        .sum();
+    assert!((shares - 1.0).abs() < 1e-12, "win shares sum to 1");
+    // Two interleaved shards, merged, equal the single run byte for byte.
+    batch("s1", &["--shard", "1/2"]);
+    batch("s2", &["--shard", "2/2"]);
+    assert_eq!(read(&dir.join("s1/results.csv")).lines().count(), 1 + 5 * 8);
+    ok(bin()
+        .arg("merge")
+        .arg(dir.join("s2"))
+        .arg(dir.join("s1"))
+        .arg("--out")
+        .arg(dir.join("merged"))
+        .output()
+        .unwrap());
+    for f in ["results.csv", "sections.csv", "summary.json"] {
+        assert_eq!(
+            read(&dir.join("t1").join(f)),
+            read(&dir.join("merged").join(f)),
+            "{f}: merged shards"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn compare_with_itself_is_zero_and_the_design_pairs_run() {
+    let dir = scratch("compare");
+    let sc = short_scenario(&dir);
+    ok(bin()
+        .arg("compare")
+        .arg(&sc)
+        .arg(&sc)
+        .args(["--races", "6", "--out"])
+        .arg(dir.join("self"))
+        .output()
+        .unwrap());
+    let json: serde_json::Value = serde_json::from_str(&read(&dir.join("self/compare.json"))).unwrap();
+    let rows = json["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 8 + 5);
+    for r in rows {
+        let d = &r["difference"];
+        assert_eq!(d["value"].as_f64().unwrap(), 0.0, "{}", r["metric"]);
+        assert!(d["lo"].as_f64().unwrap() <= 0.0 && d["hi"].as_f64().unwrap() >= 0.0);
+    }
+    assert!(dir.join("self/compare.md").is_file());
+    let png = image::open(dir.join("self/compare.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (1200, 800));
+    // The shipped design pairs are valid scenarios that differ where they say.
+    for (a, b, field) in [
+        (
+            "design-transition-none",
+            "design-transition-clothoid",
+            "easement_length",
+        ),
+        ("design-lure-default", "design-lure-plus5", "target_separation"),
+        ("design-boxes-angled", "design-boxes-aligned", "angle"),
+    ] {
+        let (ta, tb) = (
+            read(Path::new(&format!("assets/scenarios/{a}.toml"))),
+            read(Path::new(&format!("assets/scenarios/{b}.toml"))),
+        );
+        let line = |t: &str| t.lines().find(|l| l.starts_with(field)).unwrap().to_string();
+        assert_ne!(line(&ta), line(&tb), "{a} vs {b}");
+        for f in [a, b] {
+            ok(bin()
+                .args(["scenario", "--check"])
+                .arg(format!("assets/scenarios/{f}.toml"))
+                .output()
+                .unwrap());
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn bad_batch_input_is_exit_code_2() {
+    let dir = scratch("bad");
+    let file = dir.join("not-a-dir");
+    std::fs::write(&file, "x").unwrap();
+    let cases: Vec<Vec<String>> = vec![
+        vec!["batch".into(), "--races".into(), "0".into()],
+        vec![
+            "batch".into(),
+            "--races".into(),
+            "4".into(),
+            "--shard".into(),
+            "3/2".into(),
+        ],
+        vec![
+            "batch".into(),
+            "--races".into(),
+            "4".into(),
+            "--shard".into(),
+            "0/2".into(),
+        ],
+        vec![
+            "batch".into(),
+            "--races".into(),
+            "4".into(),
+            "--scenario".into(),
+            "missing.toml".into(),
+        ],
+        vec![
+            "batch".into(),
+            "--races".into(),
+            "4".into(),
+            "--out".into(),
+            file.display().to_string(),
+        ],
+        vec!["merge".into(), dir.join("nope").display().to_string()],
+    ];
+    for args in cases {
+        let o = bin().args(&args).current_dir(&dir).output().unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
