@@ -155,7 +155,7 @@ fn a_crowded_start_records_bumps() {
     let mut s = default_scenario();
     s.boxes.spacing = 0.72;
     s.boxes.angle = 20.0;
-    s.model.avoidance_gain = 0.5;
+    s.model.avoidance_gain = 0.2;
     let dir = scratch("crowded");
     run_into(Race::new(&s), &s, &dir).unwrap();
     let events = read(&dir, "events.csv");
@@ -306,7 +306,7 @@ fn swerve(
     for (b, k, mut f) in &mut q {
         let on = b.0 == 1 && k.started && (2.0..3.0).contains(&clock.time);
         f.0 = if on {
-            DVec2::new(0.0, -3.0 * clock.dt)
+            DVec2::new(0.0, -6.0 * clock.dt)
         } else {
             DVec2::ZERO
         };
