@@ -9,8 +9,8 @@
 //!   golden-image test (never done by the test itself).
 //! - `bench`: the speed benchmarks: criterion's `race_525` (one default race
 //!   without files; target <= 10 ms CPU per race on the 2-core reference
-//!   machine) and a timed release run of `greyhound-sim race` with all its
-//!   per-tick files.
+//!   machine), a timed release run of `greyhound-sim race` with all its
+//!   per-tick files, and a 1,000-race `greyhound-sim batch` (races/s).
 
 use std::process::{Command, ExitCode};
 
@@ -76,6 +76,16 @@ fn bench() -> Result<(), String> {
         bytes as f64 / 1e6
     );
     let _ = std::fs::remove_dir_all(&dir);
+    // Batch throughput: the races/s line comes from the command itself.
+    let status = Command::new(exe)
+        .args(["batch", "--races", "1000", "--force", "--out"])
+        .arg(&dir)
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    let _ = std::fs::remove_dir_all(&dir);
+    if !status.success() {
+        return Err(format!("the timed batch failed ({status})"));
+    }
     Ok(())
 }
 
