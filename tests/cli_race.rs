@@ -103,3 +103,21 @@ fn race_rejects_bad_input_with_exit_code_2() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("nope.toml"));
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_closed_output_pipe_ends_quietly() {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = bin()
+        .args(["inspect", "--watch", "box:1", "--from", "0", "--to", "30"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 64];
+    child.stdout.as_mut().unwrap().read_exact(&mut first).unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}

@@ -79,7 +79,7 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         b.finish_and_clear();
     }
     let secs = started.elapsed().as_secs_f64();
-    println!(
+    outln!(
         "{} races in {secs:.1} s ({:.0} races/s){}",
         run.races,
         run.races as f64 / secs.max(1e-9),
@@ -89,9 +89,9 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
             ""
         }
     );
-    println!("{:>4} {:>20} {:>20}", "box", "win share (95% CI)", "mean place");
+    outln!("{:>4} {:>20} {:>20}", "box", "win share (95% CI)", "mean place");
     for b in &run.summary.boxes {
-        println!(
+        outln!(
             "{:>4} {:>6.3} [{:.3}, {:.3}] {:>6.2} [{:.2}, {:.2}]",
             b.box_number,
             b.win_share.value,
@@ -102,7 +102,7 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
             b.mean_place.hi
         );
     }
-    println!("files -> {}", out.path().display());
+    outln!("files -> {}", out.path().display());
     Ok(())
 }
 
@@ -130,7 +130,7 @@ pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
     let out = OutputDir::prepare(&args.out, args.force)?;
     let dirs: Vec<&std::path::Path> = args.dirs.iter().map(PathBuf::as_path).collect();
     let s = merge(&dirs, &out)?;
-    println!(
+    outln!(
         "{} races from {} folders -> {}",
         s.races,
         dirs.len(),
@@ -205,7 +205,7 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
         first + args.races - 1,
         table(&rows)
     );
-    print!("{md}");
+    out!("{md}");
     out.write_with("compare.md", |w| w.write_all(md.as_bytes()))?;
     out.write_with("compare.json", |w| {
         let doc =
@@ -214,6 +214,6 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
         writeln!(w)
     })?;
     greyhound_sim::plots::write_compare_plot(out.path(), &format!("{} vs {}", a.name, b.name), &rows)?;
-    println!("files -> {}", out.path().display());
+    outln!("files -> {}", out.path().display());
     Ok(())
 }

@@ -151,7 +151,7 @@ pub fn run(args: &InspectArgs) -> Result<(), SimError> {
             .into());
         }
         run_to(&mut race, t1, "--from")?;
-        println!("tick,t,entity,x,y,speed,heading,yaw_rate,distance,rail_offset,section");
+        outln!("tick,t,entity,x,y,speed,heading,yaw_rate,distance,rail_offset,section");
         loop {
             for (label, v) in race.inspect(who) {
                 let k = &v["kinematics"];
@@ -159,7 +159,7 @@ pub fn run(args: &InspectArgs) -> Result<(), SimError> {
                 let l = &v["lure"];
                 let pick = |a: &Value, b: &Value| if a.is_null() { b.clone() } else { a.clone() };
                 let pos = pick(&k["position"], &l["position"]);
-                println!(
+                outln!(
                     "{},{:.4},{label},{},{},{},{},{},{},{},{}",
                     race.tick(),
                     race.time(),
@@ -191,19 +191,19 @@ pub fn run(args: &InspectArgs) -> Result<(), SimError> {
     let found = race.inspect(who);
     if args.json {
         let map: serde_json::Map<String, Value> = found.into_iter().collect();
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&Value::Object(map)).unwrap_or_default()
         );
         return Ok(());
     }
     for (label, v) in found {
-        println!("{label} at tick {} (t = {:.2} s)", race.tick(), race.time());
+        outln!("{label} at tick {} (t = {:.2} s)", race.tick(), race.time());
         let mut rows = Vec::new();
         flatten("", &v, &mut rows);
         let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
         for (k, v) in rows {
-            println!("  {k:<width$}  {v}");
+            outln!("  {k:<width$}  {v}");
         }
     }
     Ok(())

@@ -1,6 +1,31 @@
 //! Command-line front end (clap derive): one subcommand per job, each a thin
 //! layer over the library that turns errors into messages and exit codes.
 
+/// `println!` that ends the process quietly (exit 0) when standard output
+/// is a closed pipe (`greyhound-sim inspect ... | head`) instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+        }
+    }};
+}
+
+/// `print!` with the same closed-pipe handling as `outln!`.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = write!(std::io::stdout().lock(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+        }
+    }};
+}
+
 mod batch;
 mod frames;
 mod inspect;
@@ -94,10 +119,10 @@ pub fn run() -> i32 {
 
 fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {
     if args.print_default {
-        print!("{DEFAULT_SCENARIO_TOML}");
+        out!("{DEFAULT_SCENARIO_TOML}");
     } else if let Some(path) = &args.check {
         let s = load_scenario(Some(path))?;
-        println!(
+        outln!(
             "{}: valid scenario `{}` ({} runners, {} m)",
             path.display(),
             s.name,

@@ -82,15 +82,21 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         greyhound_sim::report::write_report(out.path())?;
     }
     print_table(&scenario.name, scenario.simulation.seed, &outcome);
-    println!("files -> {}", out.path().display());
+    outln!("files -> {}", out.path().display());
     video_error.map_or(Ok(()), Err)
 }
 
 fn print_table(name: &str, seed: u64, o: &RaceOutcome) {
-    println!("{name}, seed {seed}: {} ticks, {:.2} s simulated", o.ticks, o.time_s);
-    println!(
+    outln!("{name}, seed {seed}: {} ticks, {:.2} s simulated", o.ticks, o.time_s);
+    outln!(
         "{:>5} {:>4} {:>9} {:>8} {:>10} {:>6} {:>7}",
-        "place", "box", "time s", "margin", "top m/s", "bumps", "checks"
+        "place",
+        "box",
+        "time s",
+        "margin",
+        "top m/s",
+        "bumps",
+        "checks"
     );
     let mut rows: Vec<_> = o.runners.iter().collect();
     rows.sort_by_key(|r| (r.place.is_none(), r.place, r.box_number));
@@ -101,9 +107,12 @@ fn print_table(name: &str, seed: u64, o: &RaceOutcome) {
             (Some(t), Some(w)) => format!("+{:.3}", t - w),
             _ => "-".to_string(),
         };
-        println!(
+        outln!(
             "{place:>5} {:>4} {time:>9} {margin:>8} {:>10.2} {:>6} {:>7}",
-            r.box_number, r.top_speed_mps, r.bumps, r.checks
+            r.box_number,
+            r.top_speed_mps,
+            r.bumps,
+            r.checks
         );
     }
 }

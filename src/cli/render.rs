@@ -23,9 +23,9 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     }
     let (options, video_error) = args.frames.options();
     let frames = replay_folder(&args.dir, options)?;
-    println!("{frames} frames -> {}", args.dir.join("frames").display());
+    outln!("{frames} frames -> {}", args.dir.join("frames").display());
     if options.video {
-        println!("video -> {}", args.dir.join("race.mp4").display());
+        outln!("video -> {}", args.dir.join("race.mp4").display());
     }
     video_error.map_or(Ok(()), Err)
 }

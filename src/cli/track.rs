@@ -28,7 +28,7 @@ pub fn run(args: &TrackArgs) -> Result<(), SimError> {
     let track = Track::new(&scenario.track);
     let race = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
     write_track_files(&out, &track, &race)?;
-    println!(
+    outln!(
         "{}: lap {:.2} m at the running line, {} surface triangles, {} rail points -> {}",
         track.name(),
         track.lap(),

@@ -35,7 +35,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, SimError> {
         scenario.name, args.races, scenario.simulation.seed
     );
     let md = markdown(&title, &rows);
-    print!("{md}");
+    out!("{md}");
     out.write_with("validation.md", |w| w.write_all(md.as_bytes()))?;
     out.write_with("validation.json", |w| {
         let doc = serde_json::json!({
