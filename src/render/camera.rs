@@ -125,3 +125,46 @@ impl Camera {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn follow_is_smooth_and_catches_up() {
+        // The pack jumps 20 m sideways (e.g. the leader changes): the view
+        // moves there without a jump and settles within a few seconds.
+        let mut cam = Camera::new(
+            CameraKind::Follow,
+            (1280, 720),
+            (DVec2::splat(-100.0), DVec2::splat(100.0)),
+        );
+        let dt = 0.02;
+        let first = cam.view(DVec2::ZERO, dt);
+        assert_eq!(first.centre, DVec2::ZERO);
+        assert!((2.0 * first.half_extent.x - FOLLOW_WIDTH).abs() < 1e-9);
+        let target = DVec2::new(20.0, 0.0);
+        let mut last = first.centre;
+        let mut max_step: f64 = 0.0;
+        for _ in 0..250 {
+            let v = cam.view(target, dt);
+            max_step = max_step.max(v.centre.distance(last));
+            last = v.centre;
+        }
+        // Never more than 1 m per frame (50 m/s), no overshoot, settled after 5 s.
+        assert!(max_step < 1.0, "step {max_step}");
+        assert!(last.x <= 20.0 + 1e-6 && (last.x - 20.0).abs() < 0.05, "{last}");
+    }
+
+    #[test]
+    fn overview_fits_the_track() {
+        let mut cam = Camera::new(
+            CameraKind::Overview,
+            (1280, 720),
+            (DVec2::new(-100.0, -60.0), DVec2::new(100.0, 60.0)),
+        );
+        let v = cam.view(DVec2::ZERO, 0.02);
+        assert!(v.half_extent.x >= 100.0 && v.half_extent.y >= 60.0);
+        assert!((v.half_extent.x / v.half_extent.y - 1280.0 / 720.0).abs() < 1e-9);
+    }
+}
