@@ -96,6 +96,11 @@ fn intrusion(
         return (DVec2::ZERO, 0.0, 0.0);
     }
     let rel_v = nb.velocity - velocity;
+    let reach = radius + nb.radius + margin + rel_v.length() * horizon;
+    if nb.offset.length_squared() > reach * reach {
+        // Out of reach within the horizon: no intrusion possible.
+        return (DVec2::ZERO, 0.0, 0.0);
+    }
     let speed2 = rel_v.length_squared();
     let t = if speed2 > 1e-12 {
         (-nb.offset.dot(rel_v) / speed2).clamp(0.0, horizon)

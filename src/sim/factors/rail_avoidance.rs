@@ -13,7 +13,7 @@
 //!
 //! [`ModelSpec::rail_radius`]: crate::scenario::ModelSpec::rail_radius
 
-use crate::sim::components::{Kinematics, RaceClock, RaceParams, Runner, TrackEntity, TrackGeometry};
+use crate::sim::components::{Kinematics, RaceClock, RaceParams, RaceProgress, Runner, TrackEntity, TrackGeometry};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -29,12 +29,17 @@ pub fn rail_avoidance(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut runners: Query<(&Kinematics, &mut RailAvoidanceFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &RaceProgress, &mut RailAvoidanceFactor), With<Runner>>,
 ) {
     let m = &params.model;
     let rails = track.track.rails();
-    for (k, mut f) in &mut runners {
-        if !k.started {
+    let width = track.track.width();
+    for (k, progress, mut f) in &mut runners {
+        // The rail and fence are the curves n = 0 and n = width, so a runner
+        // farther than the radius from both has no rail point in range
+        // (a small allowance covers the sampling between points).
+        let clear = progress.rail_offset > m.rail_radius + 0.01 && width - progress.rail_offset > m.rail_radius + 0.01;
+        if !k.started || clear {
             f.0 = DVec2::ZERO;
             continue;
         }
