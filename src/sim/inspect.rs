@@ -6,7 +6,11 @@
 //! for every entity that has it, with no more code. Velocity factors are
 //! registered automatically by `add_factor`, under their factor names.
 
-use super::components::{BoxNumber, Character, Congestion, Kinematics, LureState, RaceProgress, Senses, VelocitySum};
+use super::Race;
+use super::components::{
+    BoxNumber, Character, Congestion, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Senses,
+    TrackEntity, TrackGeometry, VelocitySum,
+};
 use bevy_ecs::prelude::*;
 use bevy_ecs::world::EntityRef;
 use serde::Serialize;
@@ -81,4 +85,78 @@ impl InspectRegistry {
 /// The velocity sum as JSON, for the inspector.
 pub fn velocity_sum(e: &EntityRef) -> Option<Value> {
     e.get::<VelocitySum>().map(|v| serde_json::json!([v.0.x, v.0.y]))
+}
+
+/// Which entities [`Race::inspect`] shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EntitySelector {
+    /// The runner from this box.
+    Box(usize),
+    /// The lure.
+    Lure,
+    /// Every runner, then the lure.
+    All,
+}
+
+impl Race {
+    /// Makes component `C` inspectable under `name` (see [`Race::inspect`]).
+    pub fn register_inspect<C: Component + serde::Serialize>(&mut self, name: &'static str) -> &mut Self {
+        self.world.resource_mut::<InspectRegistry>().register::<C>(name);
+        self
+    }
+
+    /// Every inspectable component of the selected entities, as JSON
+    /// objects labelled `box:N` or `lure`, in box order then the lure.
+    pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
+        let registry = self.world.resource::<InspectRegistry>().clone();
+        let sections: Vec<&'static str> = {
+            let mut q = self.world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
+            q.single(&self.world)
+                .map(|t| t.track.sections().iter().map(|s| s.name).collect())
+                .unwrap_or_default()
+        };
+        let mut runners: Vec<(usize, Entity)> = self
+            .world
+            .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
+            .iter(&self.world)
+            .map(|(e, b)| (b.0, e))
+            .collect();
+        runners.sort_unstable();
+        let lure: Vec<Entity> = self
+            .world
+            .query_filtered::<Entity, With<Lure>>()
+            .iter(&self.world)
+            .collect();
+        let mut chosen: Vec<(String, Entity)> = Vec::new();
+        match selector {
+            EntitySelector::Box(n) => chosen.extend(
+                runners
+                    .iter()
+                    .filter(|r| r.0 == n)
+                    .map(|r| (format!("box:{}", r.0), r.1)),
+            ),
+            EntitySelector::Lure => chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e))),
+            EntitySelector::All => {
+                chosen.extend(runners.iter().map(|r| (format!("box:{}", r.0), r.1)));
+                chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e)));
+            }
+        }
+        let clock = *self.world.resource::<RaceClock>();
+        chosen
+            .into_iter()
+            .map(|(label, e)| {
+                let entity = self.world.entity(e);
+                let mut map = registry.inspect(&entity);
+                if let Some(p) = entity.get::<RaceProgress>() {
+                    map.insert("section".into(), sections.get(p.section).copied().unwrap_or("").into());
+                }
+                if let Some(sum) = velocity_sum(&entity) {
+                    map.insert("velocity_sum".into(), sum);
+                }
+                map.insert("tick".into(), clock.tick.into());
+                map.insert("t".into(), clock.time.into());
+                (label, serde_json::Value::Object(map))
+            })
+            .collect()
+    }
 }

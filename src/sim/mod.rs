@@ -23,13 +23,16 @@ pub mod factor;
 pub mod factors;
 pub mod inspect;
 pub mod lure;
+mod outcome;
 mod race;
 pub mod record;
 pub mod reduce;
 pub mod sense;
 
 pub use factor::{FactorRegistry, VelocityFactor};
-pub use race::{EntitySelector, Race, RaceOutcome, RunnerResult};
+pub use inspect::EntitySelector;
+pub use outcome::{RaceOutcome, RunnerResult};
+pub use race::Race;
 pub use record::{Recorder, TickSnapshot};
 
 use bevy_ecs::schedule::SystemSet;

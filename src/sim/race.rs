@@ -7,6 +7,7 @@ use super::factor::{FactorRegistry, VelocityFactor, accumulate};
 use super::factors::*;
 use super::inspect::InspectRegistry;
 use super::lure::drive_lure;
+use super::outcome::RaceOutcome;
 use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, record, snapshot};
 use super::reduce::{RuntimeFault, clear_sum, integrate};
 use super::sense::sense;
@@ -21,68 +22,15 @@ use glam::DVec2;
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rand_distr::{Distribution, Uniform};
-use serde::Serialize;
 use std::sync::Arc;
 
 /// Random stream of the per-runner stride variation (v7); box `k` uses word
 /// position `k·2^32` of it.
 pub const STRIDE_STREAM: u64 = 2;
 
-/// Which entities [`Race::inspect`] shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum EntitySelector {
-    /// The runner from this box.
-    Box(usize),
-    /// The lure.
-    Lure,
-    /// Every runner, then the lure.
-    All,
-}
-
-/// One runner's result.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunnerResult {
-    /// Box number.
-    #[serde(rename = "box")]
-    pub box_number: usize,
-    /// Runner name.
-    pub name: String,
-    /// Place, 1 = winner; `None` if it did not finish.
-    pub place: Option<usize>,
-    /// Finish time, s; `None` if it did not finish.
-    pub finish_time_s: Option<f64>,
-    /// Highest speed, m/s.
-    pub top_speed_mps: f64,
-    /// Bumps it took part in.
-    pub bumps: u32,
-    /// Checks it suffered.
-    pub checks: u32,
-    /// Largest |yaw rate| before finishing, rad/s.
-    pub max_abs_yaw_rate: f64,
-    /// Bumps and checks by section, in the track's section order
-    /// (`[bumps, checks]`).
-    #[serde(skip)]
-    pub by_section: [[u32; 2]; 4],
-}
-
-/// How a race went.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RaceOutcome {
-    /// Ticks simulated.
-    pub ticks: u64,
-    /// Race time at the end, s.
-    pub time_s: f64,
-    /// Winning time, s, if anyone finished.
-    pub winner_time_s: Option<f64>,
-    /// Runners in box order.
-    pub runners: Vec<RunnerResult>,
-    /// Whether every runner finished before the time limit.
-    pub all_finished: bool,
-}
-
 /// A race being simulated.
 pub struct Race {
-    world: World,
+    pub(super) world: World,
     schedule: Schedule,
     recorders: Vec<Box<dyn Recorder>>,
     started: bool,
@@ -293,12 +241,6 @@ impl Race {
         self
     }
 
-    /// Makes component `C` inspectable under `name` (see [`Race::inspect`]).
-    pub fn register_inspect<C: Component + serde::Serialize>(&mut self, name: &'static str) -> &mut Self {
-        self.world.resource_mut::<InspectRegistry>().register::<C>(name);
-        self
-    }
-
     /// Ticks completed so far.
     pub fn tick(&self) -> u64 {
         self.world.resource::<RaceClock>().tick
@@ -307,61 +249,6 @@ impl Race {
     /// Race time now, s.
     pub fn time(&self) -> f64 {
         self.world.resource::<RaceClock>().time
-    }
-
-    /// Every inspectable component of the selected entities, as JSON
-    /// objects labelled `box:N` or `lure`, in box order then the lure.
-    pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
-        let registry = self.world.resource::<InspectRegistry>().clone();
-        let sections: Vec<&'static str> = {
-            let mut q = self.world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
-            q.single(&self.world)
-                .map(|t| t.track.sections().iter().map(|s| s.name).collect())
-                .unwrap_or_default()
-        };
-        let mut runners: Vec<(usize, Entity)> = self
-            .world
-            .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
-            .iter(&self.world)
-            .map(|(e, b)| (b.0, e))
-            .collect();
-        runners.sort_unstable();
-        let lure: Vec<Entity> = self
-            .world
-            .query_filtered::<Entity, With<Lure>>()
-            .iter(&self.world)
-            .collect();
-        let mut chosen: Vec<(String, Entity)> = Vec::new();
-        match selector {
-            EntitySelector::Box(n) => chosen.extend(
-                runners
-                    .iter()
-                    .filter(|r| r.0 == n)
-                    .map(|r| (format!("box:{}", r.0), r.1)),
-            ),
-            EntitySelector::Lure => chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e))),
-            EntitySelector::All => {
-                chosen.extend(runners.iter().map(|r| (format!("box:{}", r.0), r.1)));
-                chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e)));
-            }
-        }
-        let clock = *self.world.resource::<RaceClock>();
-        chosen
-            .into_iter()
-            .map(|(label, e)| {
-                let entity = self.world.entity(e);
-                let mut map = registry.inspect(&entity);
-                if let Some(p) = entity.get::<RaceProgress>() {
-                    map.insert("section".into(), sections.get(p.section).copied().unwrap_or("").into());
-                }
-                if let Some(sum) = super::inspect::velocity_sum(&entity) {
-                    map.insert("velocity_sum".into(), sum);
-                }
-                map.insert("tick".into(), clock.tick.into());
-                map.insert("t".into(), clock.time.into());
-                (label, serde_json::Value::Object(map))
-            })
-            .collect()
     }
 
     /// Attaches a recorder; it sees every tick from tick 0.
@@ -505,49 +392,6 @@ impl Race {
             }
         }
         first
-    }
-
-    /// The results so far.
-    pub fn outcome(&mut self) -> RaceOutcome {
-        let clock = *self.world.resource::<RaceClock>();
-        let mut runners: Vec<(RunnerResult, Option<f64>)> = self
-            .world
-            .query_filtered::<(&Character, &RaceProgress, &Congestion), With<Runner>>()
-            .iter(&self.world)
-            .map(|(c, p, cong)| {
-                (
-                    RunnerResult {
-                        box_number: c.0.box_number,
-                        name: c.0.name.clone(),
-                        place: None,
-                        finish_time_s: p.finish_time,
-                        top_speed_mps: p.top_speed,
-                        bumps: cong.bumps,
-                        checks: cong.checks,
-                        max_abs_yaw_rate: p.max_abs_yaw_rate,
-                        by_section: cong.by_section,
-                    },
-                    p.finish_time,
-                )
-            })
-            .collect();
-        runners.sort_by_key(|r| r.0.box_number);
-        let mut order: Vec<(f64, usize)> = runners
-            .iter()
-            .filter_map(|(r, t)| t.map(|t| (t, r.box_number)))
-            .collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for (place, (_, b)) in order.iter().enumerate() {
-            runners[b - 1].0.place = Some(place + 1);
-        }
-        let all_finished = order.len() == runners.len();
-        RaceOutcome {
-            ticks: clock.tick,
-            time_s: clock.time,
-            winner_time_s: order.first().map(|o| o.0),
-            runners: runners.into_iter().map(|r| r.0).collect(),
-            all_finished,
-        }
     }
 }
 
