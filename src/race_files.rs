@@ -147,6 +147,23 @@ impl Recorder for RaceFiles {
     }
 }
 
+/// Runs `race` (built from `scenario`, other recorders attached as wished)
+/// with its CSV files streamed into `out` every `record_every` ticks, and
+/// writes `summary.json`, also after a runtime fault (marked incomplete,
+/// the files so far kept); returns the outcome or that fault.
+pub fn run_with_files(
+    mut race: crate::sim::Race,
+    scenario: &Scenario,
+    out: &OutputDir,
+    record_every: u32,
+) -> Result<RaceOutcome, SimError> {
+    race.add_recorder(Box::new(RaceFiles::create(out, record_every)?));
+    let result = race.run();
+    let outcome = race.outcome();
+    write_summary(out, scenario, &outcome, result.as_ref().err())?;
+    result.map(|_| outcome)
+}
+
 /// `summary.json`.
 #[derive(Debug, Serialize)]
 pub struct Summary<'a> {

@@ -191,7 +191,7 @@ pub fn simulate(
     work: &std::path::Path,
 ) -> Result<Vec<RaceFigures>, crate::error::SimError> {
     use crate::output::OutputDir;
-    use crate::race_files::{RaceFiles, write_scenario, write_summary};
+    use crate::race_files::{run_with_files, write_scenario};
     use crate::sim::Race;
     let mut out = Vec::new();
     for k in 0..races {
@@ -200,12 +200,7 @@ pub fn simulate(
         let dir = work.join(format!(".race-{}", s.simulation.seed));
         let folder = OutputDir::prepare(&dir, true)?;
         write_scenario(&folder, &s)?;
-        let mut race = Race::new(&s);
-        race.add_recorder(Box::new(RaceFiles::create(&folder, 1)?));
-        let result = race.run();
-        let outcome = race.outcome();
-        write_summary(&folder, &s, &outcome, result.as_ref().err())?;
-        result?;
+        run_with_files(Race::new(&s), &s, &folder, 1)?;
         out.push(RaceFigures::from_dir(&dir)?);
         std::fs::remove_dir_all(&dir).map_err(|e| crate::error::SimError::io(&dir, e))?;
     }

@@ -11,7 +11,7 @@
 
 use greyhound_sim::figures::RaceFigures;
 use greyhound_sim::output::OutputDir;
-use greyhound_sim::race_files::{RaceFiles, write_scenario, write_summary};
+use greyhound_sim::race_files::{run_with_files, write_scenario};
 use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
 use greyhound_sim::sim::Race;
 use std::path::PathBuf;
@@ -26,10 +26,7 @@ fn race_dir(seed: u64) -> PathBuf {
     scenario.simulation.seed = seed;
     let out = OutputDir::prepare(&dir, false).unwrap();
     write_scenario(&out, &scenario).unwrap();
-    let mut race = Race::new(&scenario);
-    race.add_recorder(Box::new(RaceFiles::create(&out, 1).unwrap()));
-    let outcome = race.run().expect("the default race runs");
-    write_summary(&out, &scenario, &outcome, None).unwrap();
+    run_with_files(Race::new(&scenario), &scenario, &out, 1).expect("the default race runs");
     dir
 }
 

@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 use greyhound_sim::output::OutputDir;
-use greyhound_sim::race_files::{RaceFiles, write_scenario, write_summary};
+use greyhound_sim::race_files::{run_with_files, write_scenario};
 use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario, parse_str};
 use greyhound_sim::sim::components::{Kinematics, Runner};
 use greyhound_sim::sim::{Race, VelocityFactor};
@@ -20,16 +20,10 @@ fn default_scenario() -> Scenario {
 }
 
 /// Runs `race` on `scenario` into `dir` the way the CLI does.
-fn run_into(mut race: Race, scenario: &Scenario, dir: &Path) -> Result<(), greyhound_sim::error::SimError> {
+fn run_into(race: Race, scenario: &Scenario, dir: &Path) -> Result<(), greyhound_sim::error::SimError> {
     let out = OutputDir::prepare(dir, true).unwrap();
     write_scenario(&out, scenario).unwrap();
-    race.add_recorder(Box::new(
-        RaceFiles::create(&out, scenario.outputs.record_every).unwrap(),
-    ));
-    let result = race.run();
-    let outcome = race.outcome();
-    write_summary(&out, scenario, &outcome, result.as_ref().err()).unwrap();
-    result.map(|_| ())
+    run_with_files(race, scenario, &out, scenario.outputs.record_every).map(|_| ())
 }
 
 fn read(dir: &Path, name: &str) -> String {

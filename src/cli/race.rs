@@ -4,7 +4,7 @@ use super::frames::FrameArgs;
 use super::load_scenario;
 use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
-use greyhound_sim::race_files::{RaceFiles, write_scenario, write_summary};
+use greyhound_sim::race_files::{run_with_files, write_scenario};
 use greyhound_sim::render::{FrameRecorder, Replay};
 use greyhound_sim::sim::{Race, RaceOutcome};
 use std::path::PathBuf;
@@ -65,7 +65,6 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     let out = OutputDir::prepare(&dir, args.force)?;
     write_scenario(&out, &scenario)?;
     let mut race = Race::new(&scenario);
-    race.add_recorder(Box::new(RaceFiles::create(&out, scenario.outputs.record_every)?));
     let mut video_error = None;
     if args.frames {
         let (options, error) = args.frame_args.options();
@@ -73,10 +72,7 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         let replay = Replay::new(&out, &scenario, options, scenario.simulation.time_limit)?;
         race.add_recorder(Box::new(FrameRecorder::new(replay)));
     }
-    let result = race.run();
-    let outcome = race.outcome();
-    write_summary(&out, &scenario, &outcome, result.as_ref().err())?;
-    result?;
+    let outcome = run_with_files(race, &scenario, &out, scenario.outputs.record_every)?;
     if !args.no_plots {
         greyhound_sim::plots::write_plots(out.path(), args.focus_box)?;
         greyhound_sim::report::write_report(out.path())?;

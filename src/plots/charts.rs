@@ -133,18 +133,8 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
         file.commit()
     };
     draw("paths.png", &|area| {
-        let pts: Vec<(f64, f64)> = track
-            .rails()
-            .points()
-            .iter()
-            .map(|p| (p.position.x, p.position.y))
-            .collect();
-        let (x0, x1) = pts
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-        let (y0, y1) = pts
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+        let (lo, hi) = track.rails().bounds();
+        let (x0, x1, y0, y1) = (lo.x, hi.x, lo.y, hi.y);
         let mut chart = ChartBuilder::on(area)
             .caption(title("Paths (Fig. 1)"), ("sans-serif", 26))
             .margin(20)

@@ -188,12 +188,7 @@ impl Replay {
         let (tx, rx) = sync_channel(2);
         let size = options.size;
         let thread = std::thread::spawn(move || encode_loop(rx, frames_dir, size, ffmpeg));
-        let mut lo = DVec2::splat(f64::MAX);
-        let mut hi = DVec2::splat(f64::MIN);
-        for p in track.rails().points() {
-            lo = lo.min(p.position);
-            hi = hi.max(p.position);
-        }
+        let (lo, hi) = track.rails().bounds();
         let total = (expected_time * f64::from(options.fps)).floor() as u64 + 1;
         let progress = std::io::stderr().is_terminal().then(|| {
             let bar = indicatif::ProgressBar::new(total);

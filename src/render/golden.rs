@@ -53,12 +53,7 @@ pub fn golden_frame() -> Result<Vec<u8>, SimError> {
         runners,
         trails,
     };
-    let mut lo = DVec2::splat(f64::MAX);
-    let mut hi = DVec2::splat(f64::MIN);
-    for p in track.rails().points() {
-        lo = lo.min(p.position);
-        hi = hi.max(p.position);
-    }
+    let (lo, hi) = track.rails().bounds();
     let mut camera = Camera::new(CameraKind::Overview, GOLDEN_SIZE, (lo, hi));
     let view = camera.view(DVec2::ZERO, 0.02);
     let mut renderer = FrameRenderer::new(GOLDEN_SIZE.0, GOLDEN_SIZE.1, &track_mesh(&track, &layout))?;

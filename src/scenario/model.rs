@@ -6,7 +6,7 @@
 //! reproduce"). Each field says what it scales, its unit, and why it has its
 //! default. The section may be left out: every field then takes its default.
 
-use super::validate::{Interval, Problem, in_range};
+use super::validate::{Interval, Problem, in_range, problem};
 use serde::{Deserialize, Serialize};
 
 /// Calibrated constants of the runner model (v1-v8) and the congestion
@@ -285,11 +285,11 @@ pub(crate) fn validate_model(m: &ModelSpec) -> Result<(), Problem> {
         Interval::open_closed(0.0, 5.0, "s"),
     )?;
     if m.sight_max < m.sight_min {
-        return Err(Problem {
-            field: "model.sight_max".into(),
-            message: format!("{} m is below model.sight_min ({} m)", m.sight_max, m.sight_min),
-            allowed: format!("[{}, 100] m", m.sight_min),
-        });
+        return Err(problem(
+            "model.sight_max",
+            format!("{} m is below model.sight_min ({} m)", m.sight_max, m.sight_min),
+            format!("[{}, 100] m", m.sight_min),
+        ));
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! The `[render]` section: how replays look. Rug colours are data, so
 //! another jurisdiction's colours are a file edit.
 
-use super::validate::Problem;
+use super::validate::{Problem, problem};
 use serde::{Deserialize, Serialize};
 
 /// Pattern of a rug.
@@ -91,11 +91,7 @@ pub fn parse_colour(text: &str) -> Option<[u8; 3]> {
 /// Checks the colours and the trail length.
 pub(crate) fn validate_render(r: &RenderSpec) -> Result<(), Problem> {
     if r.rugs.is_empty() {
-        return Err(Problem {
-            field: "render.rugs".into(),
-            message: "no rugs given".into(),
-            allowed: "at least one rug".into(),
-        });
+        return Err(problem("render.rugs", "no rugs given", "at least one rug"));
     }
     for (i, rug) in r.rugs.iter().enumerate() {
         for (name, value) in [
@@ -104,11 +100,11 @@ pub(crate) fn validate_render(r: &RenderSpec) -> Result<(), Problem> {
             ("number", &rug.number),
         ] {
             if parse_colour(value).is_none() {
-                return Err(Problem {
-                    field: format!("render.rugs[{i}].{name}"),
-                    message: format!("`{value}` is not a colour"),
-                    allowed: "#rrggbb (hexadecimal)".into(),
-                });
+                return Err(problem(
+                    &format!("render.rugs[{i}].{name}"),
+                    format!("`{value}` is not a colour"),
+                    "#rrggbb (hexadecimal)",
+                ));
             }
         }
     }

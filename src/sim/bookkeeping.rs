@@ -39,13 +39,7 @@ pub fn track_progress(
     let track = &track.track;
     let mut all = true;
     for (k, mut p) in &mut runners {
-        let s = p.s;
-        let section = track.section_at(s);
-        p.section = track
-            .sections()
-            .iter()
-            .position(|x| x.start == section.start)
-            .unwrap_or(0);
+        p.section = track.section_index_at(p.s);
         p.top_speed = p.top_speed.max(k.speed);
         if p.finish_time.is_none() {
             p.max_abs_yaw_rate = p.max_abs_yaw_rate.max(k.yaw_rate.abs());

@@ -14,7 +14,7 @@ use super::sense::sense;
 use super::{AccumulateSlot, RaceSystems, ReduceSystems};
 use crate::error::SimError;
 use crate::scenario::{Scenario, resolve_runners};
-use crate::track::{RaceLayout, Track, TrackCoord};
+use crate::track::{RaceLayout, Track};
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleConfigs, SingleThreadedExecutor};
 use bevy_ecs::system::ScheduleSystem;
@@ -101,7 +101,7 @@ impl Race {
                 RaceProgress {
                     s: b.coord.s,
                     rail_offset: b.coord.n,
-                    section: track_section(&track, b.coord),
+                    section: track.section_index_at(b.coord.s),
                     track_direction: track.line().pose(b.coord.s).direction,
                     ..Default::default()
                 },
@@ -393,13 +393,4 @@ impl Race {
         }
         first
     }
-}
-
-fn track_section(track: &Track, c: TrackCoord) -> usize {
-    let section = track.section_at(c.s);
-    track
-        .sections()
-        .iter()
-        .position(|s| s.start == section.start)
-        .unwrap_or(0)
 }

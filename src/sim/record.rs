@@ -107,12 +107,12 @@ pub fn snapshot(world: &mut World) {
     snap.tick = clock.tick;
     snap.time = clock.time;
     let registry = world.resource::<FactorRegistry>().clone();
-    let sections: Vec<&'static str> = {
-        let mut q = world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
-        q.single(world)
-            .map(|t| t.track.sections().iter().map(|s| s.name).collect())
-            .unwrap_or_default()
-    };
+    let track = world
+        .query_filtered::<&TrackGeometry, With<TrackEntity>>()
+        .single(world)
+        .map(|t| std::sync::Arc::clone(&t.track))
+        .ok();
+    let sections = track.as_ref().map_or(&[][..], |t| t.sections());
     let mut entities: Vec<(usize, Entity)> = world
         .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
         .iter(world)
@@ -132,7 +132,7 @@ pub fn snapshot(world: &mut World) {
         row.yaw_rate = k.yaw_rate;
         row.distance = p.distance;
         row.rail_offset = p.rail_offset;
-        row.section = sections.get(p.section).copied().unwrap_or("");
+        row.section = sections.get(p.section).map_or("", |s| s.name);
         row.finished = p.finish_time.is_some();
         row.factors.clear();
         row.factors.extend(

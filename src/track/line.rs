@@ -163,22 +163,39 @@ impl RunningLine {
         if best.0 == f64::MAX {
             return None;
         }
-        let mut s = best.1;
+        let (s, pose, _) = self.newton(p, best.1, 12, 1e-11);
+        self.coord_on_band(p, s, &pose)
+    }
+
+    /// Newton's method on `(p − P(s))·T(s) = 0` from `s`, at most
+    /// `iterations` steps: the last `s`, its pose, and whether the last step
+    /// was below `tolerance` (m).
+    fn newton(&self, p: DVec2, mut s: f64, iterations: usize, tolerance: f64) -> (f64, Pose, bool) {
         let mut pose = self.pose(s);
-        for _ in 0..12 {
+        for _ in 0..iterations {
             let d = p - pose.point;
             let g = d.dot(pose.tangent());
             let dg = -1.0 + pose.curvature * d.dot(pose.inward());
             let step = g / dg;
             s = self.wrap(s - step);
             pose = self.pose(s);
-            if step.abs() < 1e-11 {
-                break;
+            if step.abs() < tolerance {
+                return (s, pose, true);
             }
         }
+        (s, pose, false)
+    }
+
+    /// Whether lateral offset `n` (m) is on the band that projects.
+    fn on_band(&self, n: f64) -> bool {
+        (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n)
+    }
+
+    /// Track coordinates of `p` whose foot point is at `s` with `pose`, if
+    /// `p` is on the band.
+    fn coord_on_band(&self, p: DVec2, s: f64, pose: &Pose) -> Option<TrackCoord> {
         let n = self.offset - (p - pose.point).dot(pose.inward());
-        let on_band = (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n);
-        on_band.then_some(TrackCoord { s, n })
+        self.on_band(n).then_some(TrackCoord { s, n })
     }
 
     /// Like [`Self::to_track`], but Newton starts from `s_guess` (where the
@@ -207,7 +224,7 @@ impl RunningLine {
                 let n = self.offset - left;
                 // A straight's line also passes the far side of the track:
                 // only a foot point on the band counts.
-                if (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n) {
+                if self.on_band(n) {
                     let coord = TrackCoord {
                         s: self.wrap(seg.s0 + u.clamp(0.0, seg.length)),
                         n,
@@ -216,20 +233,9 @@ impl RunningLine {
                 }
             }
         }
-        let mut s = self.wrap(s_guess);
-        let mut pose = self.pose(s);
-        for _ in 0..6 {
-            let d = p - pose.point;
-            let g = d.dot(pose.tangent());
-            let dg = -1.0 + pose.curvature * d.dot(pose.inward());
-            let step = g / dg;
-            s = self.wrap(s - step);
-            pose = self.pose(s);
-            if step.abs() < 1e-10 {
-                let n = self.offset - (p - pose.point).dot(pose.inward());
-                let on_band = (-PROJECTION_MARGIN..=self.width + PROJECTION_MARGIN).contains(&n);
-                return on_band.then_some((TrackCoord { s, n }, pose.direction));
-            }
+        let (s, pose, converged) = self.newton(p, self.wrap(s_guess), 6, 1e-10);
+        if converged {
+            return self.coord_on_band(p, s, &pose).map(|c| (c, pose.direction));
         }
         let c = self.to_track(p)?;
         Some((c, self.pose(c.s).direction))

@@ -114,9 +114,13 @@ impl Track {
 
     /// The section containing running-line `s` (wrapped to one lap).
     pub fn section_at(&self, s: f64) -> &Section {
+        &self.sections[self.section_index_at(s)]
+    }
+
+    /// Index into [`Track::sections`] of the section containing `s`.
+    pub fn section_index_at(&self, s: f64) -> usize {
         let s = self.line.wrap(s);
-        let i = self.sections.partition_point(|sec| sec.start <= s).saturating_sub(1);
-        &self.sections[i]
+        self.sections.partition_point(|sec| sec.start <= s).saturating_sub(1)
     }
 
     /// The camber profile along one lap (`s` in `[0, lap]`, unwrapped).

@@ -85,11 +85,11 @@ impl Rails {
             .enumerate()
             .map(|(i, p)| (i as u32, p.position, 0.0))
             .collect();
-        let (mut min, mut max) = (DVec2::splat(f64::MAX), DVec2::splat(f64::MIN));
-        for p in &points {
-            min = min.min(p.position);
-            max = max.max(p.position);
-        }
+        let (min, max) = points
+            .iter()
+            .fold((DVec2::splat(f64::MAX), DVec2::splat(f64::MIN)), |(lo, hi), p| {
+                (lo.min(p.position), hi.max(p.position))
+            });
         let index = UniformGrid::build(min - CELL, max + CELL, CELL, &entries);
         Self {
             points,
@@ -102,6 +102,15 @@ impl Rails {
     /// race order from `s = 0`.
     pub fn points(&self) -> &[RailPoint] {
         &self.points
+    }
+
+    /// Smallest and largest corner of the box around every point, m.
+    pub fn bounds(&self) -> (DVec2, DVec2) {
+        self.points
+            .iter()
+            .fold((DVec2::splat(f64::MAX), DVec2::splat(f64::MIN)), |(lo, hi), p| {
+                (lo.min(p.position), hi.max(p.position))
+            })
     }
 
     /// Actual spacing of `rail`'s points along the rail, m.
