@@ -78,56 +78,62 @@ pub fn congestion(
         ),
         With<Runner>,
     >,
+    mut scratch: Local<CongestionScratch>,
 ) {
     let track = &track.track;
-    let mut field: Vec<(usize, DVec2, f64, f64, &'static str)> = runners
-        .iter()
-        .map(|(b, c, k, p, _, _)| {
-            (
-                b.0,
-                k.position,
-                c.0.body_radius,
-                p.distance,
-                track.sections()[p.section].name,
-            )
-        })
-        .collect();
-    field.sort_by_key(|f| f.0);
+    let CongestionScratch {
+        field,
+        contacts,
+        bumped,
+        checks,
+    } = &mut *scratch;
+    field.clear();
+    field.extend(runners.iter().map(|(b, c, k, p, _, _)| FieldEntry {
+        box_number: b.0,
+        position: k.position,
+        radius: c.0.body_radius,
+        distance: p.distance,
+        section: p.section,
+    }));
+    field.sort_unstable_by_key(|f| f.box_number);
 
-    // Bumps: pairs in contact now, in box order.
-    let mut contacts = Vec::new();
+    // Bumps: pairs in contact now, in box order. Pairs farther apart than
+    // their radii are cut before the parry test.
+    contacts.clear();
     for (i, a) in field.iter().enumerate() {
         for b in &field[i + 1..] {
-            if bodies_overlap(b.1 - a.1, a.2, b.2) {
-                contacts.push((a.0, b.0));
+            let offset = b.position - a.position;
+            let reach = a.radius + b.radius;
+            if offset.length_squared() < reach * reach && bodies_overlap(offset, a.radius, b.radius) {
+                contacts.push((a.box_number, b.box_number));
             }
         }
     }
-    let mut bumped: Vec<usize> = Vec::new();
-    for &(a, b) in &contacts {
+    bumped.clear();
+    for &(a, b) in contacts.iter() {
         if !log.contacts.contains(&(a, b)) {
-            let fa = field.iter().find(|f| f.0 == a).expect("a is in the field");
-            let fb = field.iter().find(|f| f.0 == b).expect("b is in the field");
+            let fa = field.iter().find(|f| f.box_number == a).expect("a is in the field");
+            let fb = field.iter().find(|f| f.box_number == b).expect("b is in the field");
             log.events.push(CongestionEvent {
                 tick: clock.tick,
                 time: clock.time,
                 kind: EventKind::Bump,
                 box_a: a,
                 box_b: Some(b),
-                position: 0.5 * (fa.1 + fb.1),
-                distance: fa.3,
-                section: fa.4,
+                position: 0.5 * (fa.position + fb.position),
+                distance: fa.distance,
+                section: track.sections()[fa.section].name,
             });
             log.bumps += 1;
             bumped.extend([a, b]);
         }
     }
-    log.contacts = contacts;
+    log.contacts.clone_from(contacts);
 
     // Checks, one runner at a time, then sorted into box order.
     let m = &params.model;
     let window = ((m.check_window / clock.dt).round() as usize).max(1);
-    let mut checks = Vec::new();
+    checks.clear();
     for (b, _, k, p, avoid, mut cong) in &mut runners {
         let new_bumps = bumped.iter().filter(|&&x| x == b.0).count() as u32;
         cong.bumps += new_bumps;
@@ -172,5 +178,27 @@ pub fn congestion(
     }
     checks.sort_by_key(|e| e.box_a);
     log.checks += checks.len() as u32;
-    log.events.extend(checks);
+    log.events.extend_from_slice(checks);
+}
+
+/// One runner as the congestion detector sees it.
+#[derive(Debug, Clone, Copy)]
+struct FieldEntry {
+    box_number: usize,
+    /// m.
+    position: DVec2,
+    /// Body radius, m.
+    radius: f64,
+    /// Distance run, m.
+    distance: f64,
+    section: usize,
+}
+
+/// Buffers [`congestion`] reuses from tick to tick.
+#[derive(Debug, Default)]
+pub struct CongestionScratch {
+    field: Vec<FieldEntry>,
+    contacts: Vec<(usize, usize)>,
+    bumped: Vec<usize>,
+    checks: Vec<CongestionEvent>,
 }

@@ -17,9 +17,9 @@
 //! [`RuntimeFault`] with the tick and the runner, and the driver names the
 //! factor that produced it.
 
+use super::angle::{signed_angle, turn};
 use super::components::{Character, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, VelocitySum};
 use super::components::{TrackEntity, TrackGeometry};
-use super::sense::unwrap_near;
 use crate::track::TrackCoord;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -70,14 +70,15 @@ pub fn integrate(
         }
         let max_turn = params.model.max_yaw_rate * (k.speed / params.model.turn_speed).min(1.0) * dt;
         let raw = v.length();
-        let heading = if raw > 1e-9 {
-            let wanted = unwrap_near(v.y.atan2(v.x), k.heading);
-            k.heading + (wanted - k.heading).clamp(-max_turn, max_turn)
+        // The new heading turns toward the summed velocity by at most the
+        // hard limit: measured with one atan2, applied as a rotation.
+        let (heading, direction) = if raw > 1e-9 {
+            limited_turn(k.heading, k.direction, v / raw, max_turn)
         } else {
-            k.heading
+            (k.heading, k.direction)
         };
         let speed = raw.clamp(params.min_speed, 1.1 * c.top_speed);
-        let mut velocity = DVec2::from_angle(heading) * speed;
+        let mut velocity = direction * speed;
         let mut position = k.position + velocity * dt;
         let Some((mut coord, track_direction)) = line.project_near(position, progress.s) else {
             if fault.fault.is_none() {
@@ -86,6 +87,7 @@ pub fn integrate(
             continue;
         };
         let (lo, hi) = (c.body_radius, width - c.body_radius);
+        let (mut new_heading, mut direction) = (heading, direction);
         if coord.n < lo || coord.n > hi {
             coord.n = coord.n.clamp(lo, hi);
             position = line.to_world(coord);
@@ -94,18 +96,15 @@ pub fn integrate(
             let push = velocity.dot(into);
             if push > 0.0 {
                 velocity -= into * push;
+                // Sliding along a rail turns the runner with it, but no
+                // faster than the hard turn-rate limit.
+                let along = velocity.length();
+                if along > 1e-9 {
+                    (new_heading, direction) = limited_turn(k.heading, k.direction, velocity / along, max_turn);
+                }
             }
         }
-        // Sliding along a rail turns the runner with it, but no faster than
-        // the hard turn-rate limit.
         let speed = velocity.length();
-        let new_heading = if speed > 1e-9 {
-            let along = unwrap_near(velocity.y.atan2(velocity.x), heading);
-            k.heading + (along - k.heading).clamp(-max_turn, max_turn)
-        } else {
-            heading
-        };
-        let direction = DVec2::from_angle(new_heading);
         let velocity = direction * speed;
         let mut ds = coord.s - progress.s;
         if ds > 0.5 * lap {
@@ -124,6 +123,19 @@ pub fn integrate(
         progress.rail_offset = coord.n;
         progress.previous_distance = progress.distance;
         progress.distance += ds;
+    }
+}
+
+/// Turns heading `heading` (rad, unit vector `dir`) toward unit vector
+/// `wanted` by at most `max_turn` rad; returns the new heading and its unit
+/// vector (exactly `wanted` when within the limit).
+fn limited_turn(heading: f64, dir: DVec2, wanted: DVec2, max_turn: f64) -> (f64, DVec2) {
+    let delta = signed_angle(dir, wanted);
+    if delta.abs() <= max_turn {
+        (heading + delta, wanted)
+    } else {
+        let step = max_turn.copysign(delta);
+        (heading + step, turn(dir, step))
     }
 }
 

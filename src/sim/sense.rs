@@ -16,20 +16,17 @@
 //! makes runners from wide boxes drift toward the rail over the run to the
 //! first bend instead of diving across the field.
 
+use super::angle::signed_angle;
 use super::components::{
     Character, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
     TrackGeometry,
 };
 use bevy_ecs::prelude::*;
 use glam::{DVec2, DVec3};
-use std::f64::consts::{PI, TAU};
 
 use crate::track::TrackCoord;
 
-/// Returns `angle` shifted by whole turns to lie within π of `near`, rad.
-pub fn unwrap_near(angle: f64, near: f64) -> f64 {
-    angle - TAU * ((angle - near + PI) / TAU).floor()
-}
+pub use super::angle::unwrap_near;
 
 /// Writes [`Senses`] for every runner.
 pub fn sense(
@@ -90,7 +87,7 @@ pub fn sense(
         });
         senses.sight_point = sight;
         let to_sight = sight - k.position;
-        senses.sight_heading = unwrap_near(to_sight.y.atan2(to_sight.x), k.heading);
+        senses.sight_heading = k.heading + signed_angle(k.direction, to_sight);
         senses.sight_direction = to_sight.normalize_or(k.direction);
 
         senses.neighbours.clear();

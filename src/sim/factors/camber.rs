@@ -36,7 +36,8 @@ pub fn camber(
             continue;
         }
         let n = senses.surface_normal;
-        let normal_force = G * senses.bank_angle.cos() + drag_constant(c) * k.speed;
+        // cos θ is the unit normal's vertical part.
+        let normal_force = G * n.z + drag_constant(c) * k.speed;
         f.0 = DVec2::new(n.x, n.y) * (gain * normal_force * clock.dt);
     }
 }

@@ -49,7 +49,9 @@ pub fn lure_sight(
         // The turn centre is on the left for ω > 0: outward is to the right.
         let outward = -k.yaw_rate.signum() * h.perp();
         let centrifugal = outward * (m.centrifugal_gain * k.speed * k.yaw_rate.abs() * dt);
-        let drag = senses.friction * drag_constant(c) * k.speed + m.bank_friction_gain * G * senses.bank_angle.sin();
+        // sin θ is the length of the unit normal's horizontal part.
+        let sin_bank = senses.surface_normal.truncate().length();
+        let drag = senses.friction * drag_constant(c) * k.speed + m.bank_friction_gain * G * sin_bank;
         f.0 = sight + centrifugal - h * (drag * dt);
     }
 }

@@ -12,6 +12,7 @@
 //! `v3 = v·(R(ψ̇·dt)·ĥ − d̂)` (m/s), so `v2 + v3` rotates the velocity by
 //! exactly `ψ̇·dt`.
 
+use crate::sim::angle::turn;
 use crate::sim::components::{Kinematics, RaceClock, RaceParams, Runner, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
@@ -37,7 +38,7 @@ pub fn steering(
         }
         let rate = ((senses.sight_heading - k.heading) / m.steering_lag)
             .clamp(-m.steering_max_yaw_rate, m.steering_max_yaw_rate);
-        let turned = DVec2::from_angle(k.heading + rate * clock.dt);
+        let turned = turn(k.direction, rate * clock.dt);
         f.0 = k.speed * (turned - senses.sight_direction);
     }
 }

@@ -1,0 +1,72 @@
+//! Plane-angle helpers for headings kept as unit vectors.
+//!
+//! A runner's heading is stored both as an unwrapped angle `ψ` (rad, for
+//! yaw rates) and as its unit vector `ĥ = (cos ψ, sin ψ)`. The systems turn
+//! headings by small angles every tick (at most `ω·dt`, ~0.02 rad), so they
+//! rotate the vector instead of going back through `atan2` and `sin_cos`:
+//! one `atan2` per turn measured, no trigonometry for a turn applied.
+
+use glam::DVec2;
+use std::f64::consts::{PI, TAU};
+
+/// Returns `angle` shifted by whole turns to lie within π of `near`, rad.
+pub fn unwrap_near(angle: f64, near: f64) -> f64 {
+    angle - TAU * ((angle - near + PI) / TAU).floor()
+}
+
+/// Signed angle from unit vector `from` to vector `to`, rad in `(−π, π]`
+/// (anticlockwise positive).
+pub fn signed_angle(from: DVec2, to: DVec2) -> f64 {
+    from.perp_dot(to).atan2(from.dot(to))
+}
+
+/// `(cos a, sin a)` as a rotation: Taylor series for the small angles of one
+/// tick's turn (|a| ≤ 0.05 rad: truncation below 1e-19, under an ulp), the
+/// library's `sin_cos` otherwise.
+pub fn rotation(a: f64) -> DVec2 {
+    if a.abs() > 0.05 {
+        let (sin, cos) = a.sin_cos();
+        return DVec2::new(cos, sin);
+    }
+    let a2 = a * a;
+    let sin = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)));
+    let cos = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)));
+    DVec2::new(cos, sin)
+}
+
+/// Unit vector `dir` turned anticlockwise by `a` rad.
+pub fn turn(dir: DVec2, a: f64) -> DVec2 {
+    rotation(a).rotate(dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_angle_rotation_matches_the_library_to_an_ulp() {
+        for i in -1000..=1000 {
+            let a = f64::from(i) * 0.05 / 1000.0;
+            let r = rotation(a);
+            let (sin, cos) = a.sin_cos();
+            assert!((r.x - cos).abs() <= 2.0 * f64::EPSILON, "cos at {a}");
+            assert!(
+                (r.y - sin).abs() <= 2.0 * f64::EPSILON * sin.abs().max(1e-3),
+                "sin at {a}"
+            );
+        }
+        let big = rotation(1.0);
+        assert!((big.x - 1f64.cos()).abs() < 1e-15 && (big.y - 1f64.sin()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn signed_angle_and_turn_are_inverse() {
+        let from = DVec2::from_angle(2.9);
+        for a in [-0.3, -0.01, 0.0, 0.004, 0.6, 3.0] {
+            let to = turn(from, a);
+            assert!((signed_angle(from, to) - a).abs() < 1e-12, "angle {a}");
+            assert!((to.length() - 1.0).abs() < 1e-15);
+        }
+        assert!((unwrap_near(-3.1, 3.1) - (TAU - 3.1)).abs() < 1e-12);
+    }
+}
