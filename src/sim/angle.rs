@@ -15,9 +15,18 @@ pub fn unwrap_near(angle: f64, near: f64) -> f64 {
 }
 
 /// Signed angle from unit vector `from` to vector `to`, rad in `(−π, π]`
-/// (anticlockwise positive).
+/// (anticlockwise positive). Angles under ~0.05 rad, the usual per-tick
+/// turn, take the `atan` series (truncation below 1e-18 relative, under an
+/// ulp) instead of the library's `atan2`.
 pub fn signed_angle(from: DVec2, to: DVec2) -> f64 {
-    from.perp_dot(to).atan2(from.dot(to))
+    let (y, x) = (from.perp_dot(to), from.dot(to));
+    if x > 0.0 && y.abs() < 0.05 * x {
+        let t = y / x;
+        let t2 = t * t;
+        t * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 / 11.0)))))
+    } else {
+        y.atan2(x)
+    }
 }
 
 /// `(cos a, sin a)` as a rotation: Taylor series for the small angles of one
@@ -57,6 +66,20 @@ mod tests {
         }
         let big = rotation(1.0);
         assert!((big.x - 1f64.cos()).abs() < 1e-15 && (big.y - 1f64.sin()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn small_signed_angles_match_the_library_to_an_ulp() {
+        let from = DVec2::from_angle(-1.3);
+        for i in -1000..=1000 {
+            let a = f64::from(i) * 0.06 / 1000.0;
+            let to = DVec2::from_angle(-1.3 + a) * 7.5;
+            let exact = from.perp_dot(to).atan2(from.dot(to));
+            assert!(
+                (signed_angle(from, to) - exact).abs() <= 2.0 * f64::EPSILON * exact.abs().max(1e-3),
+                "at {a}"
+            );
+        }
     }
 
     #[test]

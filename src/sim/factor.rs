@@ -5,9 +5,10 @@
 //! runner factor is a component holding its contribution (m/s, horizontal
 //! plane) to the next tick's velocity, written by one system in
 //! [`RaceSystems::Factors`](super::RaceSystems::Factors). The reducer never
-//! names a factor: [`accumulate`] is instantiated once per registered factor
-//! type, in registration order, and the registry also tells recorders the
-//! factor names and how to read them.
+//! names a factor: [`sum_eight`] is instantiated with the eight built-in
+//! factor types and sets the sum, then [`accumulate`] adds each factor a
+//! user registers, in registration order; the registry also tells recorders
+//! the factor names and how to read them.
 
 use super::components::VelocitySum;
 use bevy_ecs::prelude::*;
@@ -40,6 +41,36 @@ macro_rules! velocity_factor {
     };
 }
 pub(crate) use velocity_factor;
+
+/// Sets each runner's [`VelocitySum`] to the sum of eight factors, in the
+/// order of the type parameters. [`Race`](super::Race) sums its eight
+/// built-in factors with this one system rather than eight [`accumulate`]
+/// systems (the result is the same sum in the same order; a system costs
+/// ~70 ns per tick to dispatch).
+#[allow(clippy::type_complexity, clippy::many_single_char_names)]
+pub fn sum_eight<A, B, C, D, E, F, G, H>(mut runners: Query<(&A, &B, &C, &D, &E, &F, &G, &H, &mut VelocitySum)>)
+where
+    A: VelocityFactor,
+    B: VelocityFactor,
+    C: VelocityFactor,
+    D: VelocityFactor,
+    E: VelocityFactor,
+    F: VelocityFactor,
+    G: VelocityFactor,
+    H: VelocityFactor,
+{
+    for (a, b, c, d, e, f, g, h, mut sum) in &mut runners {
+        sum.0 = DVec2::ZERO
+            + a.velocity()
+            + b.velocity()
+            + c.velocity()
+            + d.velocity()
+            + e.velocity()
+            + f.velocity()
+            + g.velocity()
+            + h.velocity();
+    }
+}
 
 /// Adds factor `F`'s contribution to each runner's [`VelocitySum`].
 pub fn accumulate<F: VelocityFactor>(mut runners: Query<(&F, &mut VelocitySum)>) {

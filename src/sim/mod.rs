@@ -7,11 +7,13 @@
 //! 2. `Sense`: what each runner perceives (neighbours, sight point, surface);
 //! 3. `Factors`: one system per velocity factor v1-v8 (`factors`), each
 //!    writing its own component;
-//! 4. `Reduce`: sum the registered factors ([`factor::accumulate`], one
-//!    system per factor, in registration order), limit and integrate;
+//! 4. `Reduce`: sum the registered factors in registration order (the
+//!    built-in eight in one [`factor::sum_eight`] system, each user factor
+//!    in its own [`factor::accumulate`]), limit and integrate;
 //! 5. `Lure`: v9, the lure;
 //! 6. `Bookkeeping`: sections, finishes, bumps and checks;
-//! 7. `Record`: the snapshot recorders read.
+//! 7. `Record`: the snapshot recorders read (only when recorders are
+//!    attached).
 //!
 //! The executor is single-threaded and ambiguity detection is an error, so
 //! two systems with conflicting access and no order between them make the
@@ -60,14 +62,15 @@ pub enum RaceSystems {
 /// The ordered steps inside [`RaceSystems::Reduce`].
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ReduceSystems {
-    /// Zero the velocity sums.
-    Clear,
-    /// Add each factor (one [`AccumulateSlot`] per factor).
+    /// Set the velocity sums to the built-in factors' total.
+    Sum,
+    /// Add each user factor (one [`AccumulateSlot`] per factor).
     Accumulate,
     /// Limits and explicit Euler.
     Integrate,
 }
 
-/// The position of one factor's accumulate system in the summation order.
+/// The position of one factor in the summation order (the built-in eight
+/// take slots 0-7; a user factor's accumulate system is in its slot).
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct AccumulateSlot(pub usize);

@@ -3,13 +3,13 @@
 
 use super::bookkeeping::{begin_tick, congestion, track_progress};
 use super::components::*;
-use super::factor::{FactorRegistry, VelocityFactor, accumulate};
+use super::factor::{FactorRegistry, VelocityFactor, accumulate, sum_eight};
 use super::factors::*;
 use super::inspect::InspectRegistry;
 use super::lure::drive_lure;
 use super::outcome::RaceOutcome;
 use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, record, snapshot};
-use super::reduce::{RuntimeFault, clear_sum, integrate};
+use super::reduce::{RuntimeFault, integrate};
 use super::sense::sense;
 use super::{AccumulateSlot, RaceSystems, ReduceSystems};
 use crate::error::SimError;
@@ -113,6 +113,7 @@ impl Race {
                     phase,
                 },
                 Congestion::default(),
+                RailNeighbourhood::default(),
             ));
         }
         let start = layout.start_s;
@@ -151,22 +152,16 @@ impl Race {
                 .chain(),
         );
         schedule.configure_sets(
-            (
-                ReduceSystems::Clear,
-                ReduceSystems::Accumulate,
-                ReduceSystems::Integrate,
-            )
+            (ReduceSystems::Sum, ReduceSystems::Accumulate, ReduceSystems::Integrate)
                 .chain()
                 .in_set(RaceSystems::Reduce),
         );
         schedule.add_systems((
             begin_tick.in_set(RaceSystems::Clock),
             sense.in_set(RaceSystems::Sense),
-            clear_sum.in_set(ReduceSystems::Clear),
             integrate.in_set(ReduceSystems::Integrate),
             drive_lure.in_set(RaceSystems::Lure),
             (track_progress, congestion).chain().in_set(RaceSystems::Bookkeeping),
-            record.in_set(RaceSystems::Record),
         ));
         let mut race = Self {
             world,
@@ -177,14 +172,27 @@ impl Race {
             time_limit: scenario.simulation.time_limit,
             run_out: scenario.simulation.run_out,
         };
-        race.add_factor::<StrideFactor, _>(stride)
-            .add_factor::<LureSightFactor, _>(lure_sight)
-            .add_factor::<SteeringFactor, _>(steering)
-            .add_factor::<AvoidanceFactor, _>(avoidance)
-            .add_factor::<CamberFactor, _>(camber)
-            .add_factor::<RailAvoidanceFactor, _>(rail_avoidance)
-            .add_factor::<SurfaceFactor, _>(surface)
-            .add_factor::<RailOffsetHabitFactor, _>(rail_offset_habit);
+        race.register_factor::<StrideFactor, _>(stride);
+        race.register_factor::<LureSightFactor, _>(lure_sight);
+        race.register_factor::<SteeringFactor, _>(steering);
+        race.register_factor::<AvoidanceFactor, _>(avoidance);
+        race.register_factor::<CamberFactor, _>(camber);
+        race.register_factor::<RailAvoidanceFactor, _>(rail_avoidance);
+        race.register_factor::<SurfaceFactor, _>(surface);
+        race.register_factor::<RailOffsetHabitFactor, _>(rail_offset_habit);
+        race.schedule.add_systems(
+            sum_eight::<
+                StrideFactor,
+                LureSightFactor,
+                SteeringFactor,
+                AvoidanceFactor,
+                CamberFactor,
+                RailAvoidanceFactor,
+                SurfaceFactor,
+                RailOffsetHabitFactor,
+            >
+                .in_set(ReduceSystems::Sum),
+        );
         race
     }
 
@@ -196,12 +204,22 @@ impl Race {
         &mut self,
         system: impl IntoScheduleConfigs<ScheduleSystem, M>,
     ) -> &mut Self {
-        if self.started {
-            return self;
+        if let Some(slot) = self.register_factor::<F, M>(system) {
+            self.schedule.add_systems(accumulate::<F>.in_set(AccumulateSlot(slot)));
         }
-        let Some(slot) = self.world.resource_mut::<FactorRegistry>().register::<F>() else {
-            return self;
-        };
+        self
+    }
+
+    /// Registers factor `F` and its system, without a summing system;
+    /// returns its slot, or `None` when refused (see [`Self::add_factor`]).
+    fn register_factor<F: VelocityFactor, M>(
+        &mut self,
+        system: impl IntoScheduleConfigs<ScheduleSystem, M>,
+    ) -> Option<usize> {
+        if self.started {
+            return None;
+        }
+        let slot = self.world.resource_mut::<FactorRegistry>().register::<F>()?;
         let runners: Vec<Entity> = self
             .world
             .query_filtered::<Entity, With<Runner>>()
@@ -217,7 +235,6 @@ impl Race {
             self.schedule
                 .configure_sets(AccumulateSlot(slot - 1).before(AccumulateSlot(slot)));
         }
-        self.schedule.add_systems(accumulate::<F>.in_set(AccumulateSlot(slot)));
         self.world
             .resource_mut::<InspectRegistry>()
             .register_reader(F::NAME, |e| {
@@ -226,7 +243,7 @@ impl Race {
                     serde_json::json!({ "x": v.x, "y": v.y })
                 })
             });
-        self
+        Some(slot)
     }
 
     /// Adds systems that are not factors (a run condition, a recorder of
@@ -285,10 +302,13 @@ impl Race {
 
     /// Builds the schedule and records tick 0 (called by the first step).
     fn begin(&mut self) -> Result<(), SimError> {
+        let every_tick = !self.recorders.is_empty();
+        if every_tick {
+            self.schedule.add_systems(record.in_set(RaceSystems::Record));
+        }
         self.schedule
             .initialize(&mut self.world)
             .map_err(|e| SimError::Runtime(format!("the race schedule does not build: {e}")))?;
-        let every_tick = !self.recorders.is_empty();
         self.world.insert_resource(SnapshotEveryTick(every_tick));
         snapshot(&mut self.world);
         let names: Vec<&'static str> = self.world.resource::<FactorRegistry>().names().collect();

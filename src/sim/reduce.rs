@@ -1,9 +1,10 @@
 //! The reduce set: sum the factors, apply the limits, integrate.
 //!
-//! [`clear_sum`] zeroes each runner's [`VelocitySum`]; one
-//! [`accumulate`](super::factor::accumulate) system per registered factor
-//! adds its contribution, in registration order (so the floating-point sum
-//! is the same every run); [`integrate`] then applies the limits and steps
+//! [`sum_eight`](super::factor::sum_eight) sets each runner's
+//! [`VelocitySum`] to the sum of the built-in factors; one
+//! [`accumulate`](super::factor::accumulate) system per factor a user
+//! registers adds its contribution, in registration order (so the
+//! floating-point sum is the same every run); [`integrate`] then applies the limits and steps
 //! the state with explicit Euler (paper eq. 19, `S_new = S_old + v·dt`):
 //!
 //! - speed `|V|` clamped to `[min_speed, 1.1·v_top]` (m/s);
@@ -29,13 +30,6 @@ use glam::DVec2;
 pub struct RuntimeFault {
     /// `(tick, box number, what)` of the first fault.
     pub fault: Option<(u64, usize, String)>,
-}
-
-/// Zeroes every runner's velocity sum.
-pub fn clear_sum(mut sums: Query<&mut VelocitySum, With<Runner>>) {
-    for mut sum in &mut sums {
-        sum.0 = DVec2::ZERO;
-    }
 }
 
 /// Starts runners whose reaction time has passed, then limits and

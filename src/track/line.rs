@@ -119,6 +119,10 @@ impl RunningLine {
 
     /// `s` wrapped into `[0, lap)`.
     pub fn wrap(&self, s: f64) -> f64 {
+        // Most calls are already on the lap: skip the division.
+        if (0.0..self.lap).contains(&s) {
+            return s;
+        }
         let w = s.rem_euclid(self.lap);
         if w >= self.lap { 0.0 } else { w }
     }
@@ -211,10 +215,8 @@ impl RunningLine {
     pub fn project_near(&self, p: DVec2, s_guess: f64) -> Option<(TrackCoord, DVec2)> {
         // Straights and arcs project in closed form: try the segment under
         // the guess, then its neighbours.
-        let i = self
-            .segments
-            .partition_point(|seg| seg.s0 <= self.wrap(s_guess))
-            .saturating_sub(1);
+        let guess = self.wrap(s_guess);
+        let i = self.segments.partition_point(|seg| seg.s0 <= guess).saturating_sub(1);
         let count = self.segments.len();
         for k in [i, (i + 1) % count, (i + count - 1) % count] {
             let seg = &self.segments[k];
@@ -233,7 +235,7 @@ impl RunningLine {
                 }
             }
         }
-        let (s, pose, converged) = self.newton(p, self.wrap(s_guess), 6, 1e-10);
+        let (s, pose, converged) = self.newton(p, guess, 6, 1e-10);
         if converged {
             return self.coord_on_band(p, s, &pose).map(|c| (c, pose.direction));
         }

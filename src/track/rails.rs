@@ -129,6 +129,13 @@ impl Rails {
         });
     }
 
+    /// Replaces `out` with the positions of every point within `radius`
+    /// (m) of `p`, in the order [`Self::within`] visits them.
+    pub fn positions_within(&self, p: DVec2, radius: f64, out: &mut Vec<DVec2>) {
+        out.clear();
+        self.within(p, radius, |q| out.push(q.position));
+    }
+
     /// The nearest point of `rail` within `radius` of `p`, if any.
     pub fn nearest(&self, p: DVec2, rail: RailKind, radius: f64) -> Option<RailPoint> {
         let mut best: Option<(f64, RailPoint)> = None;

@@ -120,6 +120,26 @@ impl Surface {
         self.normals[t]
     }
 
+    /// [`Self::locate`] that tries triangle `hint` first (a moving runner
+    /// is usually still on the triangle it was on last tick).
+    pub fn locate_from(&self, p: DVec2, c: TrackCoord, hint: Option<usize>) -> Option<SurfaceHit> {
+        if let Some(t) = hint.filter(|&t| t < self.triangles.len())
+            && let Some(height) = self.height_in(t, p)
+        {
+            return Some(self.hit(t, height));
+        }
+        self.locate(p, c)
+    }
+
+    fn hit(&self, triangle: usize, height: f64) -> SurfaceHit {
+        SurfaceHit {
+            triangle,
+            normal: self.normals[triangle],
+            bank_angle: self.bank[triangle],
+            height,
+        }
+    }
+
     /// The triangle under world point `p`, whose track coordinates are `c`;
     /// `None` when `p` is off the surface.
     pub fn locate(&self, p: DVec2, c: TrackCoord) -> Option<SurfaceHit> {
@@ -147,12 +167,7 @@ impl Surface {
             for k in 0..2 {
                 let t = (i * self.lanes + j as usize) * 2 + k;
                 if let Some(height) = self.height_in(t, p) {
-                    return Some(SurfaceHit {
-                        triangle: t,
-                        normal: self.normals[t],
-                        bank_angle: self.bank[t],
-                        height,
-                    });
+                    return Some(self.hit(t, height));
                 }
             }
         }

@@ -19,7 +19,7 @@ mod surface;
 pub use avoidance::{AvoidanceFactor, avoidance, bodies_overlap};
 pub use camber::{CamberFactor, camber};
 pub use lure_sight::{LureSightFactor, lure_sight};
-pub use rail_avoidance::{RailAvoidanceFactor, rail_avoidance};
+pub use rail_avoidance::{RailAvoidanceFactor, RailNeighbourhood, rail_avoidance};
 pub use rail_offset_habit::{RailOffsetHabitFactor, rail_offset_habit};
 pub use steering::{SteeringFactor, steering};
 pub use stride::{StrideFactor, stride};

@@ -11,6 +11,13 @@
 //!
 //! `v6 = rail_gain · max(w) · unit(Σ w·(p − q)/|p − q|) · dt` (m/s).
 //!
+//! A runner next to the rail looks up its points every tick, so each keeps
+//! a [`RailNeighbourhood`]: the points within `R + CACHE_MARGIN` of where it
+//! was looked up, reused until the runner has moved more than the margin
+//! (every ~5 ticks at full speed). Every point within `R` of the runner is
+//! in it then (triangle inequality) and in the grid's visiting order, so the
+//! result is exactly that of a fresh lookup.
+//!
 //! [`ModelSpec::rail_radius`]: crate::scenario::ModelSpec::rail_radius
 
 use crate::sim::components::{Kinematics, RaceClock, RaceParams, RaceProgress, Runner, TrackEntity, TrackGeometry};
@@ -24,17 +31,40 @@ velocity_factor!(
     "rail_avoidance"
 );
 
+/// How far a runner may move before its [`RailNeighbourhood`] is looked
+/// up again, m.
+pub const CACHE_MARGIN: f64 = 1.0;
+
+/// The rail points near a runner, cached by [`rail_avoidance`].
+#[derive(Component, Debug, Clone, Default)]
+pub struct RailNeighbourhood {
+    /// Where the points were looked up, m (`None`: not yet).
+    centre: Option<DVec2>,
+    /// Positions of the points within `R + CACHE_MARGIN` of the centre, m.
+    points: Vec<DVec2>,
+}
+
 /// Writes [`RailAvoidanceFactor`] for every runner.
+#[allow(clippy::type_complexity)]
 pub fn rail_avoidance(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut runners: Query<(&Kinematics, &RaceProgress, &mut RailAvoidanceFactor), With<Runner>>,
+    mut runners: Query<
+        (
+            &Kinematics,
+            &RaceProgress,
+            &mut RailNeighbourhood,
+            &mut RailAvoidanceFactor,
+        ),
+        With<Runner>,
+    >,
 ) {
     let m = &params.model;
     let rails = track.track.rails();
     let width = track.track.width();
-    for (k, progress, mut f) in &mut runners {
+    let r2 = m.rail_radius * m.rail_radius;
+    for (k, progress, mut near, mut f) in &mut runners {
         // The rail and fence are the curves n = 0 and n = width, so a runner
         // farther than the radius from both has no rail point in range
         // (a small allowance covers the sampling between points).
@@ -43,17 +73,26 @@ pub fn rail_avoidance(
             f.0 = DVec2::ZERO;
             continue;
         }
+        let near = &mut *near;
+        if near
+            .centre
+            .is_none_or(|c| c.distance_squared(k.position) > CACHE_MARGIN * CACHE_MARGIN)
+        {
+            rails.positions_within(k.position, m.rail_radius + CACHE_MARGIN, &mut near.points);
+            near.centre = Some(k.position);
+        }
         let mut dir = DVec2::ZERO;
         let mut strongest = 0.0_f64;
-        rails.within(k.position, m.rail_radius, |q| {
-            let away = k.position - q.position;
-            let d = away.length();
-            if d > 1e-9 {
+        for &q in &near.points {
+            let away = k.position - q;
+            let d2 = away.length_squared();
+            if d2 <= r2 && d2 > 1e-18 {
+                let d = d2.sqrt();
                 let w = (1.0 - d / m.rail_radius).powi(2);
                 dir += away / d * w;
                 strongest = strongest.max(w);
             }
-        });
+        }
         f.0 = dir.normalize_or_zero() * (m.rail_gain * strongest * clock.dt);
     }
 }
