@@ -19,7 +19,6 @@
 //! two systems with conflicting access and no order between them make the
 //! schedule fail to build rather than run in an arbitrary order.
 
-pub mod angle;
 pub mod bookkeeping;
 pub mod components;
 pub mod factor;

@@ -18,7 +18,7 @@
 //! [`RuntimeFault`] with the tick and the runner, and the driver names the
 //! factor that produced it.
 
-use super::angle::{signed_angle, turn};
+use crate::angle::{signed_angle, turn};
 use super::components::{Character, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, VelocitySum};
 use super::components::{TrackEntity, TrackGeometry};
 use crate::track::TrackCoord;

@@ -16,7 +16,7 @@
 //! makes runners from wide boxes drift toward the rail over the run to the
 //! first bend instead of diving across the field.
 
-use super::angle::signed_angle;
+use crate::angle::signed_angle;
 use super::components::{
     Character, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
     TrackGeometry,
@@ -26,7 +26,7 @@ use glam::{DVec2, DVec3};
 
 use crate::track::TrackCoord;
 
-pub use super::angle::unwrap_near;
+pub use crate::angle::unwrap_near;
 
 /// Writes [`Senses`] for every runner.
 pub fn sense(

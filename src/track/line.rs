@@ -220,7 +220,7 @@ impl RunningLine {
         let count = self.segments.len();
         for k in [i, (i + 1) % count, (i + count - 1) % count] {
             let seg = &self.segments[k];
-            if let Some((u, left, tangent)) = seg.project(p)
+            if let Some((u, left, tangent)) = seg.project_from(p, guess - seg.s0)
                 && (-1e-9..=seg.length + 1e-9).contains(&u)
             {
                 let n = self.offset - left;

@@ -9,10 +9,17 @@
 //! from the nearest precomputed node, which is exact to rounding for the
 //! smooth integrand over ≤ 1 m.
 
+use crate::angle::{rotation, signed_angle};
 use glam::DVec2;
 
 /// Spacing of the precomputed positions along a clothoid, m.
 const NODE_STEP: f64 = 1.0;
+
+/// Angle between an arc's precomputed tangents, rad: a lookup turns the
+/// nearest one by at most half of it with [`rotation`]'s short series
+/// instead of calling `sin_cos` (and projects with [`signed_angle`]'s
+/// short series instead of `atan2`), exact to an ulp or two.
+const ARC_STEP: f64 = 1.0 / 32.0;
 
 /// What a segment is in plan view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,6 +53,8 @@ pub struct Segment {
     nodes: Vec<DVec2>,
     /// `(cos ψ0, sin ψ0)`, cached: position lookups are on every tick's path.
     dir0: DVec2,
+    /// Arc only: unit tangents at swept angles `k·ARC_STEP` from the start.
+    tangents: Vec<DVec2>,
 }
 
 #[allow(clippy::excessive_precision)] // the published 16-digit values
@@ -69,7 +78,14 @@ impl Segment {
             kappa1,
             nodes: Vec::new(),
             dir0: DVec2::from_angle(heading0),
+            tangents: Vec::new(),
         };
+        if kind == SegmentKind::Arc {
+            let count = (kappa0.abs() * length / ARC_STEP).ceil() as usize + 1;
+            seg.tangents = (0..=count)
+                .map(|k| DVec2::from_angle(heading0 + (k as f64 * ARC_STEP).copysign(kappa0)))
+                .collect();
+        }
         if kind == SegmentKind::Clothoid {
             let n = (length / NODE_STEP).ceil() as usize;
             let mut p = start;
@@ -107,7 +123,8 @@ impl Segment {
             SegmentKind::Straight => (self.start + u * self.dir0, self.dir0),
             SegmentKind::Arc => {
                 let k = self.kappa0;
-                let (sin, cos) = (self.heading0 + k * u).sin_cos();
+                let (i, rest) = self.tangent_index(k * u);
+                let DVec2 { x: cos, y: sin } = rotation(rest).rotate(self.tangents[i]);
                 let p = self.start + DVec2::new(sin - self.dir0.y, self.dir0.x - cos) / k;
                 (p, DVec2::new(cos, sin))
             }
@@ -117,6 +134,13 @@ impl Segment {
                 (self.nodes[i] + self.integrate(a, u), DVec2::from_angle(self.heading(u)))
             }
         }
+    }
+
+    /// Arc only: the precomputed tangent nearest to swept angle `a` (rad,
+    /// signed like κ) and the signed angle left over.
+    fn tangent_index(&self, a: f64) -> (usize, f64) {
+        let k = ((a.abs() / ARC_STEP).round() as usize).min(self.tangents.len() - 1);
+        (k, a - (k as f64 * ARC_STEP).copysign(a))
     }
 
     /// `∫ₐᵇ (cos ψ, sin ψ) du` by 8-point Gauss–Legendre.
@@ -138,6 +162,14 @@ impl Segment {
     /// of the direction of travel), m, and the unit tangent at the foot
     /// point. `None` for a clothoid, which needs an iterative projection.
     pub fn project(&self, p: DVec2) -> Option<(f64, f64, DVec2)> {
+        self.project_from(p, 0.0)
+    }
+
+    /// [`Self::project`] for a point whose foot is expected near local arc
+    /// length `u_hint` (m): on an arc the angle is then measured from the
+    /// precomputed radius nearest the hint, a short series instead of an
+    /// `atan2` (the result is the same to an ulp or two whatever the hint).
+    pub fn project_from(&self, p: DVec2, u_hint: f64) -> Option<(f64, f64, DVec2)> {
         match self.kind {
             SegmentKind::Straight => {
                 let d = p - self.start;
@@ -148,9 +180,13 @@ impl Segment {
                 let r = 1.0 / self.kappa0;
                 let centre = self.start + self.dir0.perp() * r;
                 let from = p - centre;
-                let start_from = self.start - centre;
-                // Angle swept from the start point, in (−π, π].
-                let swept = start_from.perp_dot(from).atan2(start_from.dot(from));
+                // Angle swept from the start point: from the radius at the
+                // precomputed tangent nearest the hint, plus the rest. The
+                // radius points away from the centre: to the right of the
+                // tangent on a left-hand arc, to the left on a right-hand one.
+                let (i, _) = self.tangent_index(self.kappa0 * u_hint.clamp(0.0, self.length));
+                let base = (i as f64 * ARC_STEP).copysign(self.kappa0);
+                let swept = base + signed_angle(-self.tangents[i].perp() * self.kappa0.signum(), from);
                 let dist = from.length();
                 // Anticlockwise about the centre: the tangent is the radial
                 // direction turned left.
@@ -176,6 +212,35 @@ impl Segment {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn arc_lookups_match_the_trigonometric_forms() {
+        // The running line only turns left (anticlockwise tracks).
+        for kappa in [1.0 / 52.0, 1.0 / 30.0] {
+            let (h0, start) = (0.7, DVec2::new(3.0, -2.0));
+            let seg = Segment::new(SegmentKind::Arc, 0.0, 80.0, start, h0, kappa, kappa);
+            let centre = start + DVec2::from_angle(h0).perp() / kappa;
+            for i in 0..=320 {
+                let u = f64::from(i) * 0.25;
+                let (p, d) = seg.position_and_direction(u);
+                let (sin, cos) = (h0 + kappa * u).sin_cos();
+                let exact = start + DVec2::new(sin - h0.sin(), h0.cos() - cos) / kappa;
+                assert!((p - exact).length() < 1e-12 && (d - DVec2::new(cos, sin)).length() < 1e-15);
+                // Off the line by 1.5 m either side, from a good hint and a bad one.
+                for off in [-1.5, 1.5] {
+                    let q = p + d.perp() * off;
+                    for hint in [u + 0.3, 0.0] {
+                        let (pu, left, _) = seg.project_from(q, hint).expect("an arc projects");
+                        let from = q - centre;
+                        let start_from = start - centre;
+                        let swept = start_from.perp_dot(from).atan2(start_from.dot(from));
+                        assert!((pu - swept / kappa).abs() < 1e-9, "u {u} hint {hint}: {pu}");
+                        assert!((left - off).abs() < 1e-9, "left {left} vs {off}");
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn arc_closes_a_circle() {

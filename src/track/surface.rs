@@ -38,6 +38,33 @@ pub struct Surface {
     triangles: Vec<[u32; 3]>,
     normals: Vec<DVec3>,
     bank: Vec<f64>,
+    barycentric: Vec<Barycentric>,
+}
+
+/// Plan-view barycentric coordinates of a triangle `(a, b, c)` as affine
+/// functions of the point: `λ₁ = w₁·p + c₁`, `λ₂ = w₂·p + c₂`,
+/// `λ₃ = 1 − λ₁ − λ₂`, so the runner lookup needs no division.
+#[derive(Debug, Clone, Copy)]
+struct Barycentric {
+    w1: DVec2,
+    c1: f64,
+    w2: DVec2,
+    c2: f64,
+}
+
+impl Barycentric {
+    fn new(a: DVec2, b: DVec2, c: DVec2) -> Self {
+        // λ₁ = (b − p) × (c − p) / det = (b × c + p × (b − c)) / det, and
+        // p × d = p · (d.y, −d.x); likewise λ₂ with (c, a).
+        let det = (b - a).perp_dot(c - a);
+        let cross_row = |d: DVec2| DVec2::new(d.y, -d.x) / det;
+        Self {
+            w1: cross_row(b - c),
+            c1: b.perp_dot(c) / det,
+            w2: cross_row(c - a),
+            c2: c.perp_dot(a) / det,
+        }
+    }
 }
 
 impl Surface {
@@ -93,6 +120,13 @@ impl Surface {
             normals.push(n);
             bank.push(n.z.clamp(-1.0, 1.0).acos());
         }
+        let barycentric = triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| vertices[v as usize].truncate());
+                Barycentric::new(a, b, c)
+            })
+            .collect();
         Self {
             stations,
             lanes,
@@ -102,6 +136,7 @@ impl Surface {
             triangles,
             normals,
             bank,
+            barycentric,
         }
     }
 
@@ -177,13 +212,15 @@ impl Surface {
     /// Height at `p` if `p` lies in triangle `t` (plan view), by barycentric
     /// interpolation.
     fn height_in(&self, t: usize, p: DVec2) -> Option<f64> {
-        let [a, b, c] = self.triangles[t].map(|v| self.vertices[v as usize]);
-        let (a2, b2, c2) = (a.truncate(), b.truncate(), c.truncate());
-        let det = (b2 - a2).perp_dot(c2 - a2);
-        let l1 = (b2 - p).perp_dot(c2 - p) / det;
-        let l2 = (c2 - p).perp_dot(a2 - p) / det;
-        let l3 = 1.0 - l1 - l2;
         const EPS: f64 = -1e-9;
-        (l1 >= EPS && l2 >= EPS && l3 >= EPS).then_some(l1 * a.z + l2 * b.z + l3 * c.z)
+        let w = &self.barycentric[t];
+        let l1 = w.w1.dot(p) + w.c1;
+        let l2 = w.w2.dot(p) + w.c2;
+        let l3 = 1.0 - l1 - l2;
+        if l1 < EPS || l2 < EPS || l3 < EPS {
+            return None;
+        }
+        let [a, b, c] = self.triangles[t].map(|v| self.vertices[v as usize].z);
+        Some(l1 * a + l2 * b + l3 * c)
     }
 }

@@ -12,7 +12,7 @@
 //! `v3 = v·(R(ψ̇·dt)·ĥ − d̂)` (m/s), so `v2 + v3` rotates the velocity by
 //! exactly `ψ̇·dt`.
 
-use crate::sim::angle::turn;
+use crate::angle::turn;
 use crate::sim::components::{Kinematics, RaceClock, RaceParams, Runner, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;

@@ -1,4 +1,4 @@
-//! Plane-angle helpers for headings kept as unit vectors.
+//! Plane-angle helpers for headings and tangents kept as unit vectors.
 //!
 //! A runner's heading is stored both as an unwrapped angle `ψ` (rad, for
 //! yaw rates) and as its unit vector `ĥ = (cos ψ, sin ψ)`. The systems turn
