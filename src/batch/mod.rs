@@ -14,7 +14,7 @@ mod stats;
 mod summary;
 
 pub use compare::{CompareRow, compare};
-pub use stats::{Estimate, Z95, mean_ci, wilson};
+pub use stats::{Estimate, Z95, count_rate_ci, garwood, mean_ci, wilson};
 pub use summary::{Accumulator, BatchSummary};
 
 use crate::error::{InputError, SimError};

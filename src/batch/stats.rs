@@ -65,6 +65,90 @@ pub fn mean_ci(values: &[f64]) -> Estimate {
     }
 }
 
+/// Largest event count for which [`garwood`] bisects the exact Poisson tails.
+pub const GARWOOD_EXACT_MAX: u64 = 100;
+
+/// Mean events per race of per-race event counts (bumps, checks), with a
+/// 95 % interval that suits counts: the wider of the normal interval (which
+/// allows for races whose events cluster) and Garwood's exact Poisson
+/// interval for the total (which stays honest for rare events: no events in
+/// `n` races still bounds the rate by `3.69/n`), never below zero.
+pub fn count_rate_ci(counts: &[f64]) -> Estimate {
+    let normal = mean_ci(counts);
+    if counts.is_empty() {
+        return normal;
+    }
+    let n = counts.len() as f64;
+    let total = counts.iter().sum::<f64>().round().max(0.0) as u64;
+    let (lo, hi) = garwood(total);
+    Estimate {
+        value: normal.value,
+        lo: normal.lo.min(lo / n).max(0.0),
+        hi: normal.hi.max(hi / n),
+    }
+}
+
+/// Garwood's exact two-sided 95 % interval for the mean of a Poisson
+/// variable observed as `k`: `lo` with `P(X ≥ k | lo) = 2.5 %`, `hi` with
+/// `P(X ≤ k | hi) = 2.5 %` (`lo = 0` for `k = 0`), found by bisection on the
+/// Poisson distribution function; above [`GARWOOD_EXACT_MAX`] events by the
+/// Wilson–Hilferty cube-root approximation of the same chi-square bounds
+/// (within 0.01 % of them there).
+pub fn garwood(k: u64) -> (f64, f64) {
+    if k > GARWOOD_EXACT_MAX {
+        garwood_approx(k)
+    } else {
+        garwood_exact(k)
+    }
+}
+
+/// Wilson–Hilferty: the chi-square quantiles of Garwood's bounds by the cube
+/// root of a normal.
+fn garwood_approx(k: u64) -> (f64, f64) {
+    let kf = k as f64;
+    let cube = |m: f64, z: f64| m * (1.0 - 1.0 / (9.0 * m) + z / (3.0 * m.sqrt())).powi(3);
+    (cube(kf, -Z95), cube(kf + 1.0, Z95))
+}
+
+/// Garwood's bounds by bisection on the Poisson tails.
+fn garwood_exact(k: u64) -> (f64, f64) {
+    let kf = k as f64;
+    // Both tails move monotonically with μ: bisect for the 2.5 % crossings.
+    let bisect = |too_high: &dyn Fn(f64) -> bool| -> f64 {
+        let (mut a, mut b) = (0.0, kf + 20.0 * (kf + 1.0).sqrt() + 20.0);
+        for _ in 0..100 {
+            let mid = 0.5 * (a + b);
+            if too_high(mid) {
+                b = mid;
+            } else {
+                a = mid;
+            }
+        }
+        0.5 * (a + b)
+    };
+    // lo: P(X ≥ k | μ) = 1 − P(X ≤ k − 1 | μ) rises with μ.
+    let lo = if k == 0 {
+        0.0
+    } else {
+        bisect(&|mu| 1.0 - poisson_cdf(mu, k - 1) > 0.025)
+    };
+    // hi: P(X ≤ k | μ) falls with μ.
+    let hi = bisect(&|mu| poisson_cdf(mu, k) < 0.025);
+    (lo, hi)
+}
+
+/// `P(X ≤ k | μ)` of a Poisson variable, summed in log space so a large `μ`
+/// does not underflow.
+fn poisson_cdf(mu: f64, k: u64) -> f64 {
+    let mut term = -mu; // ln P(X = 0)
+    let mut sum = term.exp();
+    for i in 1..=k {
+        term += mu.ln() - (i as f64).ln();
+        sum += term.exp();
+    }
+    sum.min(1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -98,6 +182,46 @@ mod tests {
         }
         let rate = f64::from(covered) / f64::from(trials);
         assert!((0.93..=0.97).contains(&rate), "coverage {rate}");
+    }
+
+    #[test]
+    fn garwood_matches_the_published_table() {
+        // Garwood (1936) / Ulm (1990): k = 0 -> [0, 3.689], 1 -> [0.0253, 5.572],
+        // 5 -> [1.623, 11.668], 10 -> [4.795, 18.390], 30 -> [20.241, 42.827].
+        for (k, lo, hi) in [
+            (0, 0.0, 3.689),
+            (1, 0.0253, 5.572),
+            (5, 1.623, 11.668),
+            (10, 4.795, 18.390),
+            (30, 20.241, 42.827),
+        ] {
+            let (l, h) = garwood(k);
+            assert!((l - lo).abs() < 2e-3 && (h - hi).abs() < 2e-3, "k = {k}: [{l}, {h}]");
+        }
+        // The approximation used above the exact range agrees with it there.
+        for k in [GARWOOD_EXACT_MAX, 2 * GARWOOD_EXACT_MAX, 500] {
+            let ((l, h), (la, ha)) = (garwood_exact(k), garwood_approx(k));
+            assert!((la / l - 1.0).abs() < 1e-4 && (ha / h - 1.0).abs() < 1e-4, "k = {k}");
+        }
+    }
+
+    #[test]
+    fn count_rates_are_never_negative_and_rare_events_keep_an_upper_bound() {
+        // 200 races, none with an event: [0, 3.689/200].
+        let none = count_rate_ci(&[0.0; 200]);
+        assert_eq!((none.value, none.lo), (0.0, 0.0));
+        assert!((none.hi - 3.689 / 200.0).abs() < 1e-4, "{}", none.hi);
+        // One event in 200: the normal interval would dip below zero.
+        let mut one = vec![0.0; 200];
+        one[17] = 1.0;
+        let e = count_rate_ci(&one);
+        assert!(mean_ci(&one).lo < 0.0 && e.lo == 0.0);
+        assert!((e.hi - 5.572 / 200.0).abs() < 1e-4, "{}", e.hi);
+        // Clustered events (0 or 6 per race): the normal interval is the wider.
+        let clustered: Vec<f64> = (0..400).map(|i| if i % 4 == 0 { 6.0 } else { 0.0 }).collect();
+        let c = count_rate_ci(&clustered);
+        let normal = mean_ci(&clustered);
+        assert_eq!((c.lo, c.hi), (normal.lo, normal.hi));
     }
 
     #[test]

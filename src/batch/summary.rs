@@ -1,7 +1,7 @@
 //! `summary.json` of a batch, accumulated row by row from the rows as
 //! written (so a merge of shards reproduces it exactly).
 
-use super::stats::{Estimate, mean_ci, wilson};
+use super::stats::{Estimate, count_rate_ci, mean_ci, wilson};
 use crate::error::SimError;
 use crate::output::OutputDir;
 use serde::Serialize;
@@ -35,9 +35,9 @@ pub struct BoxSummary {
 pub struct SectionSummary {
     /// Section name.
     pub section: String,
-    /// Bumps per race.
+    /// Bumps per race (count interval, [`count_rate_ci`]).
     pub bumps_per_race: Estimate,
-    /// Checks per race.
+    /// Checks per race (count interval, [`count_rate_ci`]).
     pub checks_per_race: Estimate,
 }
 
@@ -138,8 +138,8 @@ impl Accumulator {
                 .zip(&self.by_section)
                 .map(|(name, (b, c))| SectionSummary {
                     section: name.clone(),
-                    bumps_per_race: mean_ci(b),
-                    checks_per_race: mean_ci(c),
+                    bumps_per_race: count_rate_ci(b),
+                    checks_per_race: count_rate_ci(c),
                 })
                 .collect(),
         }

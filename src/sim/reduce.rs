@@ -18,9 +18,9 @@
 //! [`RuntimeFault`] with the tick and the runner, and the driver names the
 //! factor that produced it.
 
-use crate::angle::{signed_angle, turn};
 use super::components::{Character, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, VelocitySum};
 use super::components::{TrackEntity, TrackGeometry};
+use crate::angle::{signed_angle, turn};
 use crate::track::TrackCoord;
 use bevy_ecs::prelude::*;
 use glam::DVec2;

@@ -16,11 +16,11 @@
 //! makes runners from wide boxes drift toward the rail over the run to the
 //! first bend instead of diving across the field.
 
-use crate::angle::signed_angle;
 use super::components::{
     Character, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
     TrackGeometry,
 };
+use crate::angle::signed_angle;
 use bevy_ecs::prelude::*;
 use glam::{DVec2, DVec3};
 
