@@ -66,7 +66,7 @@ pub fn mean_ci(values: &[f64]) -> Estimate {
 }
 
 /// Largest event count for which [`garwood`] bisects the exact Poisson tails.
-pub const GARWOOD_EXACT_MAX: u64 = 100;
+const GARWOOD_EXACT_MAX: u64 = 100;
 
 /// Mean events per race of per-race event counts (bumps, checks), with a
 /// 95 % interval that suits counts: the wider of the normal interval (which
@@ -91,7 +91,7 @@ pub fn count_rate_ci(counts: &[f64]) -> Estimate {
 /// Garwood's exact two-sided 95 % interval for the mean of a Poisson
 /// variable observed as `k`: `lo` with `P(X ≥ k | lo) = 2.5 %`, `hi` with
 /// `P(X ≤ k | hi) = 2.5 %` (`lo = 0` for `k = 0`), found by bisection on the
-/// Poisson distribution function; above [`GARWOOD_EXACT_MAX`] events by the
+/// Poisson distribution function; above 100 events by the
 /// Wilson–Hilferty cube-root approximation of the same chi-square bounds
 /// (within 0.01 % of them there).
 pub fn garwood(k: u64) -> (f64, f64) {
