@@ -149,8 +149,15 @@ impl RunningLine {
 
     /// World point of track coordinates `c`, m.
     pub fn to_world(&self, c: TrackCoord) -> DVec2 {
-        let pose = self.pose(c.s);
-        pose.point + (self.offset - c.n) * pose.inward()
+        // Only the point and tangent: this is on every tick's path.
+        let s = if (0.0..=self.lap).contains(&c.s) {
+            c.s
+        } else {
+            self.wrap(c.s)
+        };
+        let seg = self.segment_at(s);
+        let (point, direction) = seg.position_and_direction(s - seg.s0);
+        point + (self.offset - c.n) * direction.perp()
     }
 
     /// Track coordinates of world point `p`, or `None` when `p` is more than

@@ -7,10 +7,10 @@
 //! - `ci`: the same as `test`.
 //! - `golden`: regenerate `tests/golden/frame.png`, the reference of the
 //!   golden-image test (never done by the test itself).
-//! - `bench`: the speed benchmarks: criterion's `race_525` (one default race
-//!   without files; target <= 10 ms CPU per race on the 2-core reference
-//!   machine), a timed release run of `greyhound-sim race` with all its
-//!   per-tick files, and a 1,000-race `greyhound-sim batch` (races/s).
+//! - `bench [--races N]`: the speed and scale benchmarks with their targets
+//!   (see `bench.rs`).
+
+mod bench;
 
 use std::process::{Command, ExitCode};
 
@@ -22,11 +22,11 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("test" | "ci") => test(),
-        Some("bench") => bench(),
+        Some("bench") => bench::run(&args[1..], cargo),
         Some("golden") => cargo(&["run", "--example", "write_golden", "--", "tests/golden/frame.png"]),
         Some("-h" | "--help") | None => {
             println!(
-                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  criterion race_525 and a timed release race with files\n  golden regenerate the golden-image reference tests/golden/frame.png"
+                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] criterion race_525, a timed release race with files, batch throughput, scaling and memory against the targets\n  golden regenerate the golden-image reference tests/golden/frame.png"
             );
             Ok(())
         }
@@ -47,46 +47,6 @@ fn test() -> Result<(), String> {
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     cargo_with_env(&["doc", "--no-deps", "--lib"], ("RUSTDOCFLAGS", "-D warnings"))?;
     cargo(&["test", "--workspace"])
-}
-
-fn bench() -> Result<(), String> {
-    cargo(&["bench", "--bench", "race_525"])?;
-    cargo(&["build", "--release", "--bin", "greyhound-sim"])?;
-    let dir = std::env::temp_dir().join("greyhound-sim-xtask-bench");
-    let exe = std::path::Path::new("target/release/greyhound-sim");
-    let start = std::time::Instant::now();
-    let status = Command::new(exe)
-        .args(["race", "--force", "--out"])
-        .arg(&dir)
-        .stdout(std::process::Stdio::null())
-        .status()
-        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-    let wall = start.elapsed();
-    if !status.success() {
-        return Err(format!("the timed race failed ({status})"));
-    }
-    let bytes: u64 = std::fs::read_dir(&dir)
-        .map_err(|e| e.to_string())?
-        .filter_map(|e| e.ok()?.metadata().ok())
-        .map(|m| m.len())
-        .sum();
-    println!(
-        "xtask bench: default race with per-tick files: {:.1} ms wall, {:.1} MB written",
-        wall.as_secs_f64() * 1e3,
-        bytes as f64 / 1e6
-    );
-    let _ = std::fs::remove_dir_all(&dir);
-    // Batch throughput: the races/s line comes from the command itself.
-    let status = Command::new(exe)
-        .args(["batch", "--races", "1000", "--force", "--out"])
-        .arg(&dir)
-        .status()
-        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-    let _ = std::fs::remove_dir_all(&dir);
-    if !status.success() {
-        return Err(format!("the timed batch failed ({status})"));
-    }
-    Ok(())
 }
 
 fn cargo(args: &[&str]) -> Result<(), String> {
