@@ -5,18 +5,14 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
-}
+mod common;
+use common::bin;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-batch-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("batch", name)
 }
+
+const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
 
 /// A short race (100 m) so debug-build tests stay quick.
 fn short_scenario(dir: &Path) -> PathBuf {

@@ -3,20 +3,16 @@
 //! allowed range; nothing is written.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
-}
+mod common;
+use common::bin;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("cli", name)
 }
+
+const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
 
 fn run_track(scenario: &Path, out: &Path) -> Output {
     bin()

@@ -2,20 +2,15 @@
 //! seed flag, and bad input (exit code 2, nothing written).
 
 use std::path::PathBuf;
-use std::process::Command;
 
-const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
-}
+mod common;
+use common::bin;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-cli-race-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("cli-race", name)
 }
+
+const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
 
 #[test]
 fn race_prints_the_table_and_writes_every_file() {

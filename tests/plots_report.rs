@@ -5,8 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
+mod common;
+use common::bin;
+
+fn scratch(name: &str) -> PathBuf {
+    common::scratch_path("plots", name)
 }
 
 fn race(dir: &Path, extra: &[&str]) {
@@ -17,12 +20,6 @@ fn race(dir: &Path, extra: &[&str]) {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-plots-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
 }
 
 #[test]

@@ -9,10 +9,10 @@ use greyhound_sim::sim::components::{Kinematics, Runner};
 use greyhound_sim::sim::{Race, VelocityFactor};
 use std::path::{Path, PathBuf};
 
+mod common;
+
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-race-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    common::scratch_path("race", name)
 }
 
 fn default_scenario() -> Scenario {

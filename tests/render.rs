@@ -8,17 +8,12 @@
 
 use greyhound_sim::render::{GOLDEN_SIZE, golden_frame, padded_row_bytes, unpad_rows};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
-}
+mod common;
+use common::bin;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-render-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("render", name)
 }
 
 /// Mean and max absolute difference per channel value (0-255).

@@ -1,0 +1,27 @@
+//! Helpers shared by the integration tests: the binary under test and
+//! per-test scratch folders under the system temp dir (one per test name
+//! and process, so parallel tests and repeated runs never share one).
+
+#![allow(dead_code)] // each test file uses its own subset
+
+use std::path::PathBuf;
+use std::process::Command;
+
+/// The `greyhound-sim` binary built for these tests.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
+}
+
+/// A fresh, empty scratch folder `greyhound-sim-<area>-<name>-<pid>`.
+pub fn scratch(area: &str, name: &str) -> PathBuf {
+    let dir = scratch_path(area, name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The same path with nothing there yet, for a command that creates it.
+pub fn scratch_path(area: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("greyhound-sim-{area}-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
