@@ -26,7 +26,7 @@ pub const PLOT_FILES: [&str; 10] = [
     "congestion.png",
 ];
 
-use super::kinds::{Area, DrawResult, Series, line_chart, scatter};
+use super::kinds::{Area, DrawResult, Series, draw_legend, legend_line, line_chart, scatter};
 
 fn err(name: &str, e: impl std::fmt::Display) -> SimError {
     SimError::Runtime(format!("plot {name}: {e}"))
@@ -163,14 +163,9 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
             chart
                 .draw_series(LineSeries::new(zip(&r.x, &r.y), c.stroke_width(2)))?
                 .label(format!("box {}", r.box_number))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+                .legend(legend_line(c));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .draw()?;
+        draw_legend(&mut chart, 16)?;
         Ok(())
     })?;
     draw("speed.png", &|a| {
@@ -311,12 +306,7 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
             .draw_series([Rectangle::new([(0.0, 0.0), (0.0, 0.0)], BLUE.filled())])?
             .label("checks")
             .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], BLUE.filled()));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()?;
+        draw_legend(&mut chart, 14)?;
         let et = events.col("t");
         let end = rt.last().copied().unwrap_or(1.0).max(1.0);
         let bins = (end / 2.0).ceil() as usize;

@@ -12,6 +12,26 @@ pub type DrawResult = Result<(), Box<dyn std::error::Error>>;
 /// One line: legend label (empty: no legend entry), colour, width (px), points.
 pub type Series = (String, RGBColor, u32, Vec<(f64, f64)>);
 
+/// A legend entry's mark: a short thick line in `colour`.
+pub fn legend_line(colour: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+}
+
+/// Draws the legend box every chart uses (translucent white, black border)
+/// with labels of `font_px` px.
+pub fn draw_legend<'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
+    font_px: u32,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_px))
+        .draw()?;
+    Ok(())
+}
+
 /// A time-series chart of `series`, with the time intervals `shade` shaded.
 pub fn line_chart(area: &Area, title: &str, y_label: &str, series: &[Series], shade: &[(f64, f64)]) -> DrawResult {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
@@ -49,17 +69,11 @@ pub fn line_chart(area: &Area, title: &str, y_label: &str, series: &[Series], sh
         let c = *colour;
         let s = chart.draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(*width)))?;
         if !label.is_empty() {
-            s.label(label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+            s.label(label.as_str()).legend(legend_line(c));
         }
     }
     if series.iter().any(|s| !s.0.is_empty()) {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .draw()?;
+        draw_legend(&mut chart, 16)?;
     }
     Ok(())
 }
@@ -95,13 +109,8 @@ pub fn scatter(area: &Area, title: &str, x_label: &str, y_label: &str, pts: &[(f
             RED.stroke_width(3),
         ))?
         .label(format!("fit: y = {a:.2} + {b:.3} x"))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()?;
+        .legend(legend_line(RED));
+    draw_legend(&mut chart, 16)?;
     Ok(())
 }
 
