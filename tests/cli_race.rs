@@ -27,14 +27,7 @@ fn race_prints_the_table_and_writes_every_file() {
         .filter(|l| l.split_whitespace().next().is_some_and(|w| w.parse::<u32>().is_ok()))
         .collect();
     assert_eq!(rows.len(), 8, "{stdout}");
-    for name in [
-        "runners.csv",
-        "lure.csv",
-        "race.csv",
-        "events.csv",
-        "summary.json",
-        "scenario.toml",
-    ] {
+    for name in common::RACE_FILES {
         assert!(out.join(name).is_file(), "{name} written");
     }
     let leftovers: Vec<_> = std::fs::read_dir(&out)

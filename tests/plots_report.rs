@@ -28,14 +28,7 @@ fn every_plot_is_a_varied_png_and_drawn_identically_twice() {
     race(&a, &[]);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
-    let winner = summary["runners"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["place"] == 1)
-        .unwrap()["box"]
-        .as_u64()
-        .unwrap();
+    let winner = common::winner_box(&summary);
     let other = if winner == 1 { "2" } else { "1" };
     race(&b, &["--focus-box", other]);
     for name in greyhound_sim::plots::PLOT_FILES {

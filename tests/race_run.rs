@@ -39,14 +39,7 @@ fn same_seed_gives_byte_identical_files_and_another_seed_does_not() {
     let mut other = s.clone();
     other.simulation.seed += 1;
     run_into(Race::new(&other), &other, &c).unwrap();
-    for name in [
-        "runners.csv",
-        "lure.csv",
-        "race.csv",
-        "events.csv",
-        "summary.json",
-        "scenario.toml",
-    ] {
+    for name in common::RACE_FILES {
         assert_eq!(
             read(&a, name),
             read(&b, name),
@@ -115,15 +108,7 @@ fn output_columns_ticks_and_summary() {
     // The winner's finish time is interpolated inside its finishing tick,
     // where its distance crosses 525 m.
     let rows: Vec<Vec<&str>> = runners.lines().skip(1).map(|l| l.split(',').collect()).collect();
-    let winner_box = summary["runners"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["place"] == 1)
-        .unwrap()["box"]
-        .as_u64()
-        .unwrap()
-        .to_string();
+    let winner_box = common::winner_box(&summary).to_string();
     let crossing = rows
         .iter()
         .filter(|r| r[2] == winner_box)

@@ -5,6 +5,16 @@
 #![allow(dead_code)] // each test file uses its own subset
 
 use std::path::PathBuf;
+
+/// The files every race run writes.
+pub const RACE_FILES: [&str; 6] = [
+    "runners.csv",
+    "lure.csv",
+    "race.csv",
+    "events.csv",
+    "summary.json",
+    "scenario.toml",
+];
 use std::process::Command;
 
 /// The `greyhound-sim` binary built for these tests.
@@ -24,4 +34,16 @@ pub fn scratch_path(area: &str, name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("greyhound-sim-{area}-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
+}
+
+/// The box number of the winner in a race's `summary.json`.
+pub fn winner_box(summary: &serde_json::Value) -> u64 {
+    summary["runners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["place"] == 1)
+        .unwrap()["box"]
+        .as_u64()
+        .unwrap()
 }
