@@ -8,7 +8,7 @@ use super::factors::*;
 use super::inspect::InspectRegistry;
 use super::lure::drive_lure;
 use super::outcome::RaceOutcome;
-use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, record, snapshot};
+use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, snapshot};
 use super::reduce::{RuntimeFault, integrate};
 use super::sense::sense;
 use super::{AccumulateSlot, RaceSystems, ReduceSystems};
@@ -304,7 +304,7 @@ impl Race {
     fn begin(&mut self) -> Result<(), SimError> {
         let every_tick = !self.recorders.is_empty();
         if every_tick {
-            self.schedule.add_systems(record.in_set(RaceSystems::Record));
+            self.schedule.add_systems(snapshot.in_set(RaceSystems::Record));
         }
         self.schedule
             .initialize(&mut self.world)

@@ -93,14 +93,9 @@ pub struct TickSnapshot {
 #[derive(Resource, Debug, Clone, Copy, Default)]
 pub struct SnapshotEveryTick(pub bool);
 
-/// The record-set system: fills the snapshot when [`SnapshotEveryTick`] is on.
-pub fn record(world: &mut World) {
-    if world.get_resource::<SnapshotEveryTick>().is_some_and(|s| s.0) {
-        snapshot(world);
-    }
-}
-
-/// Fills the [`TickSnapshot`] resource from the world.
+/// Fills the [`TickSnapshot`] resource from the world (the record-set
+/// system, scheduled only when a recorder is attached; otherwise called on
+/// demand by [`Race::snapshot`](super::Race::snapshot)).
 pub fn snapshot(world: &mut World) {
     let mut snap = world.remove_resource::<TickSnapshot>().unwrap_or_default();
     let clock = *world.resource::<RaceClock>();

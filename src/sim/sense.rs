@@ -26,8 +26,6 @@ use glam::{DVec2, DVec3};
 
 use crate::track::TrackCoord;
 
-pub use crate::angle::unwrap_near;
-
 /// Writes [`Senses`] for every runner.
 pub fn sense(
     params: Res<RaceParams>,
