@@ -152,9 +152,6 @@ impl Track {
     /// Surface condition at running-line `s`: the first zone containing `s`
     /// (zones may wrap past the end of the lap), else nominal.
     pub fn condition_at(&self, s: f64) -> SurfaceCondition {
-        if self.zones.is_empty() {
-            return SurfaceCondition::NOMINAL;
-        }
         let s = self.line.wrap(s);
         let lap = self.lap();
         self.zones
