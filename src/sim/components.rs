@@ -236,6 +236,9 @@ pub struct RaceParams {
     pub distance: f64,
     /// Minimum speed once running, m/s.
     pub min_speed: f64,
+    /// Time step, s (the same as [`RaceClock::dt`]; here so that a factor
+    /// that needs only the step reads one resource, not two).
+    pub dt: f64,
 }
 
 /// One congestion event.

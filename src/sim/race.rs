@@ -65,6 +65,7 @@ impl Race {
             model: scenario.model.clone(),
             distance: scenario.race.distance,
             min_speed: scenario.runners.min_speed,
+            dt: scenario.simulation.dt,
         });
         world.insert_resource(RaceLog::default());
         world.insert_resource(RuntimeFault::default());

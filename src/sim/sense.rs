@@ -31,7 +31,6 @@ pub fn sense(
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     lure: Single<&LureState, With<Lure>>,
-    others: Query<(&Kinematics, &Character), With<Runner>>,
     mut runners: Query<(&Kinematics, &Character, &RaceProgress, &mut Senses), With<Runner>>,
     mut field: Local<Vec<(usize, DVec2, DVec2, f64)>>,
 ) {
@@ -42,9 +41,9 @@ pub fn sense(
     let lure = *lure;
     field.clear();
     field.extend(
-        others
+        runners
             .iter()
-            .map(|(k, c)| (c.0.box_number, k.position, k.velocity, c.0.body_radius)),
+            .map(|(k, c, _, _)| (c.0.box_number, k.position, k.velocity, c.0.body_radius)),
     );
     field.sort_unstable_by_key(|f| f.0);
     for (k, Character(c), progress, mut senses) in &mut runners {

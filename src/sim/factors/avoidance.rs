@@ -23,7 +23,7 @@
 //! [`ModelSpec::avoidance_radius`]: crate::scenario::ModelSpec::avoidance_radius
 //! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
 
-use crate::sim::components::{Character, Kinematics, Neighbour, RaceClock, RaceParams, Runner, Senses};
+use crate::sim::components::{Character, Kinematics, Neighbour, RaceParams, Runner, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -39,7 +39,6 @@ velocity_factor!(
 
 /// Writes [`AvoidanceFactor`] for every runner.
 pub fn avoidance(
-    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor), With<Runner>>,
 ) {
@@ -77,7 +76,7 @@ pub fn avoidance(
                 break;
             }
         }
-        f.0 = (clearance - own).clamp_length_max(m.avoidance_max_accel * clock.dt);
+        f.0 = (clearance - own).clamp_length_max(m.avoidance_max_accel * params.dt);
     }
 }
 

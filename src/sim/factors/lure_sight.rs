@@ -20,7 +20,7 @@
 //! [`ModelSpec::bank_friction_gain`]: crate::scenario::ModelSpec::bank_friction_gain
 
 use super::{G, drag_constant};
-use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Runner, Senses};
+use crate::sim::components::{Character, Kinematics, RaceParams, Runner, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -33,12 +33,11 @@ velocity_factor!(
 
 /// Writes [`LureSightFactor`] for every runner.
 pub fn lure_sight(
-    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     mut runners: Query<(&Kinematics, &Character, &Senses, &mut LureSightFactor), With<Runner>>,
 ) {
     let m = &params.model;
-    let dt = clock.dt;
+    let dt = params.dt;
     for (k, Character(c), senses, mut f) in &mut runners {
         if !k.started {
             f.0 = DVec2::ZERO;

@@ -20,7 +20,7 @@
 //!
 //! [`ModelSpec::rail_radius`]: crate::scenario::ModelSpec::rail_radius
 
-use crate::sim::components::{Kinematics, RaceClock, RaceParams, RaceProgress, Runner, TrackEntity, TrackGeometry};
+use crate::sim::components::{Kinematics, RaceParams, RaceProgress, Runner, TrackEntity, TrackGeometry};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -47,7 +47,6 @@ pub struct RailNeighbourhood {
 /// Writes [`RailAvoidanceFactor`] for every runner.
 #[allow(clippy::type_complexity)]
 pub fn rail_avoidance(
-    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut runners: Query<
@@ -93,6 +92,6 @@ pub fn rail_avoidance(
                 strongest = strongest.max(w);
             }
         }
-        f.0 = dir.normalize_or_zero() * (m.rail_gain * strongest * clock.dt);
+        f.0 = dir.normalize_or_zero() * (m.rail_gain * strongest * params.dt);
     }
 }

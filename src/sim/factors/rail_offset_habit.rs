@@ -14,7 +14,7 @@
 //! [`ModelSpec::rail_offset_min`]: crate::scenario::ModelSpec::rail_offset_min
 //! [`ModelSpec::rail_offset_scale`]: crate::scenario::ModelSpec::rail_offset_scale
 
-use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, Senses};
+use crate::sim::components::{Character, Kinematics, RaceParams, RaceProgress, Runner, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -33,7 +33,6 @@ pub fn wanted_offset(body_radius: f64, habit: f64, lure_distance: f64, min: f64,
 
 /// Writes [`RailOffsetHabitFactor`] for every runner.
 pub fn rail_offset_habit(
-    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     mut runners: Query<
         (
@@ -60,6 +59,6 @@ pub fn rail_offset_habit(
             m.rail_offset_scale,
         );
         let short = (wanted - progress.rail_offset).max(0.0);
-        f.0 = senses.outward * (m.rail_offset_gain * short * clock.dt);
+        f.0 = senses.outward * (m.rail_offset_gain * short * params.dt);
     }
 }

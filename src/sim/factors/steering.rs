@@ -13,7 +13,7 @@
 //! exactly `ψ̇·dt`.
 
 use crate::angle::turn;
-use crate::sim::components::{Kinematics, RaceClock, RaceParams, Runner, Senses};
+use crate::sim::components::{Kinematics, RaceParams, Runner, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -26,7 +26,6 @@ velocity_factor!(
 
 /// Writes [`SteeringFactor`] for every runner.
 pub fn steering(
-    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     mut runners: Query<(&Kinematics, &Senses, &mut SteeringFactor), With<Runner>>,
 ) {
@@ -38,7 +37,7 @@ pub fn steering(
         }
         let rate = ((senses.sight_heading - k.heading) / m.steering_lag)
             .clamp(-m.steering_max_yaw_rate, m.steering_max_yaw_rate);
-        let turned = turn(k.direction, rate * clock.dt);
+        let turned = turn(k.direction, rate * params.dt);
         f.0 = k.speed * (turned - senses.sight_direction);
     }
 }

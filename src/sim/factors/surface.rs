@@ -12,7 +12,7 @@
 //!
 //! [`ModelSpec::stride_frequency`]: crate::scenario::ModelSpec::stride_frequency
 
-use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Runner, Senses, StrideRng};
+use crate::sim::components::{Character, Kinematics, RaceParams, Runner, Senses, StrideRng};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -26,7 +26,6 @@ velocity_factor!(
 
 /// Writes [`SurfaceFactor`] for every runner, advancing its stride.
 pub fn surface(
-    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     mut runners: Query<(&Kinematics, &Character, &Senses, &mut StrideRng, &mut SurfaceFactor), With<Runner>>,
 ) {
@@ -36,13 +35,13 @@ pub fn surface(
             f.0 = DVec2::ZERO;
             continue;
         }
-        stride.phase += m.stride_frequency * clock.dt;
+        stride.phase += m.stride_frequency * params.dt;
         if stride.phase >= 1.0 {
             stride.phase -= 1.0;
             let z: f64 = StandardNormal.sample(&mut stride.rng);
             stride.current = m.stride_variation * z;
         }
         let relative = stride.current + m.hardness_gain * (senses.hardness - 1.0);
-        f.0 = k.direction * (c.stride_acceleration * relative * clock.dt);
+        f.0 = k.direction * (c.stride_acceleration * relative * params.dt);
     }
 }
