@@ -349,3 +349,34 @@ fn an_unordered_conflicting_pair_fails_to_build() {
     ordered.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b).chain());
     assert!(ordered.step().unwrap());
 }
+
+#[derive(bevy_ecs::component::Component)]
+struct Marker(u64);
+
+fn mark_each_tick(
+    mut commands: bevy_ecs::system::Commands,
+    clock: bevy_ecs::system::Res<greyhound_sim::sim::components::RaceClock>,
+) {
+    commands.spawn(Marker(clock.tick));
+}
+
+#[test]
+fn a_user_system_s_commands_are_applied_every_tick() {
+    // The built-in systems queue no commands, so the race skips the
+    // end-of-tick command pass until a user adds systems; a user's system
+    // must then see its commands applied by the end of each tick.
+    let s = default_scenario();
+    let mut race = Race::new(&s);
+    race.add_systems(greyhound_sim::sim::RaceSystems::Bookkeeping, mark_each_tick);
+    for _ in 0..3 {
+        assert!(race.step().unwrap());
+    }
+    let mut ticks: Vec<u64> = race
+        .world_mut()
+        .query::<&Marker>()
+        .iter(race.world())
+        .map(|m| m.0)
+        .collect();
+    ticks.sort_unstable();
+    assert_eq!(ticks, vec![1, 2, 3]);
+}

@@ -136,6 +136,10 @@ impl Race {
 
         let mut schedule = Schedule::default();
         schedule.set_executor(SingleThreadedExecutor::new());
+        // The built-in systems queue no commands, so the end-of-tick pass
+        // over every system's command buffer is skipped until a user adds
+        // systems of their own (`add_factor`, `add_systems`).
+        schedule.set_apply_final_deferred(false);
         schedule.set_build_settings(ScheduleBuildSettings {
             ambiguity_detection: LogLevel::Error,
             ..Default::default()
@@ -207,6 +211,7 @@ impl Race {
     ) -> &mut Self {
         if let Some(slot) = self.register_factor::<F, M>(system) {
             self.schedule.add_systems(accumulate::<F>.in_set(AccumulateSlot(slot)));
+            self.schedule.set_apply_final_deferred(true);
         }
         self
     }
@@ -256,6 +261,7 @@ impl Race {
     ) -> &mut Self {
         let configs: ScheduleConfigs<ScheduleSystem> = systems.into_configs();
         self.schedule.add_systems(configs.in_set(set));
+        self.schedule.set_apply_final_deferred(true);
         self
     }
 
