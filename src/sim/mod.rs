@@ -30,6 +30,7 @@ mod race;
 pub mod record;
 pub mod reduce;
 pub mod sense;
+mod spawn;
 
 pub use factor::{FactorRegistry, VelocityFactor};
 pub use inspect::EntitySelector;
@@ -37,7 +38,12 @@ pub use outcome::{RaceOutcome, RunnerResult};
 pub use race::Race;
 pub use record::{Recorder, TickSnapshot};
 
-use bevy_ecs::schedule::SystemSet;
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, SingleThreadedExecutor, SystemSet};
+use bookkeeping::{begin_tick, congestion, track_progress};
+use lure::drive_lure;
+use reduce::integrate;
+use sense::sense;
 
 /// The ordered stages of a tick.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -73,3 +79,43 @@ pub enum ReduceSystems {
 /// take slots 0-7; a user factor's accumulate system is in its slot).
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct AccumulateSlot(pub usize);
+
+/// The tick's schedule with the sets chained and the systems that are not
+/// factors in place; [`Race`] registers the factors and their sum.
+fn tick_schedule() -> Schedule {
+    let mut schedule = Schedule::default();
+    schedule.set_executor(SingleThreadedExecutor::new());
+    // The built-in systems queue no commands, so the end-of-tick pass
+    // over every system's command buffer is skipped until a user adds
+    // systems of their own (`add_factor`, `add_systems`).
+    schedule.set_apply_final_deferred(false);
+    schedule.set_build_settings(ScheduleBuildSettings {
+        ambiguity_detection: LogLevel::Error,
+        ..Default::default()
+    });
+    schedule.configure_sets(
+        (
+            RaceSystems::Clock,
+            RaceSystems::Sense,
+            RaceSystems::Factors,
+            RaceSystems::Reduce,
+            RaceSystems::Lure,
+            RaceSystems::Bookkeeping,
+            RaceSystems::Record,
+        )
+            .chain(),
+    );
+    schedule.configure_sets(
+        (ReduceSystems::Sum, ReduceSystems::Accumulate, ReduceSystems::Integrate)
+            .chain()
+            .in_set(RaceSystems::Reduce),
+    );
+    schedule.add_systems((
+        begin_tick.in_set(RaceSystems::Clock),
+        sense.in_set(RaceSystems::Sense),
+        integrate.in_set(ReduceSystems::Integrate),
+        drive_lure.in_set(RaceSystems::Lure),
+        (track_progress, congestion).chain().in_set(RaceSystems::Bookkeeping),
+    ));
+    schedule
+}

@@ -1,32 +1,22 @@
 //! [`Race`]: builds the world from a scenario, owns the schedule, steps it
 //! and feeds the recorders.
 
-use super::bookkeeping::{begin_tick, congestion, track_progress};
 use super::components::*;
 use super::factor::{FactorRegistry, VelocityFactor, accumulate, sum_eight};
 use super::factors::*;
 use super::inspect::InspectRegistry;
-use super::lure::drive_lure;
 use super::outcome::RaceOutcome;
 use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, snapshot};
-use super::reduce::{RuntimeFault, integrate};
-use super::sense::sense;
-use super::{AccumulateSlot, RaceSystems, ReduceSystems};
+use super::reduce::RuntimeFault;
+use super::spawn::race_world;
+use super::{AccumulateSlot, RaceSystems, ReduceSystems, tick_schedule};
 use crate::error::SimError;
-use crate::scenario::{Scenario, resolve_runners};
-use crate::track::{RaceLayout, Track};
+use crate::scenario::Scenario;
+use crate::track::Track;
 use bevy_ecs::prelude::*;
-use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleConfigs, SingleThreadedExecutor};
+use bevy_ecs::schedule::ScheduleConfigs;
 use bevy_ecs::system::ScheduleSystem;
-use glam::DVec2;
-use rand::SeedableRng;
-use rand::rngs::ChaCha8Rng;
-use rand_distr::{Distribution, Uniform};
 use std::sync::Arc;
-
-/// Random stream of the per-runner stride variation (v7); box `k` uses word
-/// position `k·2^32` of it.
-pub const STRIDE_STREAM: u64 = 2;
 
 /// A race being simulated.
 pub struct Race {
@@ -49,125 +39,8 @@ impl Race {
     /// Like [`Race::new`] with the scenario's track already built (many
     /// races on one track share it).
     pub fn with_track(scenario: &Scenario, track: Arc<Track>) -> Self {
-        let layout = Arc::new(RaceLayout::new(
-            &track,
-            scenario.race.distance,
-            &scenario.boxes,
-            &scenario.lure,
-        ));
-        let mut world = World::new();
-        world.insert_resource(RaceClock {
-            tick: 0,
-            time: 0.0,
-            dt: scenario.simulation.dt,
-        });
-        world.insert_resource(RaceParams {
-            model: scenario.model.clone(),
-            distance: scenario.race.distance,
-            min_speed: scenario.runners.min_speed,
-            dt: scenario.simulation.dt,
-        });
-        world.insert_resource(RaceLog::default());
-        world.insert_resource(RuntimeFault::default());
-        world.insert_resource(FactorRegistry::default());
-        world.insert_resource(InspectRegistry::with_builtins());
-        world.insert_resource(TickSnapshot::default());
-        world.insert_resource(SnapshotEveryTick(false));
-
-        for b in &layout.boxes {
-            world.spawn((
-                StartBoxEntity,
-                StartBoxState {
-                    geometry: *b,
-                    open: true,
-                },
-            ));
-        }
-        let characters = resolve_runners(scenario);
-        let pace = characters.iter().map(|c| c.top_speed).sum::<f64>() / characters.len().max(1) as f64;
-        for c in characters {
-            let b = layout.boxes[c.box_number - 1];
-            let mut rng = ChaCha8Rng::seed_from_u64(scenario.simulation.seed);
-            rng.set_stream(STRIDE_STREAM);
-            rng.set_word_pos(u128::from(c.box_number as u64) << 32);
-            let phase = Uniform::new(0.0, 1.0).expect("valid range").sample(&mut rng);
-            world.spawn((
-                (Runner, BoxNumber(c.box_number), Character(c)),
-                Kinematics {
-                    position: b.position,
-                    heading: b.heading,
-                    direction: DVec2::from_angle(b.heading),
-                    ..Default::default()
-                },
-                RaceProgress {
-                    s: b.coord.s,
-                    rail_offset: b.coord.n,
-                    section: track.section_index_at(b.coord.s),
-                    track_direction: track.line().pose(b.coord.s).direction,
-                    ..Default::default()
-                },
-                Senses::default(),
-                VelocitySum::default(),
-                StrideRng {
-                    rng,
-                    current: 0.0,
-                    phase,
-                },
-                Congestion::default(),
-                RailNeighbourhood::default(),
-            ));
-        }
-        let start = layout.start_s;
-        world.spawn((
-            Lure,
-            LureDrive {
-                spec: scenario.lure.clone(),
-                pace,
-            },
-            LureState {
-                position: layout.lure_point(&track, start),
-                speed: scenario.lure.initial_speed,
-                distance: 0.0,
-                separation: 0.0,
-                phase: LurePhase::Starting,
-            },
-        ));
-        world.spawn((TrackEntity, TrackGeometry { track, layout }));
-
-        let mut schedule = Schedule::default();
-        schedule.set_executor(SingleThreadedExecutor::new());
-        // The built-in systems queue no commands, so the end-of-tick pass
-        // over every system's command buffer is skipped until a user adds
-        // systems of their own (`add_factor`, `add_systems`).
-        schedule.set_apply_final_deferred(false);
-        schedule.set_build_settings(ScheduleBuildSettings {
-            ambiguity_detection: LogLevel::Error,
-            ..Default::default()
-        });
-        schedule.configure_sets(
-            (
-                RaceSystems::Clock,
-                RaceSystems::Sense,
-                RaceSystems::Factors,
-                RaceSystems::Reduce,
-                RaceSystems::Lure,
-                RaceSystems::Bookkeeping,
-                RaceSystems::Record,
-            )
-                .chain(),
-        );
-        schedule.configure_sets(
-            (ReduceSystems::Sum, ReduceSystems::Accumulate, ReduceSystems::Integrate)
-                .chain()
-                .in_set(RaceSystems::Reduce),
-        );
-        schedule.add_systems((
-            begin_tick.in_set(RaceSystems::Clock),
-            sense.in_set(RaceSystems::Sense),
-            integrate.in_set(ReduceSystems::Integrate),
-            drive_lure.in_set(RaceSystems::Lure),
-            (track_progress, congestion).chain().in_set(RaceSystems::Bookkeeping),
-        ));
+        let world = race_world(scenario, track);
+        let schedule = tick_schedule();
         let mut race = Self {
             world,
             schedule,
