@@ -2,7 +2,8 @@
 //! the file, the field and its line:column.
 
 use super::Scenario;
-use super::validate::{Problem, validate};
+use super::range::Problem;
+use super::validate::validate;
 use crate::error::InputError;
 use std::path::Path;
 use toml::de::{DeTable, DeValue};

@@ -18,6 +18,7 @@
 
 mod load;
 mod model;
+mod range;
 mod render;
 mod runners;
 mod validate;

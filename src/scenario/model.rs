@@ -6,7 +6,7 @@
 //! reproduce"). Each field says what it scales, its unit, and why it has its
 //! default. The section may be left out: every field then takes its default.
 
-use super::validate::{Interval, Problem, in_range, problem};
+use super::range::{Interval, Problem, in_range, problem};
 use serde::{Deserialize, Serialize};
 
 /// Calibrated constants of the runner model (v1-v8) and the congestion

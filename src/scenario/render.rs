@@ -1,7 +1,7 @@
 //! The `[render]` section: how replays look. Rug colours are data, so
 //! another jurisdiction's colours are a file edit.
 
-use super::validate::{Problem, problem};
+use super::range::{Problem, problem};
 use serde::{Deserialize, Serialize};
 
 /// Pattern of a rug.
@@ -108,9 +108,9 @@ pub(crate) fn validate_render(r: &RenderSpec) -> Result<(), Problem> {
             }
         }
     }
-    super::validate::in_range(
+    super::range::in_range(
         "render.trail_seconds",
         r.trail_seconds,
-        super::validate::Interval::closed(0.0, 10.0, "s"),
+        super::range::Interval::closed(0.0, 10.0, "s"),
     )
 }
