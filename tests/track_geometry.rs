@@ -291,3 +291,36 @@ fn closed_form_projection_agrees_with_newton() {
         assert!(ds < 1e-6 && (a.n - b.n).abs() < 1e-6, "at s {s}, n {n}: {a:?} vs {b:?}");
     }
 }
+
+#[test]
+fn the_transition_design_pair_differs_only_in_the_bends() {
+    // The clothoids take 20 m of each straight, so the pair keeps the lap,
+    // the boxes' run to the first bend and the finish post's distance
+    // before it: a compare of the two measures the transitions, not a start
+    // moved 40 m closer to the bend (which a longer lap would do).
+    let load = |name: &str| {
+        greyhound_sim::scenario::load_file(std::path::Path::new(&format!("assets/scenarios/{name}.toml"))).unwrap()
+    };
+    let geometry = |s: &Scenario| {
+        let track = Track::new(&s.track);
+        let layout = RaceLayout::new(&track, s.race.distance, &s.boxes, &s.lure);
+        let bend = track.sections().iter().find(|x| x.name == "first_bend").unwrap().start;
+        (
+            track.lap(),
+            (bend - layout.start_s).rem_euclid(track.lap()),
+            (bend - layout.finish_s).rem_euclid(track.lap()),
+        )
+    };
+    let (none, clothoid) = (load("design-transition-none"), load("design-transition-clothoid"));
+    assert_eq!(none.track.easement_length, 0.0);
+    assert_eq!(clothoid.track.easement_length, 20.0);
+    let (a, b) = (geometry(&none), geometry(&clothoid));
+    for (what, x, y) in [
+        ("lap", a.0, b.0),
+        ("start to first bend", a.1, b.1),
+        ("finish post to first bend", a.2, b.2),
+    ] {
+        assert!((x - y).abs() < 1e-6, "{what}: {x} m vs {y} m");
+    }
+    assert!((a.1 - 58.274).abs() < 1e-3, "start to first bend {} m", a.1);
+}
