@@ -81,13 +81,81 @@ fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
         .arg(dir.join("merged"))
         .output()
         .unwrap());
-    for f in ["results.csv", "sections.csv", "summary.json"] {
+    for f in ["results.csv", "sections.csv", "summary.json", "scenario.toml"] {
         assert_eq!(
             read(&dir.join("t1").join(f)),
             read(&dir.join("merged").join(f)),
             "{f}: merged shards"
         );
     }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() {
+    let dir = scratch("merge-checks");
+    let sc = short_scenario(&dir);
+    let batch = |out: &str, scenario: &Path, shard: &str| {
+        ok(bin()
+            .args(["batch", "--races", "6", "--seed", "9", "--shard", shard, "--scenario"])
+            .arg(scenario)
+            .arg("--out")
+            .arg(dir.join(out))
+            .output()
+            .unwrap())
+    };
+    batch("s1", &sc, "1/3");
+    batch("s2", &sc, "2/3");
+    let merge = |dirs: &[&str], out: &str| {
+        let mut cmd = bin();
+        cmd.arg("merge");
+        for d in dirs {
+            cmd.arg(dir.join(d));
+        }
+        cmd.arg("--out").arg(dir.join(out)).output().unwrap()
+    };
+    // The same shard twice: seed 9 would count twice.
+    let twice = merge(&["s1", "s1"], "twice");
+    assert_eq!(twice.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&twice.stderr);
+    assert!(
+        err.contains("results.csv") && err.contains("seed 9 is also in"),
+        "{err}"
+    );
+    assert!(!dir.join("twice/summary.json").exists(), "nothing written on refusal");
+    // A shard of another scenario.
+    let other = dir.join("other.toml");
+    std::fs::write(&other, read(&sc).replacen("distance = 100.0 ", "distance = 120.0 ", 1)).unwrap();
+    batch("o3", &other, "3/3");
+    let mixed = merge(&["s1", "o3"], "mixed");
+    assert_eq!(mixed.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&mixed.stderr);
+    assert!(
+        err.contains("o3/scenario.toml") && err.contains("differs from"),
+        "{err}"
+    );
+    // A malformed row names its file and line.
+    std::fs::create_dir_all(dir.join("broken")).unwrap();
+    for f in ["summary.json", "scenario.toml", "sections.csv"] {
+        std::fs::copy(dir.join("s2").join(f), dir.join("broken").join(f)).unwrap();
+    }
+    let rows = read(&dir.join("s2/results.csv"));
+    let cut = rows.lines().take(3).collect::<Vec<_>>().join("\n") + "\n10,1,3\n";
+    std::fs::write(dir.join("broken/results.csv"), cut).unwrap();
+    let broken = merge(&["s1", "broken"], "broken-out");
+    assert_eq!(broken.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&broken.stderr);
+    assert!(err.contains("broken/results.csv") && err.contains(":4:"), "{err}");
+    // Two of three shards: merged, but not claimed to be the whole batch.
+    let partial = ok(merge(&["s2", "s1"], "partial"));
+    let said = String::from_utf8_lossy(&partial.stdout);
+    assert!(
+        said.contains("4 races from 2 folders") && said.contains("shard 3/3 not given"),
+        "{said}"
+    );
+    let summary: serde_json::Value = serde_json::from_str(&read(&dir.join("partial/summary.json"))).unwrap();
+    assert_eq!(summary["races"], 4);
+    assert_eq!(summary["complete"], false);
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -10,10 +10,12 @@
 //! seeds.
 
 mod compare;
+mod merge;
 mod stats;
 mod summary;
 
 pub use compare::{CompareRow, compare};
+pub use merge::{Merged, merge};
 pub use stats::{Estimate, Z95, count_rate_ci, garwood, mean_ci, wilson};
 pub use summary::{Accumulator, BatchSummary};
 
@@ -24,7 +26,6 @@ use crate::sim::{Race, RaceOutcome};
 use crate::track::Track;
 use rayon::prelude::*;
 use std::io::Write;
-use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -33,6 +34,9 @@ pub const RESULTS_HEADER: &str =
     "seed,box,place,finish_time_s,top_speed_mps,bumps,checks,max_abs_yaw_rate,first_bend_bumps,first_bend_checks";
 /// Header of `sections.csv`.
 pub const SECTIONS_HEADER: &str = "seed,section,bumps,checks";
+/// The batch's scenario as run (before any seed is applied), which
+/// [`merge`] requires to be the same in every folder.
+pub const SCENARIO_FILE: &str = "scenario.toml";
 /// Races simulated per parallel chunk.
 const CHUNK: usize = 64;
 
@@ -176,6 +180,7 @@ pub fn run_batch(
     }
     results.commit()?;
     by_section.commit()?;
+    write_batch_scenario(out, scenario)?;
     let summary = acc.summary(&scenario.name, seeds.first, seeds.shard, !interrupted);
     summary.write(out)?;
     Ok(BatchRun {
@@ -185,77 +190,16 @@ pub fn run_batch(
     })
 }
 
-/// Combines shard folders into `out`: their rows in seed order, and the
-/// summary of all of them (identical to one run of the same seeds).
-pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<BatchSummary, SimError> {
-    let mut results: Vec<(u64, u64, String)> = Vec::new();
-    let mut sections_rows: Vec<(u64, usize, String)> = Vec::new();
-    let mut names: Vec<String> = Vec::new();
-    let mut scenario = String::new();
-    let mut runners = 0usize;
-    for dir in dirs {
-        let read = |name: &str| {
-            let p = dir.join(name);
-            std::fs::read_to_string(&p).map_err(|e| {
-                SimError::Input(InputError::file(
-                    p.display().to_string(),
-                    format!("cannot read a batch folder's {name}: {e}"),
-                ))
-            })
-        };
-        let summary: serde_json::Value = serde_json::from_str(&read("summary.json")?).map_err(|e| {
-            SimError::Input(InputError::file(
-                dir.join("summary.json").display().to_string(),
-                e.to_string(),
-            ))
-        })?;
-        scenario = summary["scenario"].as_str().unwrap_or_default().to_string();
-        runners = runners.max(summary["boxes"].as_array().map_or(0, Vec::len));
-        for line in read("results.csv")?.lines().skip(1) {
-            let mut f = line.split(',');
-            let seed = f.next().and_then(|v| v.parse().ok()).unwrap_or(0);
-            let b = f.next().and_then(|v| v.parse().ok()).unwrap_or(0);
-            results.push((seed, b, format!("{line}\n")));
-        }
-        for line in read("sections.csv")?.lines().skip(1) {
-            let f: Vec<&str> = line.split(',').collect();
-            let seed = f[0].parse().unwrap_or(0);
-            let name = f.get(1).copied().unwrap_or_default().to_string();
-            let idx = match names.iter().position(|n| *n == name) {
-                Some(i) => i,
-                None => {
-                    names.push(name);
-                    names.len() - 1
-                }
-            };
-            sections_rows.push((seed, idx, format!("{line}\n")));
-        }
-    }
-    results.sort_by_key(|r| (r.0, r.1));
-    sections_rows.sort_by_key(|r| (r.0, r.1));
-    let mut acc = Accumulator::new(runners, &names);
-    let first = results.first().map_or(0, |r| r.0);
-    out.write_with("results.csv", |w| {
-        writeln!(w, "{RESULTS_HEADER}")?;
-        for (_, _, line) in &results {
-            w.write_all(line.as_bytes())?;
-        }
-        Ok(())
-    })?;
-    out.write_with("sections.csv", |w| {
-        writeln!(w, "{SECTIONS_HEADER}")?;
-        for (_, _, line) in &sections_rows {
-            w.write_all(line.as_bytes())?;
-        }
-        Ok(())
-    })?;
-    for (_, _, line) in &results {
-        acc.add_results(line);
-    }
-    for (_, _, line) in &sections_rows {
-        acc.add_sections(line);
-    }
-    let summary = acc.summary(&scenario, first, None, true);
-    summary.write(out)?;
-    Ok(summary)
+/// Writes [`SCENARIO_FILE`]: the scenario as loaded. Each race draws its
+/// runners from its own seed, so unlike a race folder's it pins none.
+fn write_batch_scenario(out: &OutputDir, scenario: &Scenario) -> Result<(), SimError> {
+    let text =
+        toml::to_string(scenario).map_err(|e| SimError::Runtime(format!("cannot serialise the scenario: {e}")))?;
+    out.write_with(SCENARIO_FILE, |w| {
+        writeln!(
+            w,
+            "# The scenario of this batch; race k ran it with seed first_seed + k (summary.json)."
+        )?;
+        w.write_all(text.as_bytes())
+    })
 }

@@ -129,13 +129,16 @@ pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
     }
     let out = OutputDir::prepare(&args.out, args.force)?;
     let dirs: Vec<&std::path::Path> = args.dirs.iter().map(PathBuf::as_path).collect();
-    let s = merge(&dirs, &out)?;
+    let merged = merge(&dirs, &out)?;
     outln!(
         "{} races from {} folders -> {}",
-        s.races,
+        merged.summary.races,
         dirs.len(),
         out.path().display()
     );
+    for why in &merged.missing {
+        outln!("incomplete (summary.json says complete: false): {why}");
+    }
     Ok(())
 }
 

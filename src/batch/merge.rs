@@ -1,0 +1,231 @@
+//! `merge`: batch folders (usually the shards of one batch) combined into
+//! the files and summary one run of all their seeds would have written.
+//!
+//! Everything is read and checked before anything is written: the folders
+//! must hold the same scenario (`scenario.toml`, byte for byte), no seed
+//! may appear twice (the same shard given twice, or overlapping runs), and
+//! every row must parse. A merge that covers less than a whole batch (a
+//! shard missing, or a shard stopped by Ctrl-C) is written but marked
+//! `complete: false`, and [`Merged::missing`] says what is missing.
+
+use super::summary::{Accumulator, BatchSummary};
+use super::{RESULTS_HEADER, SCENARIO_FILE, SECTIONS_HEADER};
+use crate::error::{InputError, SimError};
+use crate::output::OutputDir;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// What a merge wrote.
+#[derive(Debug, Clone)]
+pub struct Merged {
+    /// The merged summary (also in `summary.json`).
+    pub summary: BatchSummary,
+    /// Why the merge is not a whole batch: missing shards, folders stopped
+    /// early. Empty when complete.
+    pub missing: Vec<String>,
+}
+
+/// One folder's files, checked.
+struct Folder {
+    summary: serde_json::Value,
+    scenario: String,
+    /// `(seed, box, line)`.
+    results: Vec<(u64, u64, String)>,
+    /// `(seed, section name, line)`.
+    sections: Vec<(u64, String, String)>,
+}
+
+fn read(dir: &Path, name: &str) -> Result<String, SimError> {
+    let p = dir.join(name);
+    std::fs::read_to_string(&p).map_err(|e| {
+        InputError::file(
+            p.display().to_string(),
+            format!("cannot read the batch folder's {name}: {e}"),
+        )
+        .into()
+    })
+}
+
+/// Rows of a CSV file after its header, split into fields; a header other
+/// than `header` or a row with another number of fields is an error naming
+/// the file and line.
+fn rows<'a>(dir: &Path, name: &str, text: &'a str, header: &str) -> Result<Vec<(usize, Vec<&'a str>)>, SimError> {
+    let file = dir.join(name).display().to_string();
+    let mut lines = text.lines();
+    if lines.next() != Some(header) {
+        return Err(InputError::field(file, "header", "is not a batch file's header", header).into());
+    }
+    let width = header.split(',').count();
+    lines
+        .enumerate()
+        .map(|(i, line)| {
+            let fields: Vec<&str> = line.split(',').collect();
+            if fields.len() == width {
+                Ok((i + 2, fields))
+            } else {
+                Err(
+                    InputError::file(file.clone(), format!("{} fields, not {width}", fields.len()))
+                        .at(i + 2, 1)
+                        .into(),
+                )
+            }
+        })
+        .collect()
+}
+
+fn number(dir: &Path, name: &str, line: usize, field: &str, text: &str) -> Result<u64, SimError> {
+    text.parse().map_err(|_| {
+        InputError::field(
+            dir.join(name).display().to_string(),
+            field,
+            format!("`{text}` is not a whole number"),
+            "0..=18446744073709551615",
+        )
+        .at(line, 1)
+        .into()
+    })
+}
+
+fn load(dir: &Path) -> Result<Folder, SimError> {
+    let summary: serde_json::Value = serde_json::from_str(&read(dir, "summary.json")?)
+        .map_err(|e| InputError::file(dir.join("summary.json").display().to_string(), e.to_string()))?;
+    let scenario = read(dir, SCENARIO_FILE)?;
+    let text = read(dir, "results.csv")?;
+    let mut results = Vec::new();
+    for (line, f) in rows(dir, "results.csv", &text, RESULTS_HEADER)? {
+        let seed = number(dir, "results.csv", line, "seed", f[0])?;
+        let b = number(dir, "results.csv", line, "box", f[1])?;
+        results.push((seed, b, format!("{}\n", f.join(","))));
+    }
+    let text = read(dir, "sections.csv")?;
+    let mut sections = Vec::new();
+    for (line, f) in rows(dir, "sections.csv", &text, SECTIONS_HEADER)? {
+        let seed = number(dir, "sections.csv", line, "seed", f[0])?;
+        sections.push((seed, f[1].to_string(), format!("{}\n", f.join(","))));
+    }
+    Ok(Folder {
+        summary,
+        scenario,
+        results,
+        sections,
+    })
+}
+
+/// What is missing for `folders` to be one whole batch: folders stopped
+/// early, and the shards of a sharded batch that were not given.
+fn missing(dirs: &[&Path], folders: &[Folder]) -> Vec<String> {
+    let mut why: Vec<String> = dirs
+        .iter()
+        .zip(folders)
+        .filter(|(_, f)| f.summary["complete"].as_bool() != Some(true))
+        .map(|(d, _)| format!("{} was stopped before its last race", d.display()))
+        .collect();
+    let shard = |f: &Folder| {
+        let s = f.summary["shard"].as_array()?;
+        Some((
+            s.first()?.as_u64()?,
+            s.get(1)?.as_u64()?,
+            f.summary["first_seed"].as_u64()?,
+        ))
+    };
+    let shards: Vec<Option<(u64, u64, u64)>> = folders.iter().map(shard).collect();
+    if let Some(Some((_, k, first))) = shards.first()
+        && shards
+            .iter()
+            .all(|s| s.is_some_and(|(_, k2, f2)| k2 == *k && f2 == *first))
+    {
+        let given: Vec<u64> = shards.iter().flatten().map(|s| s.0).collect();
+        let absent: Vec<String> = (1..=*k)
+            .filter(|i| !given.contains(i))
+            .map(|i| format!("{i}/{k}"))
+            .collect();
+        if !absent.is_empty() {
+            why.push(format!("shard {} not given", absent.join(", ")));
+        }
+    }
+    why
+}
+
+/// Combines batch folders into `out`: their rows in seed order, the
+/// scenario, and the summary of all of them (identical to one run of the
+/// same seeds).
+pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
+    let folders: Vec<Folder> = dirs.iter().map(|d| load(d)).collect::<Result<_, _>>()?;
+    let Some(first) = folders.first() else {
+        return Err(InputError::file("command line", "no batch folder to merge").into());
+    };
+    for (dir, f) in dirs.iter().zip(&folders).skip(1) {
+        if f.scenario != first.scenario {
+            return Err(InputError::field(
+                dir.join(SCENARIO_FILE).display().to_string(),
+                "scenario",
+                format!("differs from {}", dirs[0].join(SCENARIO_FILE).display()),
+                "folders of one batch: the same scenario in every folder",
+            )
+            .into());
+        }
+    }
+    let mut owner: BTreeMap<u64, usize> = BTreeMap::new();
+    for (i, f) in folders.iter().enumerate() {
+        for &(seed, _, _) in &f.results {
+            if let Some(&j) = owner.get(&seed)
+                && j != i
+            {
+                return Err(InputError::field(
+                    dirs[i].join("results.csv").display().to_string(),
+                    "seed",
+                    format!("seed {seed} is also in {}", dirs[j].display()),
+                    "folders with no seed in common (each shard once)",
+                )
+                .into());
+            }
+            owner.insert(seed, i);
+        }
+    }
+    let mut results: Vec<&(u64, u64, String)> = folders.iter().flat_map(|f| &f.results).collect();
+    results.sort_by_key(|r| (r.0, r.1));
+    let mut names: Vec<&str> = Vec::new();
+    for f in &folders {
+        for (_, name, _) in &f.sections {
+            if !names.contains(&name.as_str()) {
+                names.push(name);
+            }
+        }
+    }
+    let mut sections: Vec<(u64, usize, &str)> = folders
+        .iter()
+        .flat_map(|f| &f.sections)
+        .map(|(seed, name, line)| (*seed, names.iter().position(|n| n == name).unwrap_or(0), line.as_str()))
+        .collect();
+    sections.sort_by_key(|r| (r.0, r.1));
+    let runners = folders
+        .iter()
+        .map(|f| f.summary["boxes"].as_array().map_or(0, Vec::len))
+        .max()
+        .unwrap_or(0);
+    let missing = missing(dirs, &folders);
+
+    let mut acc = Accumulator::new(runners, &names);
+    for (_, _, line) in &results {
+        acc.add_results(line);
+    }
+    for (_, _, line) in &sections {
+        acc.add_sections(line);
+    }
+    let scenario_name = first.summary["scenario"].as_str().unwrap_or_default();
+    let first_seed = results.first().map_or(0, |r| r.0);
+    let summary = acc.summary(scenario_name, first_seed, None, missing.is_empty());
+    out.write_with("results.csv", |w| {
+        writeln!(w, "{RESULTS_HEADER}")?;
+        results.iter().try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))
+    })?;
+    out.write_with("sections.csv", |w| {
+        writeln!(w, "{SECTIONS_HEADER}")?;
+        sections
+            .iter()
+            .try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))
+    })?;
+    out.write_with(SCENARIO_FILE, |w| w.write_all(first.scenario.as_bytes()))?;
+    summary.write(out)?;
+    Ok(Merged { summary, missing })
+}
