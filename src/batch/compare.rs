@@ -1,7 +1,10 @@
 //! Two scenarios on the same seeds (common random numbers): the paired
 //! difference B − A of each metric, with its 95 % interval.
+//!
+//! The seeds run a chunk at a time and each metric is kept as running sums
+//! ([`RunningMean`]), so memory does not grow with the number of races.
 
-use super::stats::{Estimate, mean_ci};
+use super::stats::{Estimate, RunningMean};
 use crate::error::SimError;
 use crate::scenario::Scenario;
 use crate::sim::{Race, RaceOutcome};
@@ -42,8 +45,15 @@ fn metrics(o: &RaceOutcome, runners: usize, first_bend: Option<usize>) -> Vec<f6
     m
 }
 
-fn run_all(s: &Scenario, seeds: &[u64], pool: &rayon::ThreadPool) -> Result<Vec<Vec<f64>>, SimError> {
-    let track = Arc::new(Track::new(&s.track));
+/// Races per chunk of seeds.
+const CHUNK: u64 = 64;
+
+fn run_all(
+    s: &Scenario,
+    track: &Arc<Track>,
+    seeds: &[u64],
+    pool: &rayon::ThreadPool,
+) -> Result<Vec<Vec<f64>>, SimError> {
     let first_bend = track.sections().iter().position(|x| x.name == "first_bend");
     pool.install(|| {
         seeds
@@ -51,7 +61,7 @@ fn run_all(s: &Scenario, seeds: &[u64], pool: &rayon::ThreadPool) -> Result<Vec<
             .map(|&seed| {
                 let mut sc = s.clone();
                 sc.simulation.seed = seed;
-                let mut race = Race::with_track(&sc, Arc::clone(&track));
+                let mut race = Race::with_track(&sc, Arc::clone(track));
                 let o = race
                     .run()
                     .map_err(|e| SimError::Runtime(format!("{}: seed {seed}: {e}", s.name)))?;
@@ -74,9 +84,29 @@ pub fn compare(
         .num_threads(threads)
         .build()
         .map_err(|e| SimError::Runtime(format!("cannot start {threads} threads: {e}")))?;
-    let seeds: Vec<u64> = (0..races).map(|k| first_seed.wrapping_add(k)).collect();
-    let ma = run_all(a, &seeds, &pool)?;
-    let mb = run_all(b, &seeds, &pool)?;
+    let (track_a, track_b) = (Arc::new(Track::new(&a.track)), Arc::new(Track::new(&b.track)));
+    // Per metric: A's values, B's values, and the paired differences (each
+    // over the races where it is finite).
+    let mut sums: Vec<[RunningMean; 3]> = Vec::new();
+    let mut start = 0u64;
+    while start < races {
+        let seeds: Vec<u64> = (start..races.min(start + CHUNK))
+            .map(|k| first_seed.wrapping_add(k))
+            .collect();
+        let ma = run_all(a, &track_a, &seeds, &pool)?;
+        let mb = run_all(b, &track_b, &seeds, &pool)?;
+        for (ra, rb) in ma.iter().zip(&mb) {
+            sums.resize(ra.len(), Default::default());
+            for (k, (x, y)) in ra.iter().zip(rb).enumerate() {
+                for (m, v) in sums[k].iter_mut().zip([*x, *y, y - x]) {
+                    if v.is_finite() {
+                        m.add(v);
+                    }
+                }
+            }
+        }
+        start += CHUNK;
+    }
     let runners = a.runners.count;
     let mut names: Vec<String> = (1..=runners).map(|b| format!("win share box {b}")).collect();
     names.extend(
@@ -93,23 +123,13 @@ pub fn compare(
         .into_iter()
         .enumerate()
         .map(|(k, metric)| {
-            let col = |m: &[Vec<f64>]| m.iter().map(|r| r[k]).collect::<Vec<f64>>();
-            let (xa, xb) = (col(&ma), col(&mb));
-            let diff: Vec<f64> = xa
-                .iter()
-                .zip(&xb)
-                .map(|(x, y)| y - x)
-                .filter(|d| d.is_finite())
-                .collect();
-            let mean = |v: &[f64]| {
-                let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-                f.iter().sum::<f64>() / f.len().max(1) as f64
-            };
+            let [xa, xb, diff] = sums.get(k).copied().unwrap_or_default();
+            let mean = |m: RunningMean| if m.count() == 0 { f64::NAN } else { m.estimate().value };
             CompareRow {
                 metric,
-                a: mean(&xa),
-                b: mean(&xb),
-                difference: mean_ci(&diff),
+                a: mean(xa),
+                b: mean(xb),
+                difference: diff.estimate(),
             }
         })
         .collect())

@@ -16,7 +16,7 @@ mod summary;
 
 pub use compare::{CompareRow, compare};
 pub use merge::{Merged, merge};
-pub use stats::{Estimate, Z95, count_rate_ci, garwood, mean_ci, wilson};
+pub use stats::{Estimate, RunningMean, Z95, count_rate, count_rate_ci, garwood, mean_ci, wilson};
 pub use summary::{Accumulator, BatchSummary};
 
 use crate::error::{InputError, SimError};
@@ -145,10 +145,17 @@ pub fn run_batch(
     writeln!(results.writer(), "{RESULTS_HEADER}").map_err(|e| io(&results, e))?;
     writeln!(by_section.writer(), "{SECTIONS_HEADER}").map_err(|e| io(&by_section, e))?;
     let mut acc = Accumulator::new(scenario.runners.count, &sections);
-    let all: Vec<u64> = seeds.iter().collect();
+    // Seeds are drawn a chunk at a time: nothing is kept per race.
+    let mut pending = seeds.iter();
+    let mut chunk: Vec<u64> = Vec::with_capacity(CHUNK);
     let mut done = 0u64;
     let mut interrupted = false;
-    for chunk in all.chunks(CHUNK) {
+    loop {
+        chunk.clear();
+        chunk.extend(pending.by_ref().take(CHUNK));
+        if chunk.is_empty() {
+            break;
+        }
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
             break;

@@ -37,32 +37,79 @@ pub fn wilson(successes: u64, n: u64) -> Estimate {
     }
 }
 
-/// Mean of `values` with the normal-approximation 95 % interval
-/// `mean ± z·s/√n` (s the sample standard deviation).
-pub fn mean_ci(values: &[f64]) -> Estimate {
-    let n = values.len() as f64;
-    if values.is_empty() {
-        return Estimate {
-            value: f64::NAN,
-            lo: f64::NAN,
-            hi: f64::NAN,
-        };
+/// A mean and its spread kept as running sums, so a batch of any size
+/// needs no memory per race: the sum in arrival order (the mean is exactly
+/// `Σx / n` of the values in that order) and Welford's running sum of
+/// squared deviations for the variance.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunningMean {
+    n: u64,
+    sum: f64,
+    welford_mean: f64,
+    m2: f64,
+}
+
+impl RunningMean {
+    /// Adds one value.
+    pub fn add(&mut self, x: f64) {
+        self.n += 1;
+        self.sum += x;
+        let d = x - self.welford_mean;
+        self.welford_mean += d / self.n as f64;
+        self.m2 += d * (x - self.welford_mean);
     }
-    let mean = values.iter().sum::<f64>() / n;
-    if values.len() < 2 {
-        return Estimate {
+
+    /// Values added.
+    pub fn count(&self) -> u64 {
+        self.n
+    }
+
+    /// Sum of the values added.
+    pub fn sum(&self) -> f64 {
+        self.sum
+    }
+
+    /// The mean with the normal-approximation 95 % interval
+    /// `mean ± z·s/√n` (s the sample standard deviation); NaN for no
+    /// values, a zero-width interval for one.
+    pub fn estimate(&self) -> Estimate {
+        if self.n == 0 {
+            return Estimate {
+                value: f64::NAN,
+                lo: f64::NAN,
+                hi: f64::NAN,
+            };
+        }
+        let n = self.n as f64;
+        let mean = self.sum / n;
+        if self.n < 2 {
+            return Estimate {
+                value: mean,
+                lo: mean,
+                hi: mean,
+            };
+        }
+        let half = Z95 * (self.m2.max(0.0) / (n - 1.0) / n).sqrt();
+        Estimate {
             value: mean,
-            lo: mean,
-            hi: mean,
-        };
+            lo: mean - half,
+            hi: mean + half,
+        }
     }
-    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    let half = Z95 * (var / n).sqrt();
-    Estimate {
-        value: mean,
-        lo: mean - half,
-        hi: mean + half,
+}
+
+impl FromIterator<f64> for RunningMean {
+    fn from_iter<I: IntoIterator<Item = f64>>(values: I) -> Self {
+        let mut m = Self::default();
+        values.into_iter().for_each(|x| m.add(x));
+        m
     }
+}
+
+/// Mean of `values` with the normal-approximation 95 % interval
+/// `mean ± z·s/√n` (s the sample standard deviation); see [`RunningMean`].
+pub fn mean_ci(values: &[f64]) -> Estimate {
+    values.iter().copied().collect::<RunningMean>().estimate()
 }
 
 /// Largest event count for which [`garwood`] bisects the exact Poisson tails.
@@ -74,12 +121,17 @@ const GARWOOD_EXACT_MAX: u64 = 100;
 /// interval for the total (which stays honest for rare events: no events in
 /// `n` races still bounds the rate by `3.69/n`), never below zero.
 pub fn count_rate_ci(counts: &[f64]) -> Estimate {
-    let normal = mean_ci(counts);
-    if counts.is_empty() {
+    count_rate(&counts.iter().copied().collect())
+}
+
+/// [`count_rate_ci`] of counts kept as a [`RunningMean`].
+pub fn count_rate(counts: &RunningMean) -> Estimate {
+    let normal = counts.estimate();
+    if counts.count() == 0 {
         return normal;
     }
-    let n = counts.len() as f64;
-    let total = counts.iter().sum::<f64>().round().max(0.0) as u64;
+    let n = counts.count() as f64;
+    let total = counts.sum().round().max(0.0) as u64;
     let (lo, hi) = garwood(total);
     Estimate {
         value: normal.value,
@@ -182,6 +234,30 @@ mod tests {
         }
         let rate = f64::from(covered) / f64::from(trials);
         assert!((0.93..=0.97).contains(&rate), "coverage {rate}");
+    }
+
+    #[test]
+    fn running_mean_agrees_with_the_two_pass_formula() {
+        // Values around a large offset, where a naive Σx² would lose the
+        // variance: Welford keeps it to ~1e-10 relative.
+        let values: Vec<f64> = (0..10_000u64)
+            .map(|i| 1e6 + ((i * 7919) % 1000) as f64 / 100.0)
+            .collect();
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        let half = Z95 * (var / n).sqrt();
+        let e = mean_ci(&values);
+        assert_eq!(e.value, mean, "the mean is Σx/n in the same order");
+        assert!(
+            ((e.hi - e.value) / half - 1.0).abs() < 1e-9,
+            "{} vs {half}",
+            e.hi - e.value
+        );
+        assert!(((e.value - e.lo) / half - 1.0).abs() < 1e-9);
+        let one = mean_ci(&[3.5]);
+        assert_eq!((one.value, one.lo, one.hi), (3.5, 3.5, 3.5));
+        assert!(mean_ci(&[]).value.is_nan());
     }
 
     #[test]

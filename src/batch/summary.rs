@@ -1,20 +1,22 @@
 //! `summary.json` of a batch, accumulated row by row from the rows as
-//! written (so a merge of shards reproduces it exactly).
+//! written (so a merge of shards reproduces it exactly), in running sums:
+//! its memory does not grow with the number of races.
 
-use super::stats::{Estimate, count_rate_ci, mean_ci, wilson};
+use super::stats::{Estimate, RunningMean, count_rate, wilson};
 use crate::error::SimError;
 use crate::output::OutputDir;
 use serde::Serialize;
-use std::collections::BTreeMap;
 
 /// Running sums over the races.
 #[derive(Debug, Clone)]
 pub struct Accumulator {
     wins: Vec<u64>,
-    places: Vec<Vec<f64>>,
-    winning_times: BTreeMap<u64, f64>,
+    places: Vec<RunningMean>,
+    winning_times: RunningMean,
+    /// Seed of the last winning time taken (a dead heat counts once).
+    last_winner_seed: Option<u64>,
     sections: Vec<String>,
-    by_section: Vec<(Vec<f64>, Vec<f64>)>,
+    by_section: Vec<(RunningMean, RunningMean)>,
     races: u64,
 }
 
@@ -35,9 +37,9 @@ pub struct BoxSummary {
 pub struct SectionSummary {
     /// Section name.
     pub section: String,
-    /// Bumps per race (count interval, [`count_rate_ci`]).
+    /// Bumps per race (count interval, [`super::count_rate_ci`]).
     pub bumps_per_race: Estimate,
-    /// Checks per race (count interval, [`count_rate_ci`]).
+    /// Checks per race (count interval, [`super::count_rate_ci`]).
     pub checks_per_race: Estimate,
 }
 
@@ -67,15 +69,16 @@ impl Accumulator {
     pub fn new(runners: usize, sections: &[impl AsRef<str>]) -> Self {
         Self {
             wins: vec![0; runners],
-            places: vec![Vec::new(); runners],
-            winning_times: BTreeMap::new(),
+            places: vec![RunningMean::default(); runners],
+            winning_times: RunningMean::default(),
+            last_winner_seed: None,
             sections: sections.iter().map(|s| s.as_ref().to_string()).collect(),
-            by_section: vec![(Vec::new(), Vec::new()); sections.len()],
+            by_section: vec![(RunningMean::default(), RunningMean::default()); sections.len()],
             races: 0,
         }
     }
 
-    /// Adds `results.csv` rows (one race or more).
+    /// Adds `results.csv` rows (one race or more), in seed order.
     pub fn add_results(&mut self, rows: &str) {
         for line in rows.lines() {
             let f: Vec<&str> = line.split(',').collect();
@@ -87,11 +90,14 @@ impl Accumulator {
                 continue;
             }
             if let Ok(place) = f[2].parse::<u64>() {
-                self.places[b - 1].push(place as f64);
+                self.places[b - 1].add(place as f64);
                 if place == 1 {
                     self.wins[b - 1] += 1;
-                    if let Ok(t) = f[3].parse::<f64>() {
-                        self.winning_times.insert(seed, t);
+                    if let Ok(t) = f[3].parse::<f64>()
+                        && self.last_winner_seed != Some(seed)
+                    {
+                        self.winning_times.add(t);
+                        self.last_winner_seed = Some(seed);
                     }
                 }
             }
@@ -106,8 +112,8 @@ impl Accumulator {
                 continue;
             }
             if let Some(i) = self.sections.iter().position(|s| *s == f[1]) {
-                self.by_section[i].0.push(f[2].parse().unwrap_or(0.0));
-                self.by_section[i].1.push(f[3].parse().unwrap_or(0.0));
+                self.by_section[i].0.add(f[2].parse().unwrap_or(0.0));
+                self.by_section[i].1.add(f[3].parse().unwrap_or(0.0));
                 if i == 0 {
                     self.races += 1;
                 }
@@ -117,7 +123,6 @@ impl Accumulator {
 
     /// The summary so far.
     pub fn summary(&self, scenario: &str, first_seed: u64, shard: Option<(u64, u64)>, complete: bool) -> BatchSummary {
-        let times: Vec<f64> = self.winning_times.values().copied().collect();
         BatchSummary {
             scenario: scenario.to_string(),
             races: self.races,
@@ -128,18 +133,18 @@ impl Accumulator {
                 .map(|i| BoxSummary {
                     box_number: i + 1,
                     win_share: wilson(self.wins[i], self.races),
-                    mean_place: mean_ci(&self.places[i]),
+                    mean_place: self.places[i].estimate(),
                 })
                 .collect(),
-            winning_time_s: mean_ci(&times),
+            winning_time_s: self.winning_times.estimate(),
             sections: self
                 .sections
                 .iter()
                 .zip(&self.by_section)
                 .map(|(name, (b, c))| SectionSummary {
                     section: name.clone(),
-                    bumps_per_race: count_rate_ci(b),
-                    checks_per_race: count_rate_ci(c),
+                    bumps_per_race: count_rate(b),
+                    checks_per_race: count_rate(c),
                 })
                 .collect(),
         }
