@@ -245,7 +245,25 @@ fn bad_batch_input_is_exit_code_2() {
             file.display().to_string(),
         ],
         vec!["merge".into(), dir.join("nope").display().to_string()],
+        // Seeds past u64::MAX would wrap around to seed 0.
+        vec![
+            "batch".into(),
+            "--races".into(),
+            "3".into(),
+            "--seed".into(),
+            "18446744073709551614".into(),
+        ],
+        vec![
+            "compare".into(),
+            "a.toml".into(),
+            "a.toml".into(),
+            "--races".into(),
+            "2".into(),
+            "--seed".into(),
+            u64::MAX.to_string(),
+        ],
     ];
+    std::fs::write(dir.join("a.toml"), DEFAULT).unwrap();
     for args in cases {
         let o = bin().args(&args).current_dir(&dir).output().unwrap();
         assert_eq!(

@@ -80,6 +80,7 @@ pub fn compare(
     first_seed: u64,
     threads: usize,
 ) -> Result<Vec<CompareRow>, SimError> {
+    super::check_seed_range(first_seed, races)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -90,9 +91,7 @@ pub fn compare(
     let mut sums: Vec<[RunningMean; 3]> = Vec::new();
     let mut start = 0u64;
     while start < races {
-        let seeds: Vec<u64> = (start..races.min(start + CHUNK))
-            .map(|k| first_seed.wrapping_add(k))
-            .collect();
+        let seeds: Vec<u64> = (start..races.min(start + CHUNK)).map(|k| first_seed + k).collect();
         let ma = run_all(a, &track_a, &seeds, &pool)?;
         let mb = run_all(b, &track_b, &seeds, &pool)?;
         for (ra, rb) in ma.iter().zip(&mb) {

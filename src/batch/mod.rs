@@ -56,8 +56,24 @@ impl Seeds {
     pub fn iter(&self) -> impl Iterator<Item = u64> + '_ {
         (0..self.races)
             .filter(move |j| self.shard.is_none_or(|(i, k)| j % k == i - 1))
-            .map(move |j| self.first.wrapping_add(j))
+            .map(move |j| self.first + j)
     }
+}
+
+/// Checks that seeds `first, first + 1, …, first + races − 1` fit in a
+/// `u64`, so that a batch never wraps around to seed 0.
+pub fn check_seed_range(first: u64, races: u64) -> Result<(), SimError> {
+    let last = races.saturating_sub(1);
+    if first.checked_add(last).is_none() {
+        return Err(InputError::field(
+            "command line",
+            "--seed",
+            format!("{first} with {races} races runs past the largest seed"),
+            format!("0..={}", u64::MAX - last),
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// Parses a shard spec `I/K` (1 <= I <= K).
@@ -133,6 +149,7 @@ pub fn run_batch(
     stop: &AtomicBool,
     progress: &dyn Fn(u64),
 ) -> Result<BatchRun, SimError> {
+    check_seed_range(seeds.first, seeds.races)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -2,7 +2,7 @@
 //! design comparisons on common random numbers.
 
 use super::load_scenario;
-use greyhound_sim::batch::{CompareRow, Seeds, compare, merge, parse_shard, run_batch};
+use greyhound_sim::batch::{CompareRow, Seeds, check_seed_range, compare, merge, parse_shard, run_batch};
 use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
 use std::io::IsTerminal;
@@ -47,12 +47,13 @@ fn threads(t: Option<u64>) -> usize {
 pub fn run(args: &BatchArgs) -> Result<(), SimError> {
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let scenario = load_scenario(args.scenario.as_deref())?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
     let seeds = Seeds {
         races: args.races,
         first: args.seed.unwrap_or(scenario.simulation.seed),
         shard,
     };
+    check_seed_range(seeds.first, seeds.races)?;
+    let out = OutputDir::prepare(&args.out, args.force)?;
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = Arc::clone(&stop);
@@ -197,8 +198,9 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
         )
         .into());
     }
-    let out = OutputDir::prepare(&args.out, args.force)?;
     let first = args.seed.unwrap_or(a.simulation.seed);
+    check_seed_range(first, args.races)?;
+    let out = OutputDir::prepare(&args.out, args.force)?;
     let rows = compare(&a, &b, args.races, first, threads(args.threads))?;
     let md = format!(
         "# {} (A) vs {} (B)\n\n{} races each on seeds {first}..{} (common random numbers).\n\n{}",
