@@ -245,6 +245,14 @@ fn bad_batch_input_is_exit_code_2() {
             file.display().to_string(),
         ],
         vec!["merge".into(), dir.join("nope").display().to_string()],
+        // More shards than races: a shard would run none.
+        vec![
+            "batch".into(),
+            "--races".into(),
+            "2".into(),
+            "--shard".into(),
+            "3/3".into(),
+        ],
         // Seeds past u64::MAX would wrap around to seed 0.
         vec![
             "batch".into(),

@@ -53,6 +53,17 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         shard,
     };
     check_seed_range(seeds.first, seeds.races)?;
+    if let Some((i, k)) = shard
+        && k > args.races
+    {
+        return Err(InputError::field(
+            "command line",
+            "--shard",
+            format!("shard {i}/{k} of {} races would run none", args.races),
+            format!("I/K with K <= --races ({})", args.races),
+        )
+        .into());
+    }
     let out = OutputDir::prepare(&args.out, args.force)?;
     let stop = Arc::new(AtomicBool::new(false));
     {
