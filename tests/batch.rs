@@ -180,8 +180,15 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
         assert!(d["lo"].as_f64().unwrap() <= 0.0 && d["hi"].as_f64().unwrap() >= 0.0);
     }
     assert!(dir.join("self/compare.md").is_file());
-    let png = image::open(dir.join("self/compare.png")).unwrap();
+    let png = image::open(dir.join("self/compare.png")).unwrap().to_rgb8();
     assert_eq!((png.width(), png.height()), (1200, 800));
+    // Every metric is named beside its row: the label column (left of the
+    // plot, between the title and the x axis) holds one line of text per row.
+    let inked = |y: u32| (20..275).any(|x| png.get_pixel(x, y).0.iter().all(|&c| c < 128));
+    // A line starts at inked pixel rows after at least 6 blank ones (an
+    // i's dot is closer to its stem than that, rows are ~50 px apart).
+    let lines = (60..725).filter(|&y| inked(y) && (y - 6..y).all(|u| !inked(u))).count();
+    assert_eq!(lines, rows.len(), "text lines in the label column");
     // The shipped design pairs are valid scenarios that differ where they say.
     for (a, b, field) in [
         (

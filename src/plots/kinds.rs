@@ -4,6 +4,7 @@
 use crate::figures::{pearson, slope};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// A drawing area of the bitmap backend.
 pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
@@ -126,18 +127,23 @@ pub fn interval_bars(area: &Area, title: &str, rows: &[(String, f64, f64, f64)])
         .x_label_area_size(50)
         .y_label_area_size(260)
         .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..n as f64)?;
+    // The mesh would put its y labels at round numbers, between rows and
+    // only every other one: each row's name is drawn level with its bar.
     chart
         .configure_mesh()
-        .y_labels(n)
-        .y_label_formatter(&|y| rows.get(*y as usize).map_or(String::new(), |r| r.0.clone()))
+        .y_labels(0)
+        .disable_y_mesh()
         .x_desc("B - A (95 % interval)")
         .label_style(("sans-serif", 14))
         .draw()?;
     chart.draw_series(LineSeries::new([(0.0, 0.0), (0.0, n as f64)], BLACK.stroke_width(1)))?;
+    let name_style = TextStyle::from(("sans-serif", 14).into_font()).pos(Pos::new(HPos::Right, VPos::Center));
     for (i, r) in rows.iter().enumerate() {
         let y = i as f64 + 0.5;
         chart.draw_series([Rectangle::new([(0.0, y - 0.3), (r.1, y + 0.3)], BLUE.mix(0.6).filled())])?;
         chart.draw_series(LineSeries::new([(r.2, y), (r.3, y)], BLACK.stroke_width(2)))?;
+        let (x, y) = chart.backend_coord(&(lo - pad, y));
+        area.draw(&Text::new(r.0.clone(), (x - 10, y), name_style.clone()))?;
     }
     Ok(())
 }
