@@ -7,6 +7,7 @@ use crate::output::OutputDir;
 use crate::scenario::{Scenario, parse_colour};
 use crate::track::{RailKind, Track};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// Size of every plot, px.
@@ -268,6 +269,8 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
         )
     })?;
     draw("congestion.png", &|area| {
+        // One title over both panels: a half-width caption would be cut.
+        let area = area.titled(&title("Congestion"), ("sans-serif", 22))?;
         let (left, right) = area.split_horizontally(600);
         let kinds = events.text("kind");
         let secs = events.text("section");
@@ -280,23 +283,28 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
             .unwrap_or(0)
             .max(1);
         let mut chart = ChartBuilder::on(&left)
-            .caption(title("Congestion by section"), ("sans-serif", 22))
+            .caption("By section", ("sans-serif", 18))
             .margin(20)
             .x_label_area_size(50)
             .y_label_area_size(50)
             .build_cartesian_2d(0.0..4.0, 0.0..(max as f64 * 1.2))?;
+        // The mesh would label round x values (two of the four sections):
+        // each section is named under its own pair of bars.
         chart
             .configure_mesh()
-            .x_labels(4)
-            .x_label_formatter(&|x| names.get(*x as usize).map_or(String::new(), |s| s.replace('_', " ")))
+            .x_labels(0)
+            .disable_x_mesh()
             .y_desc("events")
             .label_style(("sans-serif", 14))
             .draw()?;
+        let name_style = TextStyle::from(("sans-serif", 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
         for (i, s) in names.iter().enumerate() {
             let (b, c) = (count("bump", s) as f64, count("check", s) as f64);
             let x = i as f64;
             chart.draw_series([Rectangle::new([(x + 0.1, 0.0), (x + 0.45, b)], RED.filled())])?;
             chart.draw_series([Rectangle::new([(x + 0.55, 0.0), (x + 0.9, c)], BLUE.filled())])?;
+            let (px, py) = chart.backend_coord(&(x + 0.5, 0.0));
+            left.draw(&Text::new(s.replace('_', " "), (px, py + 8), name_style.clone()))?;
         }
         chart
             .draw_series([Rectangle::new([(0.0, 0.0), (0.0, 0.0)], RED.filled())])?
@@ -321,7 +329,7 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
         }
         let hmax = hist.iter().map(|h| h.0.max(h.1)).max().unwrap_or(0).max(1);
         let mut chart = ChartBuilder::on(&right)
-            .caption("Congestion by time (2 s bins)", ("sans-serif", 22))
+            .caption("By time (2 s bins)", ("sans-serif", 18))
             .margin(20)
             .x_label_area_size(50)
             .y_label_area_size(50)
