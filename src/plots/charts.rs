@@ -27,7 +27,7 @@ pub const PLOT_FILES: [&str; 10] = [
     "congestion.png",
 ];
 
-use super::kinds::{Area, DrawResult, Series, draw_legend, legend_line, line_chart, scatter};
+use super::kinds::{Area, DrawResult, Series, draw_legend, draw_legend_at, legend_line, line_chart, scatter};
 
 fn err(name: &str, e: impl std::fmt::Display) -> SimError {
     SimError::Runtime(format!("plot {name}: {e}"))
@@ -166,7 +166,7 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
                 .label(format!("box {}", r.box_number))
                 .legend(legend_line(c));
         }
-        draw_legend(&mut chart, 16)?;
+        draw_legend_at(&mut chart, 16, SeriesLabelPosition::MiddleMiddle)?;
         Ok(())
     })?;
     draw("speed.png", &|a| {

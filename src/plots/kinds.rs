@@ -24,8 +24,19 @@ pub fn draw_legend<'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
     font_px: u32,
 ) -> DrawResult {
+    draw_legend_at(chart, font_px, SeriesLabelPosition::MiddleRight)
+}
+
+/// [`draw_legend`] at `position` (the track map puts it in the infield,
+/// clear of the paths).
+pub fn draw_legend_at<'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
+    font_px: u32,
+    position: SeriesLabelPosition,
+) -> DrawResult {
     chart
         .configure_series_labels()
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", font_px))
