@@ -72,13 +72,15 @@ fn run_all(
 }
 
 /// Compares `a` and `b` over `races` seeds from `first_seed` on `threads`
-/// threads. Both must have the same number of runners.
+/// threads. Both must have the same number of runners. `progress` is told
+/// the seeds done (both scenarios run) after each chunk.
 pub fn compare(
     a: &Scenario,
     b: &Scenario,
     races: u64,
     first_seed: u64,
     threads: usize,
+    progress: &dyn Fn(u64),
 ) -> Result<Vec<CompareRow>, SimError> {
     super::check_seed_range(first_seed, races)?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -105,6 +107,7 @@ pub fn compare(
             }
         }
         start += CHUNK;
+        progress(start.min(races));
     }
     let runners = a.runners.count;
     let mut names: Vec<String> = (1..=runners).map(|b| format!("win share box {b}")).collect();
