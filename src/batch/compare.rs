@@ -88,27 +88,6 @@ pub fn compare(
         .build()
         .map_err(|e| SimError::Runtime(format!("cannot start {threads} threads: {e}")))?;
     let (track_a, track_b) = (Arc::new(Track::new(&a.track)), Arc::new(Track::new(&b.track)));
-    // Per metric: A's values, B's values, and the paired differences (each
-    // over the races where it is finite).
-    let mut sums: Vec<[RunningMean; 3]> = Vec::new();
-    let mut start = 0u64;
-    while start < races {
-        let seeds: Vec<u64> = (start..races.min(start + CHUNK)).map(|k| first_seed + k).collect();
-        let ma = run_all(a, &track_a, &seeds, &pool)?;
-        let mb = run_all(b, &track_b, &seeds, &pool)?;
-        for (ra, rb) in ma.iter().zip(&mb) {
-            sums.resize(ra.len(), Default::default());
-            for (k, (x, y)) in ra.iter().zip(rb).enumerate() {
-                for (m, v) in sums[k].iter_mut().zip([*x, *y, y - x]) {
-                    if v.is_finite() {
-                        m.add(v);
-                    }
-                }
-            }
-        }
-        start += CHUNK;
-        progress(start.min(races));
-    }
     let runners = a.runners.count;
     let mut names: Vec<String> = (1..=runners).map(|b| format!("win share box {b}")).collect();
     names.extend(
@@ -121,18 +100,34 @@ pub fn compare(
         ]
         .map(String::from),
     );
+    // Per metric: A's values, B's values, and the paired differences (each
+    // over the races where it is finite).
+    let mut sums = vec![[RunningMean::default(); 3]; names.len()];
+    let mut start = 0u64;
+    while start < races {
+        let seeds: Vec<u64> = (start..races.min(start + CHUNK)).map(|k| first_seed + k).collect();
+        let ma = run_all(a, &track_a, &seeds, &pool)?;
+        let mb = run_all(b, &track_b, &seeds, &pool)?;
+        for (ra, rb) in ma.iter().zip(&mb) {
+            for (metric, (x, y)) in sums.iter_mut().zip(ra.iter().zip(rb)) {
+                for (m, v) in metric.iter_mut().zip([*x, *y, y - x]) {
+                    if v.is_finite() {
+                        m.add(v);
+                    }
+                }
+            }
+        }
+        start += CHUNK;
+        progress(start.min(races));
+    }
     Ok(names
         .into_iter()
-        .enumerate()
-        .map(|(k, metric)| {
-            let [xa, xb, diff] = sums.get(k).copied().unwrap_or_default();
-            let mean = |m: RunningMean| if m.count() == 0 { f64::NAN } else { m.estimate().value };
-            CompareRow {
-                metric,
-                a: mean(xa),
-                b: mean(xb),
-                difference: diff.estimate(),
-            }
+        .zip(sums)
+        .map(|(metric, [xa, xb, diff])| CompareRow {
+            metric,
+            a: xa.estimate().value,
+            b: xb.estimate().value,
+            difference: diff.estimate(),
         })
         .collect())
 }

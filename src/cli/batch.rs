@@ -43,17 +43,27 @@ fn threads(t: Option<u64>) -> usize {
     )
 }
 
-/// A progress bar with races/s and ETA over `total` races, on a terminal
-/// only (piped or redirected output stays clean).
-fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
-    std::io::stderr().is_terminal().then(|| {
+/// Runs `work` with a progress callback (races done) that drives a bar
+/// with races/s and ETA over `total` races, on a terminal only (piped or
+/// redirected output stays clean); the bar is cleared when `work` returns.
+fn with_progress<T>(total: u64, work: impl FnOnce(&dyn Fn(u64)) -> T) -> T {
+    let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(total);
         b.set_style(
             indicatif::ProgressStyle::with_template("races {pos}/{len} {wide_bar} {per_sec} eta {eta}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
-    })
+    });
+    let result = work(&|done| {
+        if let Some(b) = &bar {
+            b.set_position(done);
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    result
 }
 
 /// Runs `batch`.
@@ -85,16 +95,10 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         // being unavailable: the flag is simply set again.
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
     }
-    let bar = progress_bar(seeds.iter().count() as u64);
     let started = std::time::Instant::now();
-    let run = run_batch(&scenario, seeds, threads(args.threads), &out, &stop, &|done| {
-        if let Some(b) = &bar {
-            b.set_position(done);
-        }
+    let run = with_progress(seeds.iter().count() as u64, |progress| {
+        run_batch(&scenario, seeds, threads(args.threads), &out, &stop, progress)
     })?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
     let secs = started.elapsed().as_secs_f64();
     outln!(
         "{} races in {secs:.1} s ({:.0} races/s){}",
@@ -217,15 +221,9 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
     let first = args.seed.unwrap_or(a.simulation.seed);
     check_seed_range(first, args.races)?;
     let out = OutputDir::prepare(&args.out, args.force)?;
-    let bar = progress_bar(args.races);
-    let rows = compare(&a, &b, args.races, first, threads(args.threads), &|done| {
-        if let Some(b) = &bar {
-            b.set_position(done);
-        }
+    let rows = with_progress(args.races, |progress| {
+        compare(&a, &b, args.races, first, threads(args.threads), progress)
     })?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
     let md = format!(
         "# {} (A) vs {} (B)\n\n{} races each on seeds {first}..{} (common random numbers).\n\n{}",
         a.name,

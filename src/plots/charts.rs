@@ -27,7 +27,9 @@ pub const PLOT_FILES: [&str; 10] = [
     "congestion.png",
 ];
 
-use super::kinds::{Area, DrawResult, Series, draw_legend, draw_legend_at, legend_line, line_chart, scatter};
+use super::kinds::{
+    Area, DrawResult, Series, draw_legend, draw_legend_at, draw_name, legend_line, line_chart, scatter,
+};
 
 fn err(name: &str, e: impl std::fmt::Display) -> SimError {
     SimError::Runtime(format!("plot {name}: {e}"))
@@ -297,14 +299,18 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
             .y_desc("events")
             .label_style(("sans-serif", 14))
             .draw()?;
-        let name_style = TextStyle::from(("sans-serif", 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
         for (i, s) in names.iter().enumerate() {
             let (b, c) = (count("bump", s) as f64, count("check", s) as f64);
             let x = i as f64;
             chart.draw_series([Rectangle::new([(x + 0.1, 0.0), (x + 0.45, b)], RED.filled())])?;
             chart.draw_series([Rectangle::new([(x + 0.55, 0.0), (x + 0.9, c)], BLUE.filled())])?;
             let (px, py) = chart.backend_coord(&(x + 0.5, 0.0));
-            left.draw(&Text::new(s.replace('_', " "), (px, py + 8), name_style.clone()))?;
+            draw_name(
+                &left,
+                &s.replace('_', " "),
+                (px, py + 8),
+                Pos::new(HPos::Center, VPos::Top),
+            )?;
         }
         chart
             .draw_series([Rectangle::new([(0.0, 0.0), (0.0, 0.0)], RED.filled())])?

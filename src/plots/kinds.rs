@@ -44,6 +44,15 @@ pub fn draw_legend_at<'a, CT: CoordTranslate>(
     Ok(())
 }
 
+/// Draws `text` (14 px) at pixel `at` of `area`, anchored at `anchor`:
+/// category names placed by hand, level with their bars, where the mesh
+/// would put its labels at round values.
+pub fn draw_name(area: &Area, text: &str, at: (i32, i32), anchor: Pos) -> DrawResult {
+    let style = TextStyle::from(("sans-serif", 14).into_font()).pos(anchor);
+    area.draw(&Text::new(text.to_string(), at, style))?;
+    Ok(())
+}
+
 /// A time-series chart of `series`, with the time intervals `shade` shaded.
 pub fn line_chart(area: &Area, title: &str, y_label: &str, series: &[Series], shade: &[(f64, f64)]) -> DrawResult {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
@@ -148,13 +157,12 @@ pub fn interval_bars(area: &Area, title: &str, rows: &[(String, f64, f64, f64)])
         .label_style(("sans-serif", 14))
         .draw()?;
     chart.draw_series(LineSeries::new([(0.0, 0.0), (0.0, n as f64)], BLACK.stroke_width(1)))?;
-    let name_style = TextStyle::from(("sans-serif", 14).into_font()).pos(Pos::new(HPos::Right, VPos::Center));
     for (i, r) in rows.iter().enumerate() {
         let y = i as f64 + 0.5;
         chart.draw_series([Rectangle::new([(0.0, y - 0.3), (r.1, y + 0.3)], BLUE.mix(0.6).filled())])?;
         chart.draw_series(LineSeries::new([(r.2, y), (r.3, y)], BLACK.stroke_width(2)))?;
         let (x, y) = chart.backend_coord(&(lo - pad, y));
-        area.draw(&Text::new(r.0.clone(), (x - 10, y), name_style.clone()))?;
+        draw_name(area, &r.0, (x - 10, y), Pos::new(HPos::Right, VPos::Center))?;
     }
     Ok(())
 }
