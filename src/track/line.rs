@@ -127,6 +127,12 @@ impl RunningLine {
         if w >= self.lap { 0.0 } else { w }
     }
 
+    /// `s` on `[0, lap]`: wrapped, except that `s = lap` stays the end of
+    /// the last segment.
+    fn on_lap(&self, s: f64) -> f64 {
+        if (0.0..=self.lap).contains(&s) { s } else { self.wrap(s) }
+    }
+
     fn segment_at(&self, s: f64) -> &Segment {
         let i = self.segments.partition_point(|seg| seg.s0 <= s).saturating_sub(1);
         &self.segments[i]
@@ -135,7 +141,7 @@ impl RunningLine {
     /// The running line at `s` (any real `s`; wrapped to one lap, except
     /// that `s = lap` is the end of the last segment, heading `ψ(0) + 2π`).
     pub fn pose(&self, s: f64) -> Pose {
-        let s = if (0.0..=self.lap).contains(&s) { s } else { self.wrap(s) };
+        let s = self.on_lap(s);
         let seg = self.segment_at(s);
         let u = s - seg.s0;
         let (point, direction) = seg.position_and_direction(u);
@@ -150,11 +156,7 @@ impl RunningLine {
     /// World point of track coordinates `c`, m.
     pub fn to_world(&self, c: TrackCoord) -> DVec2 {
         // Only the point and tangent: this is on every tick's path.
-        let s = if (0.0..=self.lap).contains(&c.s) {
-            c.s
-        } else {
-            self.wrap(c.s)
-        };
+        let s = self.on_lap(c.s);
         let seg = self.segment_at(s);
         let (point, direction) = seg.position_and_direction(s - seg.s0);
         point + (self.offset - c.n) * direction.perp()
