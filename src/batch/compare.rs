@@ -45,9 +45,6 @@ fn metrics(o: &RaceOutcome, runners: usize, first_bend: Option<usize>) -> Vec<f6
     m
 }
 
-/// Races per chunk of seeds.
-const CHUNK: u64 = 64;
-
 fn run_all(
     s: &Scenario,
     track: &Arc<Track>,
@@ -56,18 +53,18 @@ fn run_all(
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let first_bend = track.sections().iter().position(|x| x.name == "first_bend");
     pool.install(|| {
-        seeds
-            .par_iter()
-            .map(|&seed| {
-                let mut sc = s.clone();
-                sc.simulation.seed = seed;
-                let mut race = Race::with_track(&sc, Arc::clone(track));
-                let o = race
-                    .run()
-                    .map_err(|e| SimError::Runtime(format!("{}: seed {seed}: {e}", s.name)))?;
-                Ok(metrics(&o, s.runners.count, first_bend))
+        let heats: Vec<Vec<Vec<f64>>> = seeds
+            .par_chunks(super::HEATS)
+            .map(|seeds| {
+                let outcomes = Race::run_heats(s, Arc::clone(track), seeds)
+                    .map_err(|e| SimError::Runtime(format!("{}: {e}", s.name)))?;
+                Ok(outcomes
+                    .iter()
+                    .map(|o| metrics(o, s.runners.count, first_bend))
+                    .collect())
             })
-            .collect()
+            .collect::<Result<_, SimError>>()?;
+        Ok(heats.into_iter().flatten().collect())
     })
 }
 
@@ -103,9 +100,10 @@ pub fn compare(
     // Per metric: A's values, B's values, and the paired differences (each
     // over the races where it is finite).
     let mut sums = vec![[RunningMean::default(); 3]; names.len()];
+    let chunk = super::chunk_len(threads) as u64;
     let mut start = 0u64;
     while start < races {
-        let seeds: Vec<u64> = (start..races.min(start + CHUNK)).map(|k| first_seed + k).collect();
+        let seeds: Vec<u64> = (start..races.min(start + chunk)).map(|k| first_seed + k).collect();
         let ma = run_all(a, &track_a, &seeds, &pool)?;
         let mb = run_all(b, &track_b, &seeds, &pool)?;
         for (ra, rb) in ma.iter().zip(&mb) {
@@ -117,7 +115,7 @@ pub fn compare(
                 }
             }
         }
-        start += CHUNK;
+        start += chunk;
         progress(start.min(races));
     }
     Ok(names

@@ -37,8 +37,12 @@ pub const SECTIONS_HEADER: &str = "seed,section,bumps,checks";
 /// The batch's scenario as run (before any seed is applied), which
 /// [`merge`] requires to be the same in every folder.
 pub const SCENARIO_FILE: &str = "scenario.toml";
-/// Races simulated per parallel chunk.
+/// Races simulated per parallel chunk, at least (a chunk gives every
+/// thread four worlds of [`HEATS`] races).
 const CHUNK: usize = 64;
+/// Races per world (see `sim::heats`): enough to spread the schedule's
+/// fixed cost per tick (16 and 32 measure the same as 8).
+const HEATS: usize = 8;
 
 /// Which seeds a batch runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -164,12 +168,13 @@ pub fn run_batch(
     let mut acc = Accumulator::new(scenario.runners.count, &sections);
     // Seeds are drawn a chunk at a time: nothing is kept per race.
     let mut pending = seeds.iter();
-    let mut chunk: Vec<u64> = Vec::with_capacity(CHUNK);
+    let chunk_len = chunk_len(threads);
+    let mut chunk: Vec<u64> = Vec::with_capacity(chunk_len);
     let mut done = 0u64;
     let mut interrupted = false;
     loop {
         chunk.clear();
-        chunk.extend(pending.by_ref().take(CHUNK));
+        chunk.extend(pending.by_ref().take(chunk_len));
         if chunk.is_empty() {
             break;
         }
@@ -177,20 +182,21 @@ pub fn run_batch(
             interrupted = true;
             break;
         }
-        let rows: Vec<Result<(String, String), SimError>> = pool.install(|| {
+        // Each parallel item is one world of up to `HEATS` races.
+        let rows: Vec<Vec<(String, String)>> = pool.install(|| {
             chunk
-                .par_iter()
-                .map(|&seed| {
-                    let mut s = scenario.clone();
-                    s.simulation.seed = seed;
-                    let mut race = Race::with_track(&s, Arc::clone(&track));
-                    let outcome = race.run().map_err(|e| SimError::Runtime(format!("seed {seed}: {e}")))?;
-                    Ok(race_rows(seed, &outcome, &sections))
+                .par_chunks(HEATS)
+                .map(|seeds| {
+                    let outcomes = Race::run_heats(scenario, Arc::clone(&track), seeds)?;
+                    Ok(seeds
+                        .iter()
+                        .zip(&outcomes)
+                        .map(|(&seed, o)| race_rows(seed, o, &sections))
+                        .collect())
                 })
-                .collect()
-        });
-        for row in rows {
-            let (r, s) = row?;
+                .collect::<Result<_, SimError>>()
+        })?;
+        for (r, s) in rows.into_iter().flatten() {
             results.writer().write_all(r.as_bytes()).map_err(|e| io(&results, e))?;
             by_section
                 .writer()
@@ -212,6 +218,11 @@ pub fn run_batch(
         interrupted,
         summary,
     })
+}
+
+/// Races per parallel chunk on `threads` threads.
+fn chunk_len(threads: usize) -> usize {
+    CHUNK.max(threads * HEATS * 4)
 }
 
 /// Writes [`SCENARIO_FILE`]: the scenario as loaded. Each race draws its

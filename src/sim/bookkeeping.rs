@@ -12,20 +12,24 @@
 //!   factor did at least half of that braking. Counted once per episode:
 //!   the runner must recover to within half the threshold of its recent
 //!   speed before another check can count.
+//!
+//! Each heat keeps its own log; pairs are only ever formed within a heat.
 
 use super::components::{
-    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Kinematics, RaceClock, RaceLog, RaceParams,
+    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Heat, Kinematics, RaceClock, RaceLogs, RaceParams,
     RaceProgress, Runner, TrackEntity, TrackGeometry,
 };
 use super::factors::{AvoidanceFactor, bodies_overlap};
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
-/// Clears the per-tick event list and advances the clock.
-pub fn begin_tick(mut clock: ResMut<RaceClock>, mut log: ResMut<RaceLog>) {
+/// Clears the per-tick event lists and advances the clock.
+pub fn begin_tick(mut clock: ResMut<RaceClock>, mut logs: ResMut<RaceLogs>) {
     clock.tick += 1;
     clock.time = clock.tick as f64 * clock.dt;
-    log.events.clear();
+    for log in &mut logs.0 {
+        log.events.clear();
+    }
 }
 
 /// Updates sections, top speeds and finish times.
@@ -33,12 +37,16 @@ pub fn track_progress(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut log: ResMut<RaceLog>,
-    mut runners: Query<(&Kinematics, &mut RaceProgress), With<Runner>>,
+    mut logs: ResMut<RaceLogs>,
+    mut runners: Query<(&Heat, &Kinematics, &mut RaceProgress), With<Runner>>,
+    mut finished: Local<Vec<Option<bool>>>,
 ) {
     let track = &track.track;
-    let mut all = true;
-    for (k, mut p) in &mut runners {
+    // Per heat: `None` without runners (a heat already taken out), else
+    // whether all of its runners have finished.
+    finished.clear();
+    finished.resize(logs.0.len(), None);
+    for (heat, k, mut p) in &mut runners {
         p.section = track.section_index_at(p.s);
         p.top_speed = p.top_speed.max(k.speed);
         if p.finish_time.is_none() {
@@ -53,10 +61,13 @@ pub fn track_progress(
             };
             p.finish_time = Some(clock.time - clock.dt + frac.clamp(0.0, 1.0) * clock.dt);
         }
-        all &= p.finish_time.is_some();
+        let all = finished[heat.0].get_or_insert(true);
+        *all &= p.finish_time.is_some();
     }
-    if all && log.all_finished_at.is_none() {
-        log.all_finished_at = Some(clock.time);
+    for (log, all) in logs.0.iter_mut().zip(finished.iter()) {
+        if *all == Some(true) && log.all_finished_at.is_none() {
+            log.all_finished_at = Some(clock.time);
+        }
     }
 }
 
@@ -66,9 +77,10 @@ pub fn congestion(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut log: ResMut<RaceLog>,
+    mut logs: ResMut<RaceLogs>,
     mut runners: Query<
         (
+            &Heat,
             &BoxNumber,
             &Character,
             &Kinematics,
@@ -88,32 +100,35 @@ pub fn congestion(
         checks,
     } = &mut *scratch;
     field.clear();
-    field.extend(runners.iter().map(|(b, c, k, p, _, _)| FieldEntry {
+    field.extend(runners.iter().map(|(h, b, c, k, p, _, _)| FieldEntry {
+        heat: h.0,
         box_number: b.0,
         position: k.position,
         radius: c.0.body_radius,
         distance: p.distance,
         section: p.section,
     }));
-    field.sort_unstable_by_key(|f| f.box_number);
+    field.sort_unstable_by_key(|f| (f.heat, f.box_number));
 
-    // Bumps: pairs in contact now, in box order. Pairs farther apart than
-    // their radii are cut before the parry test.
+    // Bumps: pairs of one heat in contact now, in box order. Pairs farther
+    // apart than their radii are cut before the parry test.
     contacts.clear();
     for (i, a) in field.iter().enumerate() {
-        for b in &field[i + 1..] {
+        for b in field[i + 1..].iter().take_while(|b| b.heat == a.heat) {
             let offset = b.position - a.position;
             let reach = a.radius + b.radius;
             if offset.length_squared() < reach * reach && bodies_overlap(offset, a.radius, b.radius) {
-                contacts.push((a.box_number, b.box_number));
+                contacts.push((a.heat, a.box_number, b.box_number));
             }
         }
     }
     bumped.clear();
-    for &(a, b) in contacts.iter() {
+    for &(heat, a, b) in contacts.iter() {
+        let log = &mut logs.0[heat];
         if !log.contacts.contains(&(a, b)) {
-            let fa = field.iter().find(|f| f.box_number == a).expect("a is in the field");
-            let fb = field.iter().find(|f| f.box_number == b).expect("b is in the field");
+            let find = |n: usize| field.iter().find(|f| f.heat == heat && f.box_number == n);
+            let fa = find(a).expect("a is in the field");
+            let fb = find(b).expect("b is in the field");
             log.events.push(CongestionEvent {
                 tick: clock.tick,
                 time: clock.time,
@@ -125,17 +140,22 @@ pub fn congestion(
                 section: track.sections()[fa.section].name,
             });
             log.bumps += 1;
-            bumped.extend([a, b]);
+            bumped.extend([(heat, a), (heat, b)]);
         }
     }
-    log.contacts.clone_from(contacts);
+    for log in &mut logs.0 {
+        log.contacts.clear();
+    }
+    for &(heat, a, b) in contacts.iter() {
+        logs.0[heat].contacts.push((a, b));
+    }
 
-    // Checks, one runner at a time, then sorted into box order.
+    // Checks, one runner at a time, then sorted into heat and box order.
     let m = &params.model;
     let window = ((m.check_window / clock.dt).round() as usize).max(1);
     checks.clear();
-    for (b, _, k, p, avoid, mut cong) in &mut runners {
-        let new_bumps = bumped.iter().filter(|&&x| x == b.0).count() as u32;
+    for (h, b, _, k, p, avoid, mut cong) in &mut runners {
+        let new_bumps = bumped.iter().filter(|&&x| x == (h.0, b.0)).count() as u32;
         cong.bumps += new_bumps;
         cong.by_section[p.section.min(3)][0] += new_bumps;
         if !k.started {
@@ -164,26 +184,33 @@ pub fn congestion(
             cong.in_check = true;
             cong.checks += 1;
             cong.by_section[p.section.min(3)][1] += 1;
-            checks.push(CongestionEvent {
-                tick: clock.tick,
-                time: clock.time,
-                kind: EventKind::Check,
-                box_a: b.0,
-                box_b: None,
-                position: k.position,
-                distance: p.distance,
-                section: track.sections()[p.section].name,
-            });
+            checks.push((
+                h.0,
+                CongestionEvent {
+                    tick: clock.tick,
+                    time: clock.time,
+                    kind: EventKind::Check,
+                    box_a: b.0,
+                    box_b: None,
+                    position: k.position,
+                    distance: p.distance,
+                    section: track.sections()[p.section].name,
+                },
+            ));
         }
     }
-    checks.sort_by_key(|e| e.box_a);
-    log.checks += checks.len() as u32;
-    log.events.extend_from_slice(checks);
+    checks.sort_by_key(|(heat, e)| (*heat, e.box_a));
+    for (heat, event) in checks.drain(..) {
+        let log = &mut logs.0[heat];
+        log.checks += 1;
+        log.events.push(event);
+    }
 }
 
 /// One runner as the congestion detector sees it.
 #[derive(Debug, Clone, Copy)]
 struct FieldEntry {
+    heat: usize,
     box_number: usize,
     /// m.
     position: DVec2,
@@ -198,7 +225,9 @@ struct FieldEntry {
 #[derive(Debug, Default)]
 pub struct CongestionScratch {
     field: Vec<FieldEntry>,
-    contacts: Vec<(usize, usize)>,
-    bumped: Vec<usize>,
-    checks: Vec<CongestionEvent>,
+    /// `(heat, box_a, box_b)` of the pairs in contact now.
+    contacts: Vec<(usize, usize, usize)>,
+    /// `(heat, box)` of the runners in a new bump this tick.
+    bumped: Vec<(usize, usize)>,
+    checks: Vec<(usize, CongestionEvent)>,
 }

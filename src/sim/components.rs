@@ -2,8 +2,15 @@
 //!
 //! Entities: one track (marker [`TrackEntity`]), one per starting box
 //! ([`StartBoxEntity`]), one per runner ([`Runner`]) and one lure
-//! ([`Lure`]). Resources hold the clock and the model constants. Units are
-//! SI throughout: m, s, m/s, rad, rad/s.
+//! ([`Lure`]) per race. Resources hold the clock, the model constants and
+//! each race's log. Units are SI throughout: m, s, m/s, rad, rad/s.
+//!
+//! A world usually holds one race. A batch packs several **heats** (races
+//! of one scenario with different seeds) into one world and ticks them in
+//! lockstep, so the schedule's fixed cost per tick is paid once for all of
+//! them; every runner, lure and box carries its [`Heat`], and no system
+//! lets one heat see another, so each heat's numbers are exactly those of
+//! its race run alone.
 
 use crate::scenario::{LureSpec, ModelSpec, RunnerCharacter};
 use crate::track::{RaceLayout, StartBox, Track};
@@ -38,6 +45,11 @@ pub struct StartBoxState {
     /// Whether the front has opened (at t = 0).
     pub open: bool,
 }
+
+/// The heat an entity belongs to: an index into [`RaceLogs`] (0 in a
+/// world that holds one race).
+#[derive(Component, Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, serde::Serialize)]
+pub struct Heat(pub usize);
 
 /// Marks a runner entity.
 #[derive(Component, Debug, Clone, Copy, Default)]
@@ -214,6 +226,8 @@ pub struct LureDrive {
     /// Pace of the field the rule table is scaled to: the mean top speed of
     /// the race's runners, m/s (see `sim::lure`).
     pub pace: f64,
+    /// The rule table's reference speed `X_ref`, m/s (see `sim::lure`).
+    pub reference_speed: f64,
 }
 
 /// The race clock.
@@ -281,8 +295,9 @@ impl EventKind {
     }
 }
 
-/// Race-level bookkeeping: events of this tick, pairs in contact, totals.
-#[derive(Resource, Debug, Clone, Default)]
+/// Race-level bookkeeping of one heat: events of this tick, pairs in
+/// contact, totals.
+#[derive(Debug, Clone, Default)]
 pub struct RaceLog {
     /// Events of the current tick (cleared at the start of each tick).
     pub events: Vec<CongestionEvent>,
@@ -295,3 +310,7 @@ pub struct RaceLog {
     /// Time the last runner finished, s.
     pub all_finished_at: Option<f64>,
 }
+
+/// Every heat's [`RaceLog`], indexed by [`Heat`].
+#[derive(Resource, Debug, Clone, Default)]
+pub struct RaceLogs(pub Vec<RaceLog>);

@@ -37,7 +37,7 @@
 //! the boxes open: they open (t = 0) as the lure passes them.
 
 use super::components::{
-    Lure, LureDrive, LurePhase, LureState, RaceClock, RaceProgress, Runner, TrackEntity, TrackGeometry,
+    Heat, Lure, LureDrive, LurePhase, LureState, RaceClock, RaceProgress, Runner, TrackEntity, TrackGeometry,
 };
 use crate::scenario::{LureGap, LureRule};
 use bevy_ecs::prelude::*;
@@ -71,12 +71,13 @@ pub fn reference_speed(rules: &[LureRule]) -> f64 {
 }
 
 /// The lure's commanded speed, m/s, for separation `a` (m), target `b`
-/// (m), field pace `pace` (m/s) and current lure speed `current` (m/s).
-pub fn commanded_speed(rules: &[LureRule], a: f64, b: f64, pace: f64, current: f64) -> f64 {
+/// (m), field pace `pace` (m/s), the table's [`reference_speed`]
+/// `reference` (m/s) and current lure speed `current` (m/s).
+pub fn commanded_speed(rules: &[LureRule], a: f64, b: f64, pace: f64, reference: f64, current: f64) -> f64 {
     match matching_rule(rules, a, b) {
         None => current,
         Some(rule) => {
-            let ratio = rule.speed / reference_speed(rules);
+            let ratio = rule.speed / reference;
             match rule.when {
                 LureGap::Ahead => pace * ratio,
                 LureGap::Behind => pace * (2.0 - ratio),
@@ -85,36 +86,51 @@ pub fn commanded_speed(rules: &[LureRule], a: f64, b: f64, pace: f64, current: f
     }
 }
 
-/// Moves the lure one tick.
+/// Moves each heat's lure one tick.
 pub fn drive_lure(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    runners: Query<&RaceProgress, With<Runner>>,
-    mut lure: Single<(&LureDrive, &mut LureState), With<Lure>>,
+    runners: Query<(&Heat, &RaceProgress), With<Runner>>,
+    mut lures: Query<(&Heat, &LureDrive, &mut LureState), With<Lure>>,
+    mut leaders: Local<Vec<f64>>,
 ) {
-    let (drive, state) = &mut *lure;
-    let spec = &drive.spec;
-    // The leader's distance: a maximum, so query order cannot change it.
-    let leader_distance = runners.iter().map(|p| p.distance).fold(f64::MIN, f64::max);
-    let separation = state.distance - leader_distance;
+    // Each heat's leader distance: a maximum, so query order cannot change it.
+    leaders.clear();
+    for (heat, p) in &runners {
+        if leaders.len() <= heat.0 {
+            leaders.resize(heat.0 + 1, f64::MIN);
+        }
+        leaders[heat.0] = leaders[heat.0].max(p.distance);
+    }
     let dt = clock.dt;
-    let speed = match state.phase {
-        LurePhase::Starting => {
-            if separation >= spec.target_separation {
-                state.phase = LurePhase::Maintaining;
-            }
-            state.speed + spec.starting_acceleration * dt
-        }
-        LurePhase::Maintaining => {
-            let target = commanded_speed(&spec.rules, separation, spec.target_separation, drive.pace, state.speed);
-            let step = spec.maintaining_acceleration * dt;
-            state.speed + (target - state.speed).clamp(-step, step)
-        }
-    };
-    state.speed = speed;
-    state.distance += speed * dt;
     let layout = &track.layout;
-    state.position = layout.lure_point(&track.track, layout.start_s + state.distance);
-    let new_leader = leader_distance;
-    state.separation = state.distance - new_leader;
+    for (heat, drive, mut state) in &mut lures {
+        let leader_distance = leaders.get(heat.0).copied().unwrap_or(f64::MIN);
+        let spec = &drive.spec;
+        let separation = state.distance - leader_distance;
+        let speed = match state.phase {
+            LurePhase::Starting => {
+                if separation >= spec.target_separation {
+                    state.phase = LurePhase::Maintaining;
+                }
+                state.speed + spec.starting_acceleration * dt
+            }
+            LurePhase::Maintaining => {
+                let target = commanded_speed(
+                    &spec.rules,
+                    separation,
+                    spec.target_separation,
+                    drive.pace,
+                    drive.reference_speed,
+                    state.speed,
+                );
+                let step = spec.maintaining_acceleration * dt;
+                state.speed + (target - state.speed).clamp(-step, step)
+            }
+        };
+        state.speed = speed;
+        state.distance += speed * dt;
+        state.position = layout.lure_point(&track.track, layout.start_s + state.distance);
+        state.separation = state.distance - leader_distance;
+    }
 }

@@ -23,6 +23,7 @@ pub mod bookkeeping;
 pub mod components;
 pub mod factor;
 pub mod factors;
+mod heats;
 pub mod inspect;
 pub mod lure;
 mod outcome;

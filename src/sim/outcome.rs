@@ -1,7 +1,7 @@
 //! A race's results: places by finish time, top speeds, congestion counts.
 
 use super::Race;
-use super::components::{Character, Congestion, RaceClock, RaceProgress, Runner};
+use super::components::{Character, Congestion, Heat, RaceClock, RaceProgress, Runner};
 use bevy_ecs::prelude::*;
 use serde::Serialize;
 
@@ -47,14 +47,23 @@ pub struct RaceOutcome {
 }
 
 impl Race {
-    /// The results so far.
+    /// The results so far (of the first heat, in a world of several).
     pub fn outcome(&mut self) -> RaceOutcome {
+        match self.heats.first().and_then(|h| h.outcome.clone()) {
+            Some(o) => o,
+            None => self.heat_outcome(0),
+        }
+    }
+
+    /// The results of heat `heat` as they stand now.
+    pub(super) fn heat_outcome(&mut self, heat: usize) -> RaceOutcome {
         let clock = *self.world.resource::<RaceClock>();
         let mut runners: Vec<(RunnerResult, Option<f64>)> = self
             .world
-            .query_filtered::<(&Character, &RaceProgress, &Congestion), With<Runner>>()
+            .query_filtered::<(&Heat, &Character, &RaceProgress, &Congestion), With<Runner>>()
             .iter(&self.world)
-            .map(|(c, p, cong)| {
+            .filter(|(h, ..)| h.0 == heat)
+            .map(|(_, c, p, cong)| {
                 (
                     RunnerResult {
                         box_number: c.0.box_number,

@@ -7,7 +7,7 @@ use super::factors::*;
 use super::inspect::InspectRegistry;
 use super::outcome::RaceOutcome;
 use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, snapshot};
-use super::reduce::RuntimeFault;
+use super::reduce::{Fault, RuntimeFault};
 use super::spawn::race_world;
 use super::{AccumulateSlot, RaceSystems, ReduceSystems, tick_schedule};
 use crate::error::SimError;
@@ -27,6 +27,17 @@ pub struct Race {
     ended: bool,
     time_limit: f64,
     run_out: f64,
+    /// Per heat: its seed and, once it has ended, its outcome.
+    pub(super) heats: Vec<HeatSlot>,
+}
+
+/// One heat of a [`Race`]'s world.
+#[derive(Debug, Clone)]
+pub(super) struct HeatSlot {
+    /// The seed it runs.
+    pub(super) seed: u64,
+    /// Its results, taken at the tick it ended.
+    pub(super) outcome: Option<RaceOutcome>,
 }
 
 impl Race {
@@ -39,7 +50,12 @@ impl Race {
     /// Like [`Race::new`] with the scenario's track already built (many
     /// races on one track share it).
     pub fn with_track(scenario: &Scenario, track: Arc<Track>) -> Self {
-        let world = race_world(scenario, track);
+        Self::with_world(scenario, race_world(scenario, track), &[scenario.simulation.seed])
+    }
+
+    /// The race of `world`, which holds one heat per seed of `seeds`, with
+    /// the eight built-in factors registered.
+    pub(super) fn with_world(scenario: &Scenario, world: World, seeds: &[u64]) -> Self {
         let schedule = tick_schedule();
         let mut race = Self {
             world,
@@ -49,6 +65,7 @@ impl Race {
             ended: false,
             time_limit: scenario.simulation.time_limit,
             run_out: scenario.simulation.run_out,
+            heats: seeds.iter().map(|&seed| HeatSlot { seed, outcome: None }).collect(),
         };
         race.register_factor::<StrideFactor, _>(stride);
         race.register_factor::<LureSightFactor, _>(lure_sight);
@@ -222,32 +239,30 @@ impl Race {
         }
         self.schedule.run(&mut self.world);
         self.world.clear_trackers();
-        if let Some((tick, box_number, what)) = self.world.resource::<RuntimeFault>().fault.clone() {
+        if let Some(fault) = self.world.resource::<RuntimeFault>().fault.clone() {
             self.ended = true;
-            return Err(SimError::Runtime(self.describe_fault(tick, box_number, &what)));
+            return Err(SimError::Runtime(self.describe_fault(&fault)));
         }
         self.feed_recorders()?;
-        let clock = *self.world.resource::<RaceClock>();
-        let done = self
-            .world
-            .resource::<RaceLog>()
-            .all_finished_at
-            .is_some_and(|t| clock.time + 1e-9 >= t + self.run_out);
-        if done || clock.time + 1e-9 >= self.time_limit {
-            self.ended = true;
-        }
+        self.ended = self.end_heats(self.time_limit, self.run_out);
         Ok(!self.ended)
     }
 
     /// Names the factor behind a non-finite velocity.
-    fn describe_fault(&mut self, tick: u64, box_number: usize, what: &str) -> String {
+    fn describe_fault(&mut self, fault: &Fault) -> String {
+        let Fault {
+            tick,
+            heat,
+            box_number,
+            what,
+        } = fault;
         let registry = self.world.resource::<FactorRegistry>().clone();
         let entity = self
             .world
-            .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
+            .query_filtered::<(Entity, &Heat, &BoxNumber), With<Runner>>()
             .iter(&self.world)
-            .find(|(_, b)| b.0 == box_number)
-            .map(|(e, _)| e);
+            .find(|(_, h, b)| h.0 == *heat && b.0 == *box_number)
+            .map(|(e, _, _)| e);
         let culprit = entity.and_then(|e| {
             let er = self.world.entity(e);
             registry

@@ -8,8 +8,8 @@
 //! the snapshot, so they cannot change the simulation.
 
 use super::components::{
-    BoxNumber, CongestionEvent, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceProgress, Runner, TrackEntity,
-    TrackGeometry,
+    BoxNumber, CongestionEvent, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceLogs, RaceProgress, Runner,
+    TrackEntity, TrackGeometry,
 };
 use super::factor::FactorRegistry;
 use bevy_ecs::prelude::*;
@@ -148,7 +148,9 @@ pub fn snapshot(world: &mut World) {
         distance: lure.distance,
         separation: lure.separation,
     };
-    let log = world.resource::<RaceLog>();
+    // A recorded race is one heat.
+    let none = RaceLog::default();
+    let log = world.resource::<RaceLogs>().0.first().unwrap_or(&none);
     snap.events.clone_from(&log.events);
     let leader = snap
         .runners

@@ -18,7 +18,7 @@
 //! [`RuntimeFault`] with the tick and the runner, and the driver names the
 //! factor that produced it.
 
-use super::components::{Character, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, VelocitySum};
+use super::components::{Character, Heat, Kinematics, RaceClock, RaceParams, RaceProgress, Runner, VelocitySum};
 use super::components::{TrackEntity, TrackGeometry};
 use crate::angle::{signed_angle, turn};
 use crate::track::TrackCoord;
@@ -28,8 +28,21 @@ use glam::DVec2;
 /// A runtime fault found by the reducer.
 #[derive(Resource, Debug, Clone, Default)]
 pub struct RuntimeFault {
-    /// `(tick, box number, what)` of the first fault.
-    pub fault: Option<(u64, usize, String)>,
+    /// The first fault.
+    pub fault: Option<Fault>,
+}
+
+/// Where and what a runtime fault was.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fault {
+    /// Tick it happened in.
+    pub tick: u64,
+    /// The runner's heat.
+    pub heat: usize,
+    /// The runner's box number.
+    pub box_number: usize,
+    /// What went wrong.
+    pub what: String,
 }
 
 /// Starts runners whose reaction time has passed, then limits and
@@ -40,13 +53,29 @@ pub fn integrate(
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut fault: ResMut<RuntimeFault>,
-    mut runners: Query<(&Character, &VelocitySum, &mut Kinematics, &mut RaceProgress), With<Runner>>,
+    mut runners: Query<(&Heat, &Character, &VelocitySum, &mut Kinematics, &mut RaceProgress), With<Runner>>,
 ) {
     let dt = clock.dt;
     let line = track.track.line();
     let width = track.track.width();
     let lap = line.lap();
-    for (Character(c), sum, mut k, mut progress) in &mut runners {
+    for (heat, Character(c), sum, mut k, mut progress) in &mut runners {
+        // Of several faults in one tick, the lowest heat and box is
+        // reported, whatever the query order.
+        let mut report = |what: String| {
+            let first = fault
+                .fault
+                .as_ref()
+                .is_none_or(|f| (heat.0, c.box_number) < (f.heat, f.box_number));
+            if first {
+                fault.fault = Some(Fault {
+                    tick: clock.tick,
+                    heat: heat.0,
+                    box_number: c.box_number,
+                    what,
+                });
+            }
+        };
         if !k.started {
             // The boxes open at t = 0; the runner leaves `reaction_time` later.
             if clock.time + 1e-9 >= c.reaction_time {
@@ -57,9 +86,7 @@ pub fn integrate(
         }
         let v = sum.0;
         if !v.is_finite() {
-            if fault.fault.is_none() {
-                fault.fault = Some((clock.tick, c.box_number, format!("velocity sum {v}")));
-            }
+            report(format!("velocity sum {v}"));
             continue;
         }
         let max_turn = params.model.max_yaw_rate * (k.speed / params.model.turn_speed).min(1.0) * dt;
@@ -75,9 +102,7 @@ pub fn integrate(
         let mut velocity = direction * speed;
         let mut position = k.position + velocity * dt;
         let Some((mut coord, track_direction)) = line.project_near(position, progress.s) else {
-            if fault.fault.is_none() {
-                fault.fault = Some((clock.tick, c.box_number, format!("left the track at {position}")));
-            }
+            report(format!("left the track at {position}"));
             continue;
         };
         let (lo, hi) = (c.body_radius, width - c.body_radius);

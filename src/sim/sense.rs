@@ -15,9 +15,11 @@
 //! path bend with the track (a pure-pursuit follower); the lane-change cap
 //! makes runners from wide boxes drift toward the rail over the run to the
 //! first bend instead of diving across the field.
+//!
+//! A runner senses only its own heat: its neighbours and its lure.
 
 use super::components::{
-    Character, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
+    Character, Heat, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
     TrackGeometry,
 };
 use crate::angle::signed_angle;
@@ -27,26 +29,40 @@ use glam::{DVec2, DVec3};
 use crate::track::TrackCoord;
 
 /// Writes [`Senses`] for every runner.
+#[allow(clippy::type_complexity)]
 pub fn sense(
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    lure: Single<&LureState, With<Lure>>,
-    mut runners: Query<(&Kinematics, &Character, &RaceProgress, &mut Senses), With<Runner>>,
-    mut field: Local<Vec<(usize, DVec2, DVec2, f64)>>,
+    lures: Query<(&Heat, &LureState), With<Lure>>,
+    mut runners: Query<(&Heat, &Kinematics, &Character, &RaceProgress, &mut Senses), With<Runner>>,
+    mut scratch: Local<SenseScratch>,
 ) {
     let m = &params.model;
     let geometry = *track;
     let track = &geometry.track;
     let layout = &geometry.layout;
-    let lure = *lure;
+    let SenseScratch { field, lure_of } = &mut *scratch;
+    lure_of.clear();
+    for (heat, lure) in &lures {
+        if lure_of.len() <= heat.0 {
+            lure_of.resize(heat.0 + 1, None);
+        }
+        lure_of[heat.0] = Some(*lure);
+    }
     field.clear();
-    field.extend(
-        runners
-            .iter()
-            .map(|(k, c, _, _)| (c.0.box_number, k.position, k.velocity, c.0.body_radius)),
-    );
-    field.sort_unstable_by_key(|f| f.0);
-    for (k, Character(c), progress, mut senses) in &mut runners {
+    field.extend(runners.iter().map(|(h, k, c, _, _)| FieldEntry {
+        heat: h.0,
+        box_number: c.0.box_number,
+        position: k.position,
+        velocity: k.velocity,
+        radius: c.0.body_radius,
+    }));
+    field.sort_unstable_by_key(|f| (f.heat, f.box_number));
+    for (heat, k, Character(c), progress, mut senses) in &mut runners {
+        // A heat without its lure (a user removed it) senses nothing.
+        let Some(lure) = lure_of.get(heat.0).copied().flatten() else {
+            continue;
+        };
         let coord = TrackCoord {
             s: progress.s,
             n: progress.rail_offset,
@@ -89,16 +105,39 @@ pub fn sense(
 
         senses.neighbours.clear();
         let r2 = m.avoidance_radius * m.avoidance_radius;
-        for &(box_number, position, velocity, radius) in field.iter() {
-            let offset = position - k.position;
-            if box_number != c.box_number && offset.length_squared() <= r2 {
+        let first = field.partition_point(|f| f.heat < heat.0);
+        for f in field[first..].iter().take_while(|f| f.heat == heat.0) {
+            let offset = f.position - k.position;
+            if f.box_number != c.box_number && offset.length_squared() <= r2 {
                 senses.neighbours.push(Neighbour {
-                    box_number,
+                    box_number: f.box_number,
                     offset,
-                    velocity,
-                    radius,
+                    velocity: f.velocity,
+                    radius: f.radius,
                 });
             }
         }
     }
+}
+
+/// One runner as the others sense it.
+#[derive(Debug, Clone, Copy)]
+struct FieldEntry {
+    heat: usize,
+    box_number: usize,
+    /// m.
+    position: DVec2,
+    /// m/s.
+    velocity: DVec2,
+    /// Body radius, m.
+    radius: f64,
+}
+
+/// Buffers [`sense`] reuses from tick to tick.
+#[derive(Debug, Default)]
+pub struct SenseScratch {
+    /// Every runner, in heat then box order.
+    field: Vec<FieldEntry>,
+    /// Each heat's lure, by heat.
+    lure_of: Vec<Option<LureState>>,
 }

@@ -1,11 +1,13 @@
 //! The race's entities, spawned from a scenario: the start boxes, the
 //! runners (with their characters drawn from the seed), the lure and the
-//! track, plus the resources every system reads.
+//! track, plus the resources every system reads; and the same for several
+//! heats of one scenario in one world (one seed each, one shared track).
 
 use super::components::*;
 use super::factor::FactorRegistry;
 use super::factors::RailNeighbourhood;
 use super::inspect::InspectRegistry;
+use super::lure;
 use super::record::{SnapshotEveryTick, TickSnapshot};
 use super::reduce::RuntimeFault;
 use crate::scenario::{Scenario, resolve_runners};
@@ -25,6 +27,12 @@ pub const STRIDE_STREAM: u64 = 2;
 /// its first tick. The factor components are added when the factors are
 /// registered.
 pub(super) fn race_world(scenario: &Scenario, track: Arc<Track>) -> World {
+    heats_world(scenario, track, &[scenario.simulation.seed])
+}
+
+/// A world holding one heat of `scenario` per seed of `seeds` (heat `i`
+/// runs `seeds[i]`), all on `track`, before their first tick.
+pub(super) fn heats_world(scenario: &Scenario, track: Arc<Track>, seeds: &[u64]) -> World {
     let layout = Arc::new(RaceLayout::new(
         &track,
         scenario.race.distance,
@@ -43,16 +51,36 @@ pub(super) fn race_world(scenario: &Scenario, track: Arc<Track>) -> World {
         min_speed: scenario.runners.min_speed,
         dt: scenario.simulation.dt,
     });
-    world.insert_resource(RaceLog::default());
+    world.insert_resource(RaceLogs(vec![RaceLog::default(); seeds.len()]));
     world.insert_resource(RuntimeFault::default());
     world.insert_resource(FactorRegistry::default());
     world.insert_resource(InspectRegistry::with_builtins());
     world.insert_resource(TickSnapshot::default());
     world.insert_resource(SnapshotEveryTick(false));
+    let reference_speed = lure::reference_speed(&scenario.lure.rules);
+    let mut heat_scenario = scenario.clone();
+    for (i, &seed) in seeds.iter().enumerate() {
+        heat_scenario.simulation.seed = seed;
+        spawn_heat(&mut world, &heat_scenario, Heat(i), &track, &layout, reference_speed);
+    }
+    world.spawn((TrackEntity, TrackGeometry { track, layout }));
+    world
+}
 
+/// Spawns the boxes, runners and lure of one heat: the race of `scenario`
+/// with its own seed.
+fn spawn_heat(
+    world: &mut World,
+    scenario: &Scenario,
+    heat: Heat,
+    track: &Track,
+    layout: &RaceLayout,
+    reference_speed: f64,
+) {
     for b in &layout.boxes {
         world.spawn((
             StartBoxEntity,
+            heat,
             StartBoxState {
                 geometry: *b,
                 open: true,
@@ -68,7 +96,7 @@ pub(super) fn race_world(scenario: &Scenario, track: Arc<Track>) -> World {
         rng.set_word_pos(u128::from(c.box_number as u64) << 32);
         let phase = Uniform::new(0.0, 1.0).expect("valid range").sample(&mut rng);
         world.spawn((
-            (Runner, BoxNumber(c.box_number), Character(c)),
+            (Runner, heat, BoxNumber(c.box_number), Character(c)),
             Kinematics {
                 position: b.position,
                 heading: b.heading,
@@ -96,18 +124,18 @@ pub(super) fn race_world(scenario: &Scenario, track: Arc<Track>) -> World {
     let start = layout.start_s;
     world.spawn((
         Lure,
+        heat,
         LureDrive {
             spec: scenario.lure.clone(),
             pace,
+            reference_speed,
         },
         LureState {
-            position: layout.lure_point(&track, start),
+            position: layout.lure_point(track, start),
             speed: scenario.lure.initial_speed,
             distance: 0.0,
             separation: 0.0,
             phase: LurePhase::Starting,
         },
     ));
-    world.spawn((TrackEntity, TrackGeometry { track, layout }));
-    world
 }
