@@ -20,6 +20,7 @@ use super::components::{
     RaceProgress, Runner, TrackEntity, TrackGeometry,
 };
 use super::factors::{AvoidanceFactor, bodies_overlap};
+use super::field::ByHeat;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
@@ -99,26 +100,29 @@ pub fn congestion(
         bumped,
         checks,
     } = &mut *scratch;
-    field.clear();
-    field.extend(runners.iter().map(|(h, b, c, k, p, _, _)| FieldEntry {
-        heat: h.0,
-        box_number: b.0,
-        position: k.position,
-        radius: c.0.body_radius,
-        distance: p.distance,
-        section: p.section,
-    }));
-    field.sort_unstable_by_key(|f| (f.heat, f.box_number));
+    field.rebuild(
+        runners.iter().map(|(h, b, c, k, p, _, _)| FieldEntry {
+            heat: h.0,
+            box_number: b.0,
+            position: k.position,
+            radius: c.0.body_radius,
+            distance: p.distance,
+            section: p.section,
+        }),
+        |f| (f.heat, f.box_number),
+    );
 
     // Bumps: pairs of one heat in contact now, in box order. Pairs farther
     // apart than their radii are cut before the parry test.
     contacts.clear();
-    for (i, a) in field.iter().enumerate() {
-        for b in field[i + 1..].iter().take_while(|b| b.heat == a.heat) {
-            let offset = b.position - a.position;
-            let reach = a.radius + b.radius;
-            if offset.length_squared() < reach * reach && bodies_overlap(offset, a.radius, b.radius) {
-                contacts.push((a.heat, a.box_number, b.box_number));
+    for group in field.heats() {
+        for (i, a) in group.iter().enumerate() {
+            for b in &group[i + 1..] {
+                let offset = b.position - a.position;
+                let reach = a.radius + b.radius;
+                if offset.length_squared() < reach * reach && bodies_overlap(offset, a.radius, b.radius) {
+                    contacts.push((a.heat, a.box_number, b.box_number));
+                }
             }
         }
     }
@@ -126,7 +130,7 @@ pub fn congestion(
     for &(heat, a, b) in contacts.iter() {
         let log = &mut logs.0[heat];
         if !log.contacts.contains(&(a, b)) {
-            let find = |n: usize| field.iter().find(|f| f.heat == heat && f.box_number == n);
+            let find = |n: usize| field.heat(heat).iter().find(|f| f.box_number == n);
             let fa = find(a).expect("a is in the field");
             let fb = find(b).expect("b is in the field");
             log.events.push(CongestionEvent {
@@ -224,7 +228,7 @@ struct FieldEntry {
 /// Buffers [`congestion`] reuses from tick to tick.
 #[derive(Debug, Default)]
 pub struct CongestionScratch {
-    field: Vec<FieldEntry>,
+    field: ByHeat<FieldEntry>,
     /// `(heat, box_a, box_b)` of the pairs in contact now.
     contacts: Vec<(usize, usize, usize)>,
     /// `(heat, box)` of the runners in a new bump this tick.

@@ -23,6 +23,7 @@ pub mod bookkeeping;
 pub mod components;
 pub mod factor;
 pub mod factors;
+mod field;
 mod heats;
 pub mod inspect;
 pub mod lure;

@@ -22,6 +22,7 @@ use super::components::{
     Character, Heat, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
     TrackGeometry,
 };
+use super::field::ByHeat;
 use crate::angle::signed_angle;
 use bevy_ecs::prelude::*;
 use glam::{DVec2, DVec3};
@@ -49,16 +50,19 @@ pub fn sense(
         }
         lure_of[heat.0] = Some(*lure);
     }
-    field.clear();
-    field.extend(runners.iter().map(|(h, k, c, _, _)| FieldEntry {
-        heat: h.0,
-        box_number: c.0.box_number,
-        position: k.position,
-        velocity: k.velocity,
-        radius: c.0.body_radius,
-    }));
-    field.sort_unstable_by_key(|f| (f.heat, f.box_number));
-    for (heat, k, Character(c), progress, mut senses) in &mut runners {
+    field.rebuild(
+        runners.iter().map(|(h, k, c, _, _)| FieldEntry {
+            heat: h.0,
+            box_number: c.0.box_number,
+            position: k.position,
+            velocity: k.velocity,
+            radius: c.0.body_radius,
+        }),
+        |f| (f.heat, f.box_number),
+    );
+    for (heat, k, Character(c), progress, senses) in &mut runners {
+        // One change mark for the whole write.
+        let senses = senses.into_inner();
         // A heat without its lure (a user removed it) senses nothing.
         let Some(lure) = lure_of.get(heat.0).copied().flatten() else {
             continue;
@@ -105,8 +109,7 @@ pub fn sense(
 
         senses.neighbours.clear();
         let r2 = m.avoidance_radius * m.avoidance_radius;
-        let first = field.partition_point(|f| f.heat < heat.0);
-        for f in field[first..].iter().take_while(|f| f.heat == heat.0) {
+        for f in field.heat(heat.0) {
             let offset = f.position - k.position;
             if f.box_number != c.box_number && offset.length_squared() <= r2 {
                 senses.neighbours.push(Neighbour {
@@ -136,8 +139,8 @@ struct FieldEntry {
 /// Buffers [`sense`] reuses from tick to tick.
 #[derive(Debug, Default)]
 pub struct SenseScratch {
-    /// Every runner, in heat then box order.
-    field: Vec<FieldEntry>,
+    /// Every runner, by heat in box order.
+    field: ByHeat<FieldEntry>,
     /// Each heat's lure, by heat.
     lure_of: Vec<Option<LureState>>,
 }
