@@ -15,19 +15,55 @@ pub fn unwrap_near(angle: f64, near: f64) -> f64 {
 }
 
 /// Signed angle from unit vector `from` to vector `to`, rad in `(−π, π]`
-/// (anticlockwise positive). Angles under ~0.05 rad, the usual per-tick
-/// turn, take the `atan` series (truncation below 1e-18 relative, under an
-/// ulp) instead of the library's `atan2`.
+/// (anticlockwise positive). Angles within ±45° of `from` (the usual
+/// case: a tick's turn, the sight line) skip the library's `atan2`: with
+/// `t = y/x`, under 0.05 the `atan` series; up to 1, a table of
+/// `atan(k/16)` and the series of the remainder
+/// `atan t = atan c + atan((t − c)/(1 + t·c))`, `c = k/16`, `|remainder|`
+/// ≤ 1/32 (each within an ulp or two of the library).
 pub fn signed_angle(from: DVec2, to: DVec2) -> f64 {
     let (y, x) = (from.perp_dot(to), from.dot(to));
     if x > 0.0 && y.abs() < 0.05 * x {
-        let t = y / x;
-        let t2 = t * t;
-        t * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 / 11.0)))))
+        atan_series(y / x)
+    } else if x > 0.0 && y.abs() <= x {
+        let t = (y / x).abs();
+        let k = (t * 16.0).round();
+        let c = k / 16.0;
+        let a = ATAN_SIXTEENTHS[k as usize] + atan_series((t - c) / (1.0 + t * c));
+        a.copysign(y)
     } else {
         y.atan2(x)
     }
 }
+
+/// `atan t` for `|t|` ≤ 0.05 by its series (truncation below 1e-18
+/// relative, under an ulp).
+fn atan_series(t: f64) -> f64 {
+    let t2 = t * t;
+    t * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 / 11.0)))))
+}
+
+/// `atan(k/16)`, k = 0..=16, rad (the library's values; a test checks them).
+#[allow(clippy::excessive_precision)]
+const ATAN_SIXTEENTHS: [f64; 17] = [
+    0.0,
+    0.06241880999595735,
+    0.12435499454676144,
+    0.18534794999569476,
+    0.24497866312686414,
+    0.3028848683749714,
+    0.35877067027057225,
+    0.4124104415973873,
+    0.4636476090008061,
+    0.5123894603107377,
+    0.5585993153435624,
+    0.6022873461349642,
+    0.6435011087932844,
+    0.6823165548747481,
+    0.7188299996216245,
+    0.7531512809621944,
+    0.7853981633974483,
+];
 
 /// `(cos a, sin a)` as a rotation: Taylor series for the small angles of one
 /// tick's turn (|a| ≤ 0.05 rad: truncation below 1e-19, under an ulp), the
@@ -78,6 +114,24 @@ mod tests {
             assert!(
                 (signed_angle(from, to) - exact).abs() <= 2.0 * f64::EPSILON * exact.abs().max(1e-3),
                 "at {a}"
+            );
+        }
+    }
+
+    #[test]
+    fn signed_angles_up_to_45_degrees_match_the_library_to_two_ulps() {
+        for (k, a) in ATAN_SIXTEENTHS.iter().enumerate() {
+            assert_eq!(*a, (k as f64 / 16.0).atan(), "atan({k}/16)");
+        }
+        let from = DVec2::from_angle(0.8);
+        for i in -20_000..=20_000 {
+            let a = f64::from(i) * 0.8 / 20_000.0;
+            let to = DVec2::from_angle(0.8 + a) * 3.0;
+            let exact = from.perp_dot(to).atan2(from.dot(to));
+            let got = signed_angle(from, to);
+            assert!(
+                (got - exact).abs() <= 2.0 * f64::EPSILON * exact.abs().max(1e-3),
+                "at {a}: {got} vs {exact}"
             );
         }
     }
