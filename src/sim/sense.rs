@@ -71,7 +71,7 @@ pub fn sense(
             s: progress.s,
             n: progress.rail_offset,
         };
-        match track.surface().locate_from(k.position, coord, senses.surface_triangle) {
+        match track.surface().locate(k.position, coord) {
             Some(hit) => {
                 senses.surface_normal = hit.normal;
                 senses.bank_angle = hit.bank_angle;

@@ -155,17 +155,6 @@ impl Surface {
         self.normals[t]
     }
 
-    /// [`Self::locate`] that tries triangle `hint` first (a moving runner
-    /// is usually still on the triangle it was on last tick).
-    pub fn locate_from(&self, p: DVec2, c: TrackCoord, hint: Option<usize>) -> Option<SurfaceHit> {
-        if let Some(t) = hint.filter(|&t| t < self.triangles.len())
-            && let Some(height) = self.height_in(t, p)
-        {
-            return Some(self.hit(t, height));
-        }
-        self.locate(p, c)
-    }
-
     fn hit(&self, triangle: usize, height: f64) -> SurfaceHit {
         SurfaceHit {
             triangle,
@@ -178,11 +167,15 @@ impl Surface {
     /// The triangle under world point `p`, whose track coordinates are `c`;
     /// `None` when `p` is off the surface.
     pub fn locate(&self, p: DVec2, c: TrackCoord) -> Option<SurfaceHit> {
-        let i0 = (c.s / self.ds).floor() as i64;
-        let j0 = (c.n / self.dn).floor() as i64;
-        // The quad in parameter space almost always holds the point; its
-        // neighbours cover the few mm where straight triangle edges and
-        // curved parameter lines disagree.
+        let (fs, fn_) = (c.s / self.ds, c.n / self.dn);
+        let (i0, j0) = (fs.floor(), fn_.floor());
+        // Quad (i, j) is split along its diagonal from (i, j) to (i + 1, j + 1):
+        // triangle 0 below it in parameter space, triangle 1 above. The
+        // triangle the parameters fall in almost always holds the point; the
+        // other and the neighbouring quads cover the few mm where straight
+        // triangle edges and curved parameter lines disagree.
+        let above = usize::from(fn_ - j0 > fs - i0);
+        let (i0, j0) = (i0 as i64, j0 as i64);
         for (di, dj) in [
             (0, 0),
             (0, -1),
@@ -199,7 +192,7 @@ impl Surface {
                 continue;
             }
             let i = (i0 + di).rem_euclid(self.stations as i64) as usize;
-            for k in 0..2 {
+            for k in [above, 1 - above] {
                 let t = (i * self.lanes + j as usize) * 2 + k;
                 if let Some(height) = self.height_in(t, p) {
                     return Some(self.hit(t, height));
