@@ -43,6 +43,7 @@ pub fn avoidance(
     mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor), With<Runner>>,
 ) {
     let m = &params.model;
+    let tolerance2 = m.avoidance_tolerance * m.avoidance_tolerance;
     for (k, Character(c), senses, mut f) in &mut runners {
         if !k.started || senses.neighbours.is_empty() {
             f.0 = DVec2::ZERO;
@@ -70,9 +71,10 @@ pub fn avoidance(
                 next -= h * forward;
             }
             let relaxed = 0.5 * (clearance + next);
-            let moved = relaxed.distance(clearance);
+            // Squared, to keep a square root off the iteration's critical path.
+            let moved2 = relaxed.distance_squared(clearance);
             clearance = relaxed;
-            if moved < m.avoidance_tolerance {
+            if moved2 < tolerance2 {
                 break;
             }
         }
