@@ -42,7 +42,7 @@ pub const SCENARIO_FILE: &str = "scenario.toml";
 const CHUNK: usize = 64;
 /// Races per world (see `sim::heats`): enough to spread the schedule's
 /// fixed cost per tick (16 and 32 measure the same as 8).
-const HEATS: usize = 8;
+pub const HEATS: usize = 8;
 
 /// Which seeds a batch runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
