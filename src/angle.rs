@@ -62,7 +62,7 @@ const ATAN_SIXTEENTHS: [f64; 17] = [
     0.6823165548747481,
     0.7188299996216245,
     0.7531512809621944,
-    0.7853981633974483,
+    std::f64::consts::FRAC_PI_4,
 ];
 
 /// `(cos a, sin a)` as a rotation: Taylor series for the small angles of one
