@@ -40,7 +40,7 @@ pub fn signed_angle(from: DVec2, to: DVec2) -> f64 {
 /// relative, under an ulp).
 fn atan_series(t: f64) -> f64 {
     let t2 = t * t;
-    t * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 / 11.0)))))
+    t * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))))
 }
 
 /// `atan(k/16)`, k = 0..=16, rad (the library's values; a test checks them).
@@ -73,9 +73,11 @@ pub fn rotation(a: f64) -> DVec2 {
         let (sin, cos) = a.sin_cos();
         return DVec2::new(cos, sin);
     }
+    // Horner forms with the coefficients folded at compile time: no
+    // division on the path.
     let a2 = a * a;
-    let sin = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)));
-    let cos = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)));
+    let sin = a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))));
+    let cos = 1.0 - a2 * (1.0 / 2.0 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))));
     DVec2::new(cos, sin)
 }
 
