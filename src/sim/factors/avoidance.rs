@@ -17,6 +17,12 @@
 //! can brake or swerve: the contribution is `c − v·ĥ` capped at
 //! [`ModelSpec::avoidance_max_accel`]`·dt`.
 //!
+//! The first pass screens the neighbours: one wholly behind never intrudes,
+//! and one out of reach stays out in a later pass unless the clearance has
+//! drifted enough to close the gap (the relative speed changes by at most
+//! the drift), so later passes test only the rest. A neighbour that cannot
+//! intrude adds an exact zero, so the screening does not change the sum.
+//!
 //! A negative forward component of this factor is braking; the race
 //! bookkeeping turns sustained braking into **checks**.
 //!
@@ -41,9 +47,16 @@ velocity_factor!(
 pub fn avoidance(
     params: Res<RaceParams>,
     mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor), With<Runner>>,
+    mut screens: Local<Vec<Screen>>,
 ) {
     let m = &params.model;
     let tolerance2 = m.avoidance_tolerance * m.avoidance_tolerance;
+    let contribution = |(dir, depth, t): (DVec2, f64, f64), h: DVec2, outward: DVec2| {
+        // A conflict ahead is passed on the outside: the avoidance vector
+        // leans toward the rail, so the clearance vector leans away from it.
+        let dir = dir - outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
+        dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
+    };
     for (k, Character(c), senses, mut f) in &mut runners {
         if !k.started || senses.neighbours.is_empty() {
             f.0 = DVec2::ZERO;
@@ -52,19 +65,40 @@ pub fn avoidance(
         let h = k.direction;
         let own = h * k.speed;
         let mut clearance = own;
-        for _ in 0..m.avoidance_iterations {
-            let avoid: DVec2 = senses
-                .neighbours
-                .iter()
-                .map(|nb| intrusion(nb, clearance, h, c.body_radius, m.avoidance_margin, m.avoidance_horizon))
-                .map(|(dir, depth, t)| {
-                    // A conflict ahead is passed on the outside: the
-                    // avoidance vector leans toward the rail, so the
-                    // clearance vector leans away from it.
-                    let dir = dir - senses.outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
-                    dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
-                })
-                .sum();
+        let intrusion_at = |nb: &Neighbour, clearance: DVec2| {
+            intrusion(nb, clearance, h, c.body_radius, m.avoidance_margin, m.avoidance_horizon)
+        };
+        for pass in 0..m.avoidance_iterations {
+            // Neighbours that add nothing add exact zeros, so skipping them
+            // leaves the sum bit for bit as it was.
+            let mut avoid = DVec2::ZERO;
+            if pass == 0 {
+                screens.clear();
+                for nb in &senses.neighbours {
+                    match intrusion_at(nb, clearance) {
+                        Ok(found) => {
+                            screens.push(Screen::Test);
+                            avoid += contribution(found, h, senses.outward);
+                        }
+                        Err(screen) => screens.push(screen),
+                    }
+                }
+            } else {
+                // The relative speed has changed by at most the clearance's
+                // drift from the first pass: a neighbour out of reach by
+                // more than that (and a rounding allowance) stays out.
+                let drift = (clearance - own).length() * m.avoidance_horizon + 1e-9;
+                for (nb, screen) in senses.neighbours.iter().zip(screens.iter()) {
+                    let skip = match *screen {
+                        Screen::Behind => true,
+                        Screen::OutOfReach(reach) => nb.offset.length_squared() > (reach + drift) * (reach + drift),
+                        Screen::Test => false,
+                    };
+                    if !skip && let Ok(found) = intrusion_at(nb, clearance) {
+                        avoid += contribution(found, h, senses.outward);
+                    }
+                }
+            }
             let mut next = own - avoid;
             let forward = next.dot(h);
             if forward < 0.0 {
@@ -82,9 +116,23 @@ pub fn avoidance(
     }
 }
 
+/// Why a neighbour could not intrude in the first pass, which the later
+/// passes of the same runner reuse.
+#[derive(Debug, Clone, Copy)]
+pub enum Screen {
+    /// Wholly behind the runner: whatever the clearance, no intrusion.
+    Behind,
+    /// Farther than its reach (m): the bodies plus the margin plus the
+    /// relative speed over the horizon.
+    OutOfReach(f64),
+    /// Tested in every pass.
+    Test,
+}
+
 /// Predicted intrusion of neighbour `nb` on a runner moving at `velocity`:
 /// unit direction toward the conflict, depth (m) and time of closest
-/// approach (s); zero depth when clear or when `nb` is wholly behind.
+/// approach (s), zero depth when the bodies stay clear; or why it cannot
+/// intrude at all.
 fn intrusion(
     nb: &Neighbour,
     velocity: DVec2,
@@ -92,15 +140,14 @@ fn intrusion(
     radius: f64,
     margin: f64,
     horizon: f64,
-) -> (DVec2, f64, f64) {
+) -> Result<(DVec2, f64, f64), Screen> {
     if nb.offset.dot(heading) < -(radius + nb.radius) {
-        return (DVec2::ZERO, 0.0, 0.0);
+        return Err(Screen::Behind);
     }
     let rel_v = nb.velocity - velocity;
     let reach = radius + nb.radius + margin + rel_v.length() * horizon;
     if nb.offset.length_squared() > reach * reach {
-        // Out of reach within the horizon: no intrusion possible.
-        return (DVec2::ZERO, 0.0, 0.0);
+        return Err(Screen::OutOfReach(reach));
     }
     let speed2 = rel_v.length_squared();
     let t = if speed2 > 1e-12 {
@@ -112,7 +159,7 @@ fn intrusion(
     let pose = Pose::translation(at.x as f32, at.y as f32);
     let a = Ball::new((radius + 0.5 * margin) as f32);
     let b = Ball::new((nb.radius + 0.5 * margin) as f32);
-    match contact_ball_ball(&pose, &a, &b, 0.0) {
+    Ok(match contact_ball_ball(&pose, &a, &b, 0.0) {
         Some(contact) if contact.dist < 0.0 => {
             let dir = if at.length_squared() > 1e-12 {
                 at.normalize()
@@ -122,7 +169,7 @@ fn intrusion(
             (dir, f64::from(-contact.dist), t)
         }
         _ => (DVec2::ZERO, 0.0, 0.0),
-    }
+    })
 }
 
 /// Whether two bodies overlap now: parry circle-circle test on the centres'
