@@ -60,16 +60,15 @@ impl Race {
     /// Ends every heat whose end has come this tick: takes its outcome and,
     /// while other heats still run, despawns it. Returns whether every heat
     /// has ended.
-    pub(super) fn end_heats(&mut self, time_limit: f64, run_out: f64) -> bool {
+    pub(super) fn end_heats(&mut self) -> bool {
         let time = self.world.resource::<RaceClock>().time;
-        let mut ending = Vec::new();
-        for (i, slot) in self.heats.iter().enumerate() {
-            let log = &self.world.resource::<RaceLogs>().0[i];
-            let done = log.all_finished_at.is_some_and(|t| time + 1e-9 >= t + run_out);
-            if slot.outcome.is_none() && (done || time + 1e-9 >= time_limit) {
-                ending.push(i);
-            }
-        }
+        let logs = &self.world.resource::<RaceLogs>().0;
+        let ending: Vec<usize> = (0..self.heats.len())
+            .filter(|&i| {
+                let done = logs[i].all_finished_at.is_some_and(|t| time + 1e-9 >= t + self.run_out);
+                self.heats[i].outcome.is_none() && (done || time + 1e-9 >= self.time_limit)
+            })
+            .collect();
         for &i in &ending {
             let outcome = self.heat_outcome(i);
             self.heats[i].outcome = Some(outcome);

@@ -25,8 +25,10 @@ pub struct Race {
     recorders: Vec<Box<dyn Recorder>>,
     started: bool,
     ended: bool,
-    time_limit: f64,
-    run_out: f64,
+    /// Race time at which every heat stops, s.
+    pub(super) time_limit: f64,
+    /// Time a heat runs on after its last runner finished, s.
+    pub(super) run_out: f64,
     /// Per heat: its seed and, once it has ended, its outcome.
     pub(super) heats: Vec<HeatSlot>,
 }
@@ -244,7 +246,7 @@ impl Race {
             return Err(SimError::Runtime(self.describe_fault(&fault)));
         }
         self.feed_recorders()?;
-        self.ended = self.end_heats(self.time_limit, self.run_out);
+        self.ended = self.end_heats();
         Ok(!self.ended)
     }
 
