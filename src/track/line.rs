@@ -227,7 +227,11 @@ impl RunningLine {
         let guess = self.wrap(s_guess);
         let i = self.segments.partition_point(|seg| seg.s0 <= guess).saturating_sub(1);
         let count = self.segments.len();
-        for k in [i, (i + 1) % count, (i + count - 1) % count] {
+        // The neighbours' indices without `%`: an integer division costs
+        // more than the projection.
+        let next = if i + 1 == count { 0 } else { i + 1 };
+        let previous = if i == 0 { count - 1 } else { i - 1 };
+        for k in [i, next, previous] {
             let seg = &self.segments[k];
             if let Some((u, left, tangent)) = seg.project_from(p, guess - seg.s0)
                 && (-1e-9..=seg.length + 1e-9).contains(&u)

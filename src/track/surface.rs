@@ -191,7 +191,15 @@ impl Surface {
             if j < 0 || j >= self.lanes as i64 {
                 continue;
             }
-            let i = (i0 + di).rem_euclid(self.stations as i64) as usize;
+            // Wrapped around the lap, with an integer division only off
+            // the lap's first or last station (where the neighbours wrap).
+            let stations = self.stations as i64;
+            let i = match i0 + di {
+                i if (0..stations).contains(&i) => i,
+                i if i == -1 => stations - 1,
+                i if i == stations => 0,
+                i => i.rem_euclid(stations),
+            } as usize;
             for k in [above, 1 - above] {
                 let t = (i * self.lanes + j as usize) * 2 + k;
                 if let Some(height) = self.height_in(t, p) {
