@@ -196,7 +196,7 @@ impl Surface {
             let stations = self.stations as i64;
             let i = match i0 + di {
                 i if (0..stations).contains(&i) => i,
-                i if i == -1 => stations - 1,
+                -1 => stations - 1,
                 i if i == stations => 0,
                 i => i.rem_euclid(stations),
             } as usize;
