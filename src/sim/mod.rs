@@ -18,6 +18,9 @@
 //! The executor is single-threaded and ambiguity detection is an error, so
 //! two systems with conflicting access and no order between them make the
 //! schedule fail to build rather than run in an arbitrary order.
+//!
+//! A world holds one race, or several heats of one scenario for a batch
+//! (`heats`); the same schedule runs both.
 
 pub mod bookkeeping;
 pub mod components;
