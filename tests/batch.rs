@@ -114,10 +114,13 @@ fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() 
         }
         cmd.arg("--out").arg(dir.join(out)).output().unwrap()
     };
+    // A refused merge exits 2; its message is returned.
+    let refused = |out: std::process::Output| {
+        assert_eq!(out.status.code(), Some(2));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
     // The same shard twice: seed 9 would count twice.
-    let twice = merge(&["s1", "s1"], "twice");
-    assert_eq!(twice.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&twice.stderr);
+    let err = refused(merge(&["s1", "s1"], "twice"));
     assert!(
         err.contains("results.csv") && err.contains("seed 9 is also in"),
         "{err}"
@@ -127,9 +130,7 @@ fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() 
     let other = dir.join("other.toml");
     std::fs::write(&other, read(&sc).replacen("distance = 100.0 ", "distance = 120.0 ", 1)).unwrap();
     batch("o3", &other, "3/3");
-    let mixed = merge(&["s1", "o3"], "mixed");
-    assert_eq!(mixed.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&mixed.stderr);
+    let err = refused(merge(&["s1", "o3"], "mixed"));
     assert!(
         err.contains("o3/scenario.toml") && err.contains("differs from"),
         "{err}"
@@ -142,9 +143,7 @@ fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() 
     let rows = read(&dir.join("s2/results.csv"));
     let cut = rows.lines().take(3).collect::<Vec<_>>().join("\n") + "\n10,1,3\n";
     std::fs::write(dir.join("broken/results.csv"), cut).unwrap();
-    let broken = merge(&["s1", "broken"], "broken-out");
-    assert_eq!(broken.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&broken.stderr);
+    let err = refused(merge(&["s1", "broken"], "broken-out"));
     assert!(err.contains("broken/results.csv") && err.contains(":4:"), "{err}");
     // Two of three shards: merged, but not claimed to be the whole batch.
     let partial = ok(merge(&["s2", "s1"], "partial"));

@@ -7,9 +7,8 @@
 use super::stats::{Estimate, RunningMean};
 use crate::error::SimError;
 use crate::scenario::Scenario;
-use crate::sim::{Race, RaceOutcome};
+use crate::sim::RaceOutcome;
 use crate::track::Track;
-use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::Arc;
 
@@ -52,20 +51,8 @@ fn run_all(
     pool: &rayon::ThreadPool,
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let first_bend = track.sections().iter().position(|x| x.name == "first_bend");
-    pool.install(|| {
-        let heats: Vec<Vec<Vec<f64>>> = seeds
-            .par_chunks(super::HEATS)
-            .map(|seeds| {
-                let outcomes = Race::run_heats(s, Arc::clone(track), seeds)
-                    .map_err(|e| SimError::Runtime(format!("{}: {e}", s.name)))?;
-                Ok(outcomes
-                    .iter()
-                    .map(|o| metrics(o, s.runners.count, first_bend))
-                    .collect())
-            })
-            .collect::<Result<_, SimError>>()?;
-        Ok(heats.into_iter().flatten().collect())
-    })
+    super::race_seeds(s, track, seeds, pool, |_, o| metrics(o, s.runners.count, first_bend))
+        .map_err(|e| SimError::Runtime(format!("{}: {e}", s.name)))
 }
 
 /// Compares `a` and `b` over `races` seeds from `first_seed` on `threads`

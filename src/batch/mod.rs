@@ -182,21 +182,8 @@ pub fn run_batch(
             interrupted = true;
             break;
         }
-        // Each parallel item is one world of up to `HEATS` races.
-        let rows: Vec<Vec<(String, String)>> = pool.install(|| {
-            chunk
-                .par_chunks(HEATS)
-                .map(|seeds| {
-                    let outcomes = Race::run_heats(scenario, Arc::clone(&track), seeds)?;
-                    Ok(seeds
-                        .iter()
-                        .zip(&outcomes)
-                        .map(|(&seed, o)| race_rows(seed, o, &sections))
-                        .collect())
-                })
-                .collect::<Result<_, SimError>>()
-        })?;
-        for (r, s) in rows.into_iter().flatten() {
+        let rows = race_seeds(scenario, &track, &chunk, &pool, |seed, o| race_rows(seed, o, &sections))?;
+        for (r, s) in rows {
             results.writer().write_all(r.as_bytes()).map_err(|e| io(&results, e))?;
             by_section
                 .writer()
@@ -218,6 +205,31 @@ pub fn run_batch(
         interrupted,
         summary,
     })
+}
+
+/// Runs the races of `seeds` on `pool`, each parallel item one world of up
+/// to [`HEATS`] of them, and maps each outcome with its seed, in seed order.
+fn race_seeds<T: Send>(
+    scenario: &Scenario,
+    track: &Arc<Track>,
+    seeds: &[u64],
+    pool: &rayon::ThreadPool,
+    per_race: impl Fn(u64, &RaceOutcome) -> T + Sync,
+) -> Result<Vec<T>, SimError> {
+    let worlds: Vec<Vec<T>> = pool.install(|| {
+        seeds
+            .par_chunks(HEATS)
+            .map(|seeds| {
+                let outcomes = Race::run_heats(scenario, Arc::clone(track), seeds)?;
+                Ok(seeds
+                    .iter()
+                    .zip(&outcomes)
+                    .map(|(&seed, o)| per_race(seed, o))
+                    .collect())
+            })
+            .collect::<Result<_, SimError>>()
+    })?;
+    Ok(worlds.into_iter().flatten().collect())
 }
 
 /// Races per parallel chunk on `threads` threads.
