@@ -3,7 +3,8 @@
 //!
 //! Query order is not guaranteed, so a system that sums or pairs over the
 //! field first sorts it by `(heat, box)`; the group of each heat is then
-//! one contiguous slice, found without a search.
+//! one contiguous slice, found without a search. [`heat_slot`] is the
+//! per-heat list the lure and sense systems keep (a leader, a lure).
 
 use std::ops::Range;
 
@@ -54,6 +55,15 @@ impl<T> ByHeat<T> {
     }
 }
 
+/// The slot of heat `heat` in a per-heat list, grown with `empty` as
+/// needed (heats are small indices, so a list beats a map).
+pub fn heat_slot<T: Clone>(list: &mut Vec<T>, heat: usize, empty: T) -> &mut T {
+    if list.len() <= heat {
+        list.resize(heat + 1, empty);
+    }
+    &mut list[heat]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,5 +82,8 @@ mod tests {
         assert_eq!(f.heats().count(), 3);
         f.rebuild([(1, 1)].into_iter(), |&e| e);
         assert!(f.heat(0).is_empty() && f.heat(1) == [(1, 1)]);
+        let mut slots = vec![1.0];
+        *heat_slot(&mut slots, 3, -1.0) = 7.0;
+        assert_eq!(slots, [1.0, -1.0, -1.0, 7.0]);
     }
 }

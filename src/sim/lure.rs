@@ -39,6 +39,7 @@
 use super::components::{
     Heat, Lure, LureDrive, LurePhase, LureState, RaceClock, RaceProgress, Runner, TrackEntity, TrackGeometry,
 };
+use super::field::heat_slot;
 use crate::scenario::{LureGap, LureRule};
 use bevy_ecs::prelude::*;
 
@@ -97,10 +98,8 @@ pub fn drive_lure(
     // Each heat's leader distance: a maximum, so query order cannot change it.
     leaders.clear();
     for (heat, p) in &runners {
-        if leaders.len() <= heat.0 {
-            leaders.resize(heat.0 + 1, f64::MIN);
-        }
-        leaders[heat.0] = leaders[heat.0].max(p.distance);
+        let leader = heat_slot(&mut leaders, heat.0, f64::MIN);
+        *leader = leader.max(p.distance);
     }
     let dt = clock.dt;
     let layout = &track.layout;

@@ -22,7 +22,7 @@ use super::components::{
     Character, Heat, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
     TrackGeometry,
 };
-use super::field::ByHeat;
+use super::field::{ByHeat, heat_slot};
 use crate::angle::signed_angle;
 use bevy_ecs::prelude::*;
 use glam::{DVec2, DVec3};
@@ -45,10 +45,7 @@ pub fn sense(
     let SenseScratch { field, lure_of } = &mut *scratch;
     lure_of.clear();
     for (heat, lure) in &lures {
-        if lure_of.len() <= heat.0 {
-            lure_of.resize(heat.0 + 1, None);
-        }
-        lure_of[heat.0] = Some(*lure);
+        *heat_slot(lure_of, heat.0, None) = Some(*lure);
     }
     field.rebuild(
         runners.iter().map(|(h, k, c, _, _)| FieldEntry {
