@@ -39,8 +39,14 @@ pub fn signed_angle(from: DVec2, to: DVec2) -> f64 {
 /// `atan t` for `|t|` ≤ 0.05 by its series (truncation below 1e-18
 /// relative, under an ulp).
 fn atan_series(t: f64) -> f64 {
-    let t2 = t * t;
-    t * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))))
+    // Estrin's scheme: the pairs are independent, so the chain of
+    // dependent operations is half as long as Horner's.
+    let u = t * t;
+    let u2 = u * u;
+    let a = 1.0 - u * (1.0 / 3.0);
+    let b = 1.0 / 5.0 - u * (1.0 / 7.0);
+    let c = 1.0 / 9.0 - u * (1.0 / 11.0);
+    t * (a + u2 * (b + u2 * c))
 }
 
 /// `atan(k/16)`, k = 0..=16, rad (the library's values; a test checks them).
@@ -73,11 +79,12 @@ pub fn rotation(a: f64) -> DVec2 {
         let (sin, cos) = a.sin_cos();
         return DVec2::new(cos, sin);
     }
-    // Horner forms with the coefficients folded at compile time: no
-    // division on the path.
-    let a2 = a * a;
-    let sin = a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))));
-    let cos = 1.0 - a2 * (1.0 / 2.0 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))));
+    // Estrin forms (independent pairs, a short dependency chain) with the
+    // coefficients folded at compile time: no division on the path.
+    let u = a * a;
+    let u2 = u * u;
+    let sin = a * ((1.0 - u * (1.0 / 6.0)) + u2 * (1.0 / 120.0 - u * (1.0 / 5040.0)));
+    let cos = (1.0 - u * 0.5) + u2 * ((1.0 / 24.0 - u * (1.0 / 720.0)) + u2 * (1.0 / 40320.0));
     DVec2::new(cos, sin)
 }
 
