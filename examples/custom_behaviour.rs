@@ -2,9 +2,10 @@
 //! swerve**. At a given time a sudden disturbance at a point beside the
 //! track (a photographer's flash, say) makes every runner within 15 m veer
 //! away from it for half a second. No edit to the crate: the factor is a
-//! component implementing `VelocityFactor`, written by an ordinary system,
-//! and `race.add_factor` puts the system in the factor set and has the
-//! reducer sum it. It appears in `runners.csv` as `startle_x,startle_y`.
+//! component declared with `velocity_factor!` (its change of velocity this
+//! tick), written by an ordinary system over the `Running` runners, and
+//! `race.add_factor` puts the system in the factor set and has the reducer
+//! sum it. It appears in `runners.csv` as `startle_x,startle_y`.
 //!
 //! Run: `cargo run --example custom_behaviour` — prints how far the
 //! startle moved each runner compared with the same race without it.
@@ -12,8 +13,8 @@
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
-use greyhound_sim::sim::components::{Kinematics, RaceClock, Runner};
-use greyhound_sim::sim::{Race, VelocityFactor};
+use greyhound_sim::sim::Race;
+use greyhound_sim::sim::components::{Kinematics, RaceClock, Running};
 
 /// Where and when the disturbance happens.
 #[derive(Resource, Clone, Copy)]
@@ -28,28 +29,23 @@ pub struct Startle {
     pub strength: f64,
 }
 
-/// The startle factor: a push away from the disturbance, m/s.
-#[derive(Component, Default, Clone, Copy)]
-pub struct StartleFactor(pub DVec2);
-
-impl VelocityFactor for StartleFactor {
-    const NAME: &'static str = "startle";
-    fn velocity(&self) -> DVec2 {
-        self.0
-    }
-}
+greyhound_sim::velocity_factor!(
+    /// The startle factor: a push away from the disturbance, m/s.
+    StartleFactor,
+    "startle"
+);
 
 /// Writes the startle factor: runners within 15 m veer away, harder the closer.
 pub fn startle(
     clock: Res<RaceClock>,
     startle: Res<Startle>,
-    mut runners: Query<(&Kinematics, &mut StartleFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &mut StartleFactor), With<Running>>,
 ) {
     let active = (startle.time..startle.time + startle.duration).contains(&clock.time);
     for (k, mut f) in &mut runners {
         let away = k.position - startle.at;
         let d = away.length();
-        f.0 = if active && k.started && d < 15.0 {
+        f.0 = if active && d < 15.0 {
             away / d * (startle.strength * (1.0 - d / 15.0) * clock.dt)
         } else {
             DVec2::ZERO
@@ -81,7 +77,9 @@ pub fn run(time: f64) -> Vec<f64> {
         strength: 20.0,
     });
     // The one registration call.
-    startled.add_factor::<StartleFactor, _>(startle);
+    startled
+        .add_factor::<StartleFactor, _>(startle)
+        .expect("a new factor, before the first step");
     let mut gap = vec![0.0_f64; scenario.runners.count];
     loop {
         let a = plain.step().expect("plain race");

@@ -157,7 +157,7 @@ pub fn run_with_files(
     out: &OutputDir,
     record_every: u32,
 ) -> Result<RaceOutcome, SimError> {
-    race.add_recorder(Box::new(RaceFiles::create(out, record_every)?));
+    race.add_recorder(Box::new(RaceFiles::create(out, record_every)?))?;
     let result = race.run();
     let outcome = race.outcome();
     write_summary(out, scenario, &outcome, result.as_ref().err())?;

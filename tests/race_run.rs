@@ -5,8 +5,8 @@ use glam::DVec2;
 use greyhound_sim::output::OutputDir;
 use greyhound_sim::race_files::{run_with_files, write_scenario};
 use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario, parse_str};
-use greyhound_sim::sim::components::{Kinematics, Runner};
-use greyhound_sim::sim::{Race, VelocityFactor};
+use greyhound_sim::sim::components::Runner;
+use greyhound_sim::sim::Race;
 use std::path::{Path, PathBuf};
 
 mod common;
@@ -223,16 +223,11 @@ fn a_slow_dog_on_the_rail_checks_the_field_behind_it() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
-/// A user factor that turns non-finite at 2 s.
-#[derive(bevy_ecs::component::Component, Default, Clone, Copy)]
-struct Faulty(DVec2);
-
-impl VelocityFactor for Faulty {
-    const NAME: &'static str = "faulty";
-    fn velocity(&self) -> DVec2 {
-        self.0
-    }
-}
+greyhound_sim::velocity_factor!(
+    /// A user factor that turns non-finite at 2 s.
+    Faulty,
+    "faulty"
+);
 
 fn faulty(
     clock: bevy_ecs::system::Res<greyhound_sim::sim::components::RaceClock>,
@@ -252,7 +247,7 @@ fn a_non_finite_factor_stops_the_race_and_is_named() {
     let s = default_scenario();
     let dir = scratch("nan");
     let mut race = Race::new(&s);
-    race.add_factor::<Faulty, _>(faulty);
+    race.add_factor::<Faulty, _>(faulty).unwrap();
     let err = run_into(race, &s, &dir).unwrap_err().to_string();
     assert!(err.contains("tick 200"), "{err}");
     assert!(err.contains("box 3"), "{err}");
@@ -267,23 +262,21 @@ fn a_non_finite_factor_stops_the_race_and_is_named() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
-/// A user factor: a constant push toward the fence for box 1.
-#[derive(bevy_ecs::component::Component, Default, Clone, Copy)]
-struct Swerve(DVec2);
-
-impl VelocityFactor for Swerve {
-    const NAME: &'static str = "swerve";
-    fn velocity(&self) -> DVec2 {
-        self.0
-    }
-}
+greyhound_sim::velocity_factor!(
+    /// A user factor: a constant push toward the fence for box 1.
+    Swerve,
+    "swerve"
+);
 
 fn swerve(
     clock: bevy_ecs::system::Res<greyhound_sim::sim::components::RaceClock>,
-    mut q: bevy_ecs::system::Query<(&greyhound_sim::sim::components::BoxNumber, &Kinematics, &mut Swerve)>,
+    mut q: bevy_ecs::system::Query<
+        (&greyhound_sim::sim::components::BoxNumber, &mut Swerve),
+        bevy_ecs::query::With<greyhound_sim::sim::components::Running>,
+    >,
 ) {
-    for (b, k, mut f) in &mut q {
-        let on = b.0 == 1 && k.started && (2.0..3.0).contains(&clock.time);
+    for (b, mut f) in &mut q {
+        let on = b.0 == 1 && (2.0..3.0).contains(&clock.time);
         f.0 = if on {
             DVec2::new(0.0, -6.0 * clock.dt)
         } else {
@@ -297,7 +290,7 @@ fn a_user_factor_is_one_system_and_one_call() {
     let s = default_scenario();
     let mut plain = Race::new(&s);
     let mut custom = Race::new(&s);
-    custom.add_factor::<Swerve, _>(swerve);
+    custom.add_factor::<Swerve, _>(swerve).unwrap();
     let mut max_gap: f64 = 0.0;
     while plain.step().unwrap() && custom.step().unwrap() {
         let a = &plain.snapshot().runners[0];
@@ -305,8 +298,8 @@ fn a_user_factor_is_one_system_and_one_call() {
         max_gap = max_gap.max(a.position.distance(b.position));
         assert_eq!(
             b.factors.len(),
-            9,
-            "the custom factor is recorded with the built-in ones"
+            11,
+            "the custom factor is recorded with the eight built-in ones and the two corrections"
         );
     }
     assert!(max_gap > 0.5, "the swerve moved box 1 by {max_gap:.2} m");
@@ -340,13 +333,15 @@ fn an_unordered_conflicting_pair_fails_to_build() {
     // the executor, so the schedule refuses to build.
     let s = default_scenario();
     let mut race = Race::new(&s);
-    race.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b));
+    race.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b)).unwrap();
     let err = race.step().unwrap_err().to_string();
     assert!(err.contains("schedule does not build"), "{err}");
     // Ordered, the same pair is fine.
     let mut ordered = Race::new(&s);
     use bevy_ecs::schedule::IntoScheduleConfigs;
-    ordered.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b).chain());
+    ordered
+        .add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b).chain())
+        .unwrap();
     assert!(ordered.step().unwrap());
 }
 
@@ -367,7 +362,8 @@ fn a_user_system_s_commands_are_applied_every_tick() {
     // must then see its commands applied by the end of each tick.
     let s = default_scenario();
     let mut race = Race::new(&s);
-    race.add_systems(greyhound_sim::sim::RaceSystems::Bookkeeping, mark_each_tick);
+    race.add_systems(greyhound_sim::sim::RaceSystems::Bookkeeping, mark_each_tick)
+        .unwrap();
     for _ in 0..3 {
         assert!(race.step().unwrap());
     }

@@ -70,7 +70,7 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         let (options, error) = args.frame_args.options();
         video_error = error;
         let replay = Replay::new(&out, &scenario, options, scenario.simulation.time_limit)?;
-        race.add_recorder(Box::new(FrameRecorder::new(replay)));
+        race.add_recorder(Box::new(FrameRecorder::new(replay)))?;
     }
     let outcome = run_with_files(race, &scenario, &out, scenario.outputs.record_every)?;
     if !args.no_plots {

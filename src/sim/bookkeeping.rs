@@ -1,28 +1,24 @@
 //! Race bookkeeping after the state has moved: sections, top speeds,
-//! finishes, and the congestion events (bumps and checks).
+//! finishes, and the checks (bumps are found with the contacts, in
+//! `sim::contact`).
 //!
 //! - **Finish**: a runner's finish time is interpolated linearly to the
 //!   fraction of the tick at which its distance run crossed the race
 //!   distance.
-//! - **Bump**: two runners' collision circles overlap (parry circle-circle
-//!   test). A contact is counted once, at its first tick; the pair must
-//!   separate before it can bump again.
 //! - **Check**: a runner whose speed fell by more than
-//!   `check_speed_drop` within the last `check_window` while the avoidance
-//!   factor did at least half of that braking. Counted once per episode:
-//!   the runner must recover to within half the threshold of its recent
-//!   speed before another check can count.
+//!   `check_speed_drop` within the last `check_window` while its own
+//!   braking (the [`Braking`] its avoidance published) did at least
+//!   `check_braking_share` of that drop. Counted once per episode: the
+//!   runner must recover to within `check_recovery_share` of the threshold
+//!   of its recent speed before another check can count.
 //!
-//! Each heat keeps its own log; pairs are only ever formed within a heat.
+//! Each heat keeps its own log.
 
 use super::components::{
-    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Heat, Kinematics, RaceClock, RaceLogs, RaceParams,
-    RaceProgress, Runner, TrackEntity, TrackGeometry,
+    BoxNumber, Braking, Congestion, CongestionEvent, EventKind, Heat, Kinematics, RaceClock, RaceLogs, RaceParams,
+    RaceProgress, Runner, Running, TrackEntity, TrackGeometry,
 };
-use super::factors::{AvoidanceFactor, bodies_overlap};
-use super::field::ByHeat;
 use bevy_ecs::prelude::*;
-use glam::DVec2;
 
 /// Clears the per-tick event lists and advances the clock.
 pub fn begin_tick(mut clock: ResMut<RaceClock>, mut logs: ResMut<RaceLogs>) {
@@ -34,7 +30,7 @@ pub fn begin_tick(mut clock: ResMut<RaceClock>, mut logs: ResMut<RaceLogs>) {
 }
 
 /// Updates sections, top speeds and finish times.
-pub fn track_progress(
+pub fn sections_and_finishes(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
@@ -72,122 +68,45 @@ pub fn track_progress(
     }
 }
 
-/// Detects bumps and checks.
+/// Detects checks: sustained speed drops the runner's own braking caused.
 #[allow(clippy::type_complexity)]
-pub fn congestion(
+pub fn detect_checks(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<
-        (
-            &Heat,
-            &BoxNumber,
-            &Character,
-            &Kinematics,
-            &RaceProgress,
-            &AvoidanceFactor,
-            &mut Congestion,
-        ),
-        With<Runner>,
-    >,
-    mut scratch: Local<CongestionScratch>,
+    mut runners: Query<(&Heat, &BoxNumber, &Kinematics, &RaceProgress, &Braking, &mut Congestion), With<Running>>,
+    mut checks: Local<Vec<(usize, CongestionEvent)>>,
 ) {
-    let track = &track.track;
-    let CongestionScratch {
-        field,
-        contacts,
-        bumped,
-        checks,
-    } = &mut *scratch;
-    field.rebuild(
-        runners.iter().map(|(h, b, c, k, p, _, _)| FieldEntry {
-            heat: h.0,
-            box_number: b.0,
-            position: k.position,
-            radius: c.0.body_radius,
-            distance: p.distance,
-            section: p.section,
-        }),
-        |f| (f.heat, f.box_number),
-    );
-
-    // Bumps: pairs of one heat in contact now, in box order. Pairs farther
-    // apart than their radii are cut before the parry test.
-    contacts.clear();
-    for group in field.heats() {
-        for (i, a) in group.iter().enumerate() {
-            for b in &group[i + 1..] {
-                let offset = b.position - a.position;
-                let reach = a.radius + b.radius;
-                if offset.length_squared() < reach * reach && bodies_overlap(offset, a.radius, b.radius) {
-                    contacts.push((a.heat, a.box_number, b.box_number));
-                }
-            }
-        }
-    }
-    bumped.clear();
-    for &(heat, a, b) in contacts.iter() {
-        let log = &mut logs.0[heat];
-        if !log.contacts.contains(&(a, b)) {
-            let find = |n: usize| field.heat(heat).iter().find(|f| f.box_number == n);
-            let fa = find(a).expect("a is in the field");
-            let fb = find(b).expect("b is in the field");
-            log.events.push(CongestionEvent {
-                tick: clock.tick,
-                time: clock.time,
-                kind: EventKind::Bump,
-                box_a: a,
-                box_b: Some(b),
-                position: 0.5 * (fa.position + fb.position),
-                distance: fa.distance,
-                section: track.sections()[fa.section].name,
-            });
-            log.bumps += 1;
-            bumped.extend([(heat, a), (heat, b)]);
-        }
-    }
-    for log in &mut logs.0 {
-        log.contacts.clear();
-    }
-    for &(heat, a, b) in contacts.iter() {
-        logs.0[heat].contacts.push((a, b));
-    }
-
-    // Checks, one runner at a time, then sorted into heat and box order.
+    let sections = track.track.sections();
     let m = &params.model;
     let window = ((m.check_window / clock.dt).round() as usize).max(1);
+    let recovered = m.check_recovery_share * m.check_speed_drop;
+    // One runner at a time, then sorted into heat and box order.
     checks.clear();
-    for (h, b, _, k, p, avoid, mut cong) in &mut runners {
-        let new_bumps = bumped.iter().filter(|&&x| x == (h.0, b.0)).count() as u32;
-        cong.bumps += new_bumps;
-        cong.by_section[p.section.min(3)][0] += new_bumps;
-        if !k.started {
-            continue;
-        }
-        let braking = (-avoid.0.dot(k.direction)).max(0.0);
-        cong.window.push_back((k.speed, braking));
-        cong.braked += braking;
+    for (h, b, k, p, braking, mut cong) in &mut runners {
+        cong.window.push_back((k.speed, braking.0));
+        cong.braked += braking.0;
         if cong.window.len() > window
             && let Some((_, old)) = cong.window.pop_front()
         {
             cong.braked -= old;
         }
-        // A check needs the avoidance factor to have braked by at least
-        // half the threshold within the window; most ticks stop here.
-        if !cong.in_check && cong.braked < 0.5 * m.check_speed_drop {
+        // A check needs the runner's braking to reach its share of the
+        // threshold within the window; most ticks stop here.
+        if !cong.in_check && cong.braked < m.check_braking_share * m.check_speed_drop {
             continue;
         }
         let peak = cong.window.iter().map(|w| w.0).fold(0.0, f64::max);
         let drop = peak - k.speed;
         if cong.in_check {
-            if drop < 0.5 * m.check_speed_drop {
+            if drop < recovered {
                 cong.in_check = false;
             }
-        } else if drop > m.check_speed_drop && cong.braked >= 0.5 * drop {
+        } else if drop > m.check_speed_drop && cong.braked >= m.check_braking_share * drop {
             cong.in_check = true;
             cong.checks += 1;
-            cong.by_section[p.section.min(3)][1] += 1;
+            cong.by_section[p.section][1] += 1;
             checks.push((
                 h.0,
                 CongestionEvent {
@@ -198,7 +117,7 @@ pub fn congestion(
                     box_b: None,
                     position: k.position,
                     distance: p.distance,
-                    section: track.sections()[p.section].name,
+                    section: sections[p.section].name,
                 },
             ));
         }
@@ -209,29 +128,4 @@ pub fn congestion(
         log.checks += 1;
         log.events.push(event);
     }
-}
-
-/// One runner as the congestion detector sees it.
-#[derive(Debug, Clone, Copy)]
-struct FieldEntry {
-    heat: usize,
-    box_number: usize,
-    /// m.
-    position: DVec2,
-    /// Body radius, m.
-    radius: f64,
-    /// Distance run, m.
-    distance: f64,
-    section: usize,
-}
-
-/// Buffers [`congestion`] reuses from tick to tick.
-#[derive(Debug, Default)]
-pub struct CongestionScratch {
-    field: ByHeat<FieldEntry>,
-    /// `(heat, box_a, box_b)` of the pairs in contact now.
-    contacts: Vec<(usize, usize, usize)>,
-    /// `(heat, box)` of the runners in a new bump this tick.
-    bumped: Vec<(usize, usize)>,
-    checks: Vec<(usize, CongestionEvent)>,
 }

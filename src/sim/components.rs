@@ -37,13 +37,11 @@ pub struct TrackGeometry {
 #[derive(Component, Debug, Clone, Copy, Default)]
 pub struct StartBoxEntity;
 
-/// A starting box's geometry and whether it has opened.
+/// A starting box's geometry (its front opens at t = 0 for every box).
 #[derive(Component, Debug, Clone, Copy)]
 pub struct StartBoxState {
     /// Where the box is and which way it faces.
     pub geometry: StartBox,
-    /// Whether the front has opened (at t = 0).
-    pub open: bool,
 }
 
 /// The heat an entity belongs to: an index into [`RaceLogs`] (0 in a
@@ -79,11 +77,49 @@ pub struct Kinematics {
     /// Yaw rate over the last tick, rad/s (positive: turning left, toward
     /// the infield on this anticlockwise track).
     pub yaw_rate: f64,
-    /// Whether the runner has left its box.
-    pub started: bool,
-    /// Time the runner left its box, s.
+    /// Time the runner left its box, s (meaningful once it is
+    /// [`Running`]).
     pub start_time: f64,
 }
+
+/// Marks a runner that has left its box (added by
+/// [`start_runners`](super::integrate::start_runners) once its reaction
+/// time has passed). Every factor runs only for runners with this marker,
+/// so a runner in its box keeps zero contributions without checking a flag.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct Running;
+
+/// Where this tick's Euler step landed on the track, before the solid rails
+/// and the progress bookkeeping use it (written by
+/// [`euler_step`](super::integrate::euler_step)).
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct Landing {
+    /// Track coordinates of the new position, m.
+    pub coord: crate::track::TrackCoord,
+    /// Unit tangent of the running line there.
+    pub track_direction: DVec2,
+}
+
+/// The heading at the start of this tick's integration and the turn the
+/// hard limit allows this tick (written by
+/// [`apply_limits`](super::integrate::apply_limits), read by the solid
+/// rails, which may turn the runner only within the same limit).
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct TickStart {
+    /// Heading before this tick, rad (unwrapped).
+    pub heading: f64,
+    /// Its unit vector.
+    pub direction: DVec2,
+    /// Largest heading change allowed this tick, rad.
+    pub max_turn: f64,
+}
+
+/// How much a runner's own avoidance slowed it this tick, m/s (the part of
+/// the avoidance factor against its heading, ≥ 0). Published by the
+/// avoidance factor for the check detector, so bookkeeping does not read a
+/// factor's internals.
+#[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct Braking(pub f64);
 
 /// Where a runner is on the track and how far it has run.
 #[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
@@ -175,8 +211,9 @@ pub struct Congestion {
     pub bumps: u32,
     /// Checks this runner suffered.
     pub checks: u32,
-    /// Bumps and checks by track section index (`[bumps, checks]`).
-    pub by_section: [[u32; 2]; 4],
+    /// Bumps and checks by track section index (`[bumps, checks]`), one
+    /// entry per section of the track.
+    pub by_section: Vec<[u32; 2]>,
     /// Recent (speed, avoidance braking) samples over the check window.
     #[serde(skip)]
     pub window: std::collections::VecDeque<(f64, f64)>,
@@ -241,7 +278,8 @@ pub struct RaceClock {
     pub dt: f64,
 }
 
-/// Race-wide parameters the systems read.
+/// Race-wide parameters the systems read (the time step is
+/// [`RaceClock::dt`], and only there).
 #[derive(Resource, Debug, Clone)]
 pub struct RaceParams {
     /// Calibrated model constants.
@@ -250,9 +288,6 @@ pub struct RaceParams {
     pub distance: f64,
     /// Minimum speed once running, m/s.
     pub min_speed: f64,
-    /// Time step, s (the same as [`RaceClock::dt`]; here so that a factor
-    /// that needs only the step reads one resource, not two).
-    pub dt: f64,
 }
 
 /// One congestion event.

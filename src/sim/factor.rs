@@ -1,31 +1,56 @@
-//! The velocity-factor contract and the registry the reducer sums over.
+//! The velocity-factor contract and the one registry of factors.
 //!
 //! Paper eq. 1: the velocity at the next step is the superposition
-//! `V = V(v1) + … + V(v9)` of independent factor contributions. Here each
-//! runner factor is a component holding its contribution (m/s, horizontal
-//! plane) to the next tick's velocity, written by one system in
-//! [`RaceSystems::Factors`](super::RaceSystems::Factors). The reducer never
-//! names a factor: [`sum_eight`] is instantiated with the eight built-in
-//! factor types and sets the sum, then [`accumulate`] adds each factor a
-//! user registers, in registration order; the registry also tells recorders
-//! the factor names and how to read them.
+//! `V = V(v1) + … + V(v9)` of independent factor contributions. Here the
+//! reducer starts each runner's sum from its current velocity `v`, and every
+//! factor is a component holding only its own **change** of velocity this
+//! tick (m/s, horizontal plane), written by one system in
+//! [`RaceSystems::Factors`](super::RaceSystems::Factors):
+//!
+//! `V = v + Δv1 + … + Δv8 (+ user factors)`.
+//!
+//! So each factor column of `runners.csv` reads on its own, and removing a
+//! factor removes only its effect. The built-in factors are summed by one
+//! system (`factors::sum_built_ins`); [`accumulate`] adds each factor a user
+//! registers, in registration order. What the integrator's limits and the
+//! solid rails then change is recorded as two more columns (`limits`,
+//! `rails`; see `sim::integrate`), so a tick's columns add up to its change
+//! of velocity.
+//!
+//! [`FactorRegistry`] is the one list of what a race sums and records: the
+//! recorders' columns, the inspector and the fault report all read it.
 
 use super::components::VelocitySum;
 use bevy_ecs::prelude::*;
 use bevy_ecs::world::EntityRef;
 use glam::DVec2;
 
-/// A velocity factor component: one contribution to a runner's next
-/// velocity, m/s.
+/// A velocity factor component: one change of a runner's velocity this
+/// tick, m/s.
 pub trait VelocityFactor: Component + Default + Send + Sync + 'static {
     /// Snake-case name, used for the `<name>_x,<name>_y` columns and the
     /// inspector.
     const NAME: &'static str;
-    /// The contribution, m/s.
+    /// The change of velocity, m/s.
     fn velocity(&self) -> DVec2;
 }
 
-/// Declares a factor component: a newtype over its contribution (m/s).
+/// Declares a factor component: a newtype over its change of velocity
+/// (m/s) implementing [`VelocityFactor`](crate::sim::VelocityFactor).
+///
+/// ```
+/// greyhound_sim::velocity_factor!(
+///     /// A gust from the infield, m/s.
+///     GustFactor,
+///     "gust"
+/// );
+/// use greyhound_sim::sim::VelocityFactor;
+/// assert_eq!(GustFactor::NAME, "gust");
+/// ```
+///
+/// The crate using it needs `bevy_ecs` and `glam` as dependencies (the
+/// component derive names them).
+#[macro_export]
 macro_rules! velocity_factor {
     ($(#[$meta:meta])* $ty:ident, $name:literal) => {
         $(#[$meta])*
@@ -42,52 +67,20 @@ macro_rules! velocity_factor {
 }
 pub(crate) use velocity_factor;
 
-/// Sets each runner's [`VelocitySum`] to the sum of eight factors, in the
-/// order of the type parameters. [`Race`](super::Race) sums its eight
-/// built-in factors with this one system rather than eight [`accumulate`]
-/// systems (the result is the same sum in the same order; a system costs
-/// ~70 ns per tick to dispatch).
-#[allow(clippy::type_complexity, clippy::many_single_char_names)]
-pub fn sum_eight<A, B, C, D, E, F, G, H>(mut runners: Query<(&A, &B, &C, &D, &E, &F, &G, &H, &mut VelocitySum)>)
-where
-    A: VelocityFactor,
-    B: VelocityFactor,
-    C: VelocityFactor,
-    D: VelocityFactor,
-    E: VelocityFactor,
-    F: VelocityFactor,
-    G: VelocityFactor,
-    H: VelocityFactor,
-{
-    for (a, b, c, d, e, f, g, h, mut sum) in &mut runners {
-        sum.0 = DVec2::ZERO
-            + a.velocity()
-            + b.velocity()
-            + c.velocity()
-            + d.velocity()
-            + e.velocity()
-            + f.velocity()
-            + g.velocity()
-            + h.velocity();
-    }
-}
-
-/// Adds factor `F`'s contribution to each runner's [`VelocitySum`].
-pub fn accumulate<F: VelocityFactor>(mut runners: Query<(&F, &mut VelocitySum)>) {
+/// Adds factor `F`'s change of velocity to each runner's [`VelocitySum`].
+pub fn accumulate<F: VelocityFactor>(mut runners: Query<(&F, &mut VelocitySum), With<super::components::Running>>) {
     for (factor, mut sum) in &mut runners {
         sum.0 += factor.velocity();
     }
 }
 
-/// One registered factor: its name and how to read it from an entity.
+/// One registered column: its name and how to read it from an entity.
 #[derive(Clone, Copy)]
 pub struct FactorEntry {
     /// Snake-case name.
     pub name: &'static str,
-    /// Reads the factor's contribution from a runner entity, m/s.
+    /// Reads the change of velocity from a runner entity, m/s.
     pub read: fn(&EntityRef) -> Option<DVec2>,
-    /// Inserts the factor's default component on a runner.
-    pub insert: fn(&mut EntityWorldMut),
 }
 
 impl std::fmt::Debug for FactorEntry {
@@ -96,36 +89,60 @@ impl std::fmt::Debug for FactorEntry {
     }
 }
 
-/// Every factor registered with a race, in summation order.
+impl FactorEntry {
+    fn of<F: VelocityFactor>() -> Self {
+        Self {
+            name: F::NAME,
+            read: |e| e.get::<F>().map(VelocityFactor::velocity),
+        }
+    }
+}
+
+/// Every factor registered with a race, in summation order, then the
+/// integrator's corrections (recorded, not summed).
 #[derive(Resource, Debug, Clone, Default)]
 pub struct FactorRegistry {
-    entries: Vec<FactorEntry>,
+    factors: Vec<FactorEntry>,
+    corrections: Vec<FactorEntry>,
 }
 
 impl FactorRegistry {
-    /// Registers `F`; returns its slot (summation position), or `None` if a
-    /// factor of that name is already registered.
-    pub fn register<F: VelocityFactor>(&mut self) -> Option<usize> {
-        if self.entries.iter().any(|e| e.name == F::NAME) {
-            return None;
+    /// Registers factor `F`; returns its slot (summation position). A name
+    /// already taken (by a factor or a correction) is refused with a
+    /// message naming it.
+    pub fn register<F: VelocityFactor>(&mut self) -> Result<usize, String> {
+        self.check_free(F::NAME)?;
+        self.factors.push(FactorEntry::of::<F>());
+        Ok(self.factors.len() - 1)
+    }
+
+    /// Registers correction `F`: recorded after the factors, not summed.
+    pub fn register_correction<F: VelocityFactor>(&mut self) -> Result<(), String> {
+        self.check_free(F::NAME)?;
+        self.corrections.push(FactorEntry::of::<F>());
+        Ok(())
+    }
+
+    fn check_free(&self, name: &str) -> Result<(), String> {
+        if self.columns().any(|e| e.name == name) {
+            return Err(format!("a factor named `{name}` is already registered"));
         }
-        self.entries.push(FactorEntry {
-            name: F::NAME,
-            read: |e| e.get::<F>().map(VelocityFactor::velocity),
-            insert: |e| {
-                e.insert(F::default());
-            },
-        });
-        Some(self.entries.len() - 1)
+        Ok(())
     }
 
     /// The registered factors, in summation order.
-    pub fn entries(&self) -> &[FactorEntry] {
-        &self.entries
+    pub fn factors(&self) -> &[FactorEntry] {
+        &self.factors
     }
 
-    /// The factor names, in summation order.
+    /// Every recorded column: the factors in summation order, then the
+    /// corrections.
+    pub fn columns(&self) -> impl Iterator<Item = &FactorEntry> + '_ {
+        self.factors.iter().chain(&self.corrections)
+    }
+
+    /// The column names, in [`Self::columns`] order.
     pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
-        self.entries.iter().map(|e| e.name)
+        self.columns().map(|e| e.name)
     }
 }

@@ -12,89 +12,87 @@
 //! A heat ends by the single-race rule (every runner finished plus the
 //! run-out, or the time limit). Its outcome is taken at that tick and its
 //! runners, lure and boxes are despawned, so the heats still running do
-//! not carry it; the world's run ends with its last heat.
+//! not carry it; the world's run ends with its last heat. [`Heats`] owns
+//! the heats' seeds, outcomes and end rule; `Race` steps them.
 
-use super::Race;
-use super::components::{Heat, Lure, RaceClock, RaceLogs, Runner, StartBoxEntity};
+use super::components::RaceLog;
 use super::outcome::RaceOutcome;
-use super::reduce::RuntimeFault;
-use super::spawn::heats_world;
-use crate::error::SimError;
+use super::tolerance::TIME_EPSILON;
 use crate::scenario::Scenario;
-use crate::track::Track;
-use bevy_ecs::prelude::*;
-use std::sync::Arc;
 
-impl Race {
-    /// Runs one race of `scenario` (validated) per seed of `seeds` on
-    /// `track`, as heats of one world, and returns their outcomes in the
-    /// order of `seeds`. A runtime fault stops them all; the error names the
-    /// seed of the heat it happened in.
-    pub fn run_heats(scenario: &Scenario, track: Arc<Track>, seeds: &[u64]) -> Result<Vec<RaceOutcome>, SimError> {
-        let world = heats_world(scenario, track, seeds);
-        Self::with_world(scenario, world, seeds).run_heats_to_end()
-    }
+/// The heats of a [`Race`](super::Race)'s world: each one's seed and, once
+/// it has ended, its outcome; and the rule that ends them.
+#[derive(Debug, Clone)]
+pub struct Heats {
+    /// Race time at which every heat stops, s.
+    time_limit: f64,
+    /// Time a heat runs on after its last runner finished, s.
+    run_out: f64,
+    /// Per heat, indexed by [`Heat`](super::components::Heat): its seed and its outcome once ended.
+    slots: Vec<(u64, Option<RaceOutcome>)>,
+}
 
-    /// Steps every heat to its end; see [`Race::run_heats`].
-    fn run_heats_to_end(mut self) -> Result<Vec<RaceOutcome>, SimError> {
-        loop {
-            match self.step() {
-                Ok(true) => {}
-                Ok(false) => break,
-                Err(e) => {
-                    let heat = self.world.resource::<RuntimeFault>().fault.as_ref().map(|f| f.heat);
-                    return Err(match heat.and_then(|h| self.heats.get(h)) {
-                        Some(slot) => SimError::Runtime(format!("seed {}: {e}", slot.seed)),
-                        None => e,
-                    });
-                }
-            }
+impl Heats {
+    /// One heat of `scenario` per seed of `seeds`, none ended.
+    pub fn new(scenario: &Scenario, seeds: &[u64]) -> Self {
+        Self {
+            time_limit: scenario.simulation.time_limit,
+            run_out: scenario.simulation.run_out,
+            slots: seeds.iter().map(|&seed| (seed, None)).collect(),
         }
-        Ok(self
-            .heats
-            .iter_mut()
-            .map(|h| h.outcome.take().expect("a finished run has every heat's outcome"))
-            .collect())
     }
 
-    /// Ends every heat whose end has come this tick: takes its outcome and,
-    /// while other heats still run, despawns it. Returns whether every heat
-    /// has ended.
-    pub(super) fn end_heats(&mut self) -> bool {
-        let time = self.world.resource::<RaceClock>().time;
-        let logs = &self.world.resource::<RaceLogs>().0;
-        let ending: Vec<usize> = (0..self.heats.len())
+    /// The seed heat `heat` runs.
+    pub fn seed(&self, heat: usize) -> Option<u64> {
+        self.slots.get(heat).map(|s| s.0)
+    }
+
+    /// The heats still running whose end has come at race time `time` (s):
+    /// every runner finished (`all_finished_at` in its log) plus the
+    /// run-out, or the time limit.
+    pub fn ending(&self, time: f64, logs: &[RaceLog]) -> Vec<usize> {
+        let reached = |t: f64| time + TIME_EPSILON >= t;
+        (0..self.slots.len())
             .filter(|&i| {
-                let done = logs[i].all_finished_at.is_some_and(|t| time + 1e-9 >= t + self.run_out);
-                self.heats[i].outcome.is_none() && (done || time + 1e-9 >= self.time_limit)
+                let done = logs[i].all_finished_at.is_some_and(|t| reached(t + self.run_out));
+                self.slots[i].1.is_none() && (done || reached(self.time_limit))
             })
-            .collect();
-        for &i in &ending {
-            let outcome = self.heat_outcome(i);
-            self.heats[i].outcome = Some(outcome);
-        }
-        let over = self.heats.iter().all(|h| h.outcome.is_some());
-        if !over && !ending.is_empty() {
-            let gone: Vec<Entity> = self
-                .world
-                .query_filtered::<(Entity, &Heat), Or<(With<Runner>, With<Lure>, With<StartBoxEntity>)>>()
-                .iter(&self.world)
-                .filter(|(_, h)| ending.contains(&h.0))
-                .map(|(e, _)| e)
-                .collect();
-            for e in gone {
-                self.world.despawn(e);
-            }
-        }
-        over
+            .collect()
+    }
+
+    /// Records heat `heat`'s outcome: it has ended.
+    pub fn set_outcome(&mut self, heat: usize, outcome: RaceOutcome) {
+        self.slots[heat].1 = Some(outcome);
+    }
+
+    /// Heat `heat`'s outcome, once it has ended.
+    pub fn outcome(&self, heat: usize) -> Option<&RaceOutcome> {
+        self.slots.get(heat).and_then(|s| s.1.as_ref())
+    }
+
+    /// Whether every heat has ended.
+    pub fn all_ended(&self) -> bool {
+        self.slots.iter().all(|s| s.1.is_some())
+    }
+
+    /// Every heat's outcome, in heat order (all must have ended).
+    pub fn take_outcomes(&mut self) -> Vec<RaceOutcome> {
+        self.slots
+            .iter_mut()
+            .map(|s| s.1.take().expect("a finished run has every heat's outcome"))
+            .collect()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::Race;
+    use crate::sim::components::{Heat, RaceClock};
+    use crate::track::Track;
+    use bevy_ecs::prelude::*;
+    use std::sync::Arc;
     use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
-    use crate::sim::VelocityFactor;
     use glam::DVec2;
 
     /// The default race with a crowded start, so that heats bump and check.
@@ -131,16 +129,11 @@ mod tests {
         assert!(bumps >= 10, "{bumps} bumps");
     }
 
-    /// Turns non-finite at 1 s for the runners of heat 1 only.
-    #[derive(Component, Default, Clone, Copy)]
-    struct Faulty(DVec2);
-
-    impl VelocityFactor for Faulty {
-        const NAME: &'static str = "faulty";
-        fn velocity(&self) -> DVec2 {
-            self.0
-        }
-    }
+    crate::velocity_factor!(
+        /// Turns non-finite at 1 s for the runners of heat 1 only.
+        Faulty,
+        "faulty"
+    );
 
     fn faulty(clock: Res<RaceClock>, mut q: Query<(&Heat, &mut Faulty)>) {
         for (heat, mut f) in &mut q {
@@ -156,9 +149,8 @@ mod tests {
     fn a_fault_names_the_seed_of_its_heat_and_its_lowest_box() {
         let s = crowded();
         let seeds = [40, 41, 42];
-        let world = heats_world(&s, Arc::new(Track::new(&s.track)), &seeds);
-        let mut race = Race::with_world(&s, world, &seeds);
-        race.add_factor::<Faulty, _>(faulty);
+        let mut race = Race::with_heats(&s, Arc::new(Track::new(&s.track)), &seeds);
+        race.add_factor::<Faulty, _>(faulty).expect("a new factor");
         let err = race.run_heats_to_end().expect_err("heat 1 faults").to_string();
         assert!(err.starts_with("seed 41: tick 100: runner in box 1:"), "{err}");
         assert!(err.contains("factor `faulty`"), "{err}");

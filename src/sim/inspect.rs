@@ -3,14 +3,16 @@
 //! A component type is registered once ([`InspectRegistry::register`], or
 //! [`Race::register_inspect`](super::Race::register_inspect)) and then shows
 //! up in `greyhound-sim inspect` and [`Race::inspect`](super::Race::inspect)
-//! for every entity that has it, with no more code. Velocity factors are
-//! registered automatically by `add_factor`, under their factor names.
+//! for every entity that has it, with no more code. Velocity factors (and
+//! the integrator's corrections) are read from the one
+//! [`FactorRegistry`], under their column names: registering a factor is
+//! all it takes to inspect it.
 
-use super::Race;
 use super::components::{
-    BoxNumber, Character, Congestion, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Senses,
-    TrackEntity, TrackGeometry, VelocitySum,
+    BoxNumber, Braking, Character, Congestion, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Running,
+    Senses, TrackEntity, TrackGeometry, VelocitySum,
 };
+use super::factor::FactorRegistry;
 use bevy_ecs::prelude::*;
 use bevy_ecs::world::EntityRef;
 use serde::Serialize;
@@ -45,32 +47,32 @@ impl InspectRegistry {
     /// The registry with the built-in components.
     pub fn with_builtins() -> Self {
         let mut r = Self::default();
-        r.register::<BoxNumber>("box");
-        r.register::<Character>("character");
-        r.register::<Kinematics>("kinematics");
-        r.register::<RaceProgress>("progress");
-        r.register::<Senses>("senses");
-        r.register::<Congestion>("congestion");
-        r.register::<LureState>("lure");
+        r.register_builtin::<BoxNumber>("box");
+        r.register_builtin::<Character>("character");
+        r.register_builtin::<Kinematics>("kinematics");
+        r.register_builtin::<RaceProgress>("progress");
+        r.register_builtin::<Senses>("senses");
+        r.register_builtin::<Braking>("braking");
+        r.register_builtin::<Congestion>("congestion");
+        r.register_builtin::<LureState>("lure");
         r
     }
 
-    /// Registers component `C` under `name` (a second registration of the
-    /// same name is ignored).
-    pub fn register<C: Component + Serialize>(&mut self, name: &'static str) {
-        if !self.entries.iter().any(|e| e.name == name) {
-            self.entries.push(InspectEntry {
-                name,
-                read: read_as_json::<C>,
-            });
-        }
+    fn register_builtin<C: Component + Serialize>(&mut self, name: &'static str) {
+        self.register::<C>(name).expect("built-in names are distinct");
     }
 
-    /// Registers a reader directly (used for velocity factors).
-    pub fn register_reader(&mut self, name: &'static str, read: fn(&EntityRef) -> Option<Value>) {
-        if !self.entries.iter().any(|e| e.name == name) {
-            self.entries.push(InspectEntry { name, read });
+    /// Registers component `C` under `name`; a name already registered is
+    /// refused with a message naming it.
+    pub fn register<C: Component + Serialize>(&mut self, name: &'static str) -> Result<(), String> {
+        if self.entries.iter().any(|e| e.name == name) {
+            return Err(format!("a component is already inspected as `{name}`"));
         }
+        self.entries.push(InspectEntry {
+            name,
+            read: read_as_json::<C>,
+        });
+        Ok(())
     }
 
     /// Every registered component of `entity`, by name.
@@ -98,65 +100,60 @@ pub enum EntitySelector {
     All,
 }
 
-impl Race {
-    /// Makes component `C` inspectable under `name` (see [`Race::inspect`]).
-    pub fn register_inspect<C: Component + serde::Serialize>(&mut self, name: &'static str) -> &mut Self {
-        self.world.resource_mut::<InspectRegistry>().register::<C>(name);
-        self
-    }
-
-    /// Every inspectable component of the selected entities, as JSON
-    /// objects labelled `box:N` or `lure`, in box order then the lure.
-    pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
-        let registry = self.world.resource::<InspectRegistry>().clone();
-        let sections: Vec<&'static str> = {
-            let mut q = self.world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
-            q.single(&self.world)
-                .map(|t| t.track.sections().iter().map(|s| s.name).collect())
-                .unwrap_or_default()
-        };
-        let mut runners: Vec<(usize, Entity)> = self
-            .world
-            .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
-            .iter(&self.world)
-            .map(|(e, b)| (b.0, e))
-            .collect();
-        runners.sort_unstable();
-        let lure: Vec<Entity> = self
-            .world
-            .query_filtered::<Entity, With<Lure>>()
-            .iter(&self.world)
-            .collect();
-        let mut chosen: Vec<(String, Entity)> = Vec::new();
-        match selector {
-            EntitySelector::Box(n) => chosen.extend(
-                runners
-                    .iter()
-                    .filter(|r| r.0 == n)
-                    .map(|r| (format!("box:{}", r.0), r.1)),
-            ),
-            EntitySelector::Lure => chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e))),
-            EntitySelector::All => {
-                chosen.extend(runners.iter().map(|r| (format!("box:{}", r.0), r.1)));
-                chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e)));
-            }
+/// Every inspectable component of the selected entities of `world`, as
+/// JSON objects labelled `box:N` or `lure`, in box order then the lure
+/// (see [`Race::inspect`](super::Race::inspect)).
+pub fn inspect(world: &mut World, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
+    let registry = world.resource::<InspectRegistry>().clone();
+    let factors = world.resource::<FactorRegistry>().clone();
+    let sections: Vec<&'static str> = {
+        let mut q = world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
+        q.single(world)
+            .map(|t| t.track.sections().iter().map(|s| s.name).collect())
+            .unwrap_or_default()
+    };
+    let mut runners: Vec<(usize, Entity)> = world
+        .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
+        .iter(world)
+        .map(|(e, b)| (b.0, e))
+        .collect();
+    runners.sort_unstable();
+    let lure: Vec<Entity> = world.query_filtered::<Entity, With<Lure>>().iter(world).collect();
+    let mut chosen: Vec<(String, Entity)> = Vec::new();
+    match selector {
+        EntitySelector::Box(n) => chosen.extend(
+            runners
+                .iter()
+                .filter(|r| r.0 == n)
+                .map(|r| (format!("box:{}", r.0), r.1)),
+        ),
+        EntitySelector::Lure => chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e))),
+        EntitySelector::All => {
+            chosen.extend(runners.iter().map(|r| (format!("box:{}", r.0), r.1)));
+            chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e)));
         }
-        let clock = *self.world.resource::<RaceClock>();
-        chosen
-            .into_iter()
-            .map(|(label, e)| {
-                let entity = self.world.entity(e);
-                let mut map = registry.inspect(&entity);
-                if let Some(p) = entity.get::<RaceProgress>() {
-                    map.insert("section".into(), sections.get(p.section).copied().unwrap_or("").into());
-                }
-                if let Some(sum) = velocity_sum(&entity) {
-                    map.insert("velocity_sum".into(), sum);
-                }
-                map.insert("tick".into(), clock.tick.into());
-                map.insert("t".into(), clock.time.into());
-                (label, serde_json::Value::Object(map))
-            })
-            .collect()
     }
+    let clock = *world.resource::<RaceClock>();
+    chosen
+        .into_iter()
+        .map(|(label, e)| {
+            let entity = world.entity(e);
+            let mut map = registry.inspect(&entity);
+            for column in factors.columns() {
+                if let Some(v) = (column.read)(&entity) {
+                    map.insert(column.name.into(), serde_json::json!({ "x": v.x, "y": v.y }));
+                }
+            }
+            if let Some(p) = entity.get::<RaceProgress>() {
+                map.insert("section".into(), sections.get(p.section).copied().unwrap_or("").into());
+                map.insert("running".into(), entity.contains::<Running>().into());
+            }
+            if let Some(sum) = velocity_sum(&entity) {
+                map.insert("velocity_sum".into(), sum);
+            }
+            map.insert("tick".into(), clock.tick.into());
+            map.insert("t".into(), clock.time.into());
+            (label, serde_json::Value::Object(map))
+        })
+        .collect()
 }

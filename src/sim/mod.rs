@@ -3,15 +3,20 @@
 //! Each tick runs the sets of [`RaceSystems`] in this order, chained here
 //! and nowhere else:
 //!
-//! 1. `Clock`: advance the race clock, clear the tick's events;
+//! 1. `Clock`: advance the race clock, clear the tick's events, start the
+//!    runners whose reaction time has passed (`integrate::start_runners`);
 //! 2. `Sense`: what each runner perceives (neighbours, sight point, surface);
 //! 3. `Factors`: one system per velocity factor v1-v8 (`factors`), each
-//!    writing its own component;
-//! 4. `Reduce`: sum the registered factors in registration order (the
-//!    built-in eight in one [`factor::sum_eight`] system, each user factor
-//!    in its own [`factor::accumulate`]), limit and integrate;
+//!    writing its own change of velocity, for the [`Running`](components::Running) runners;
+//! 4. `Reduce`: sum the current velocity and the registered factors in
+//!    registration order (the built-ins in one
+//!    [`factors::sum_built_ins`] system, each user factor in its own
+//!    [`factor::accumulate`]), then the integrator's chain
+//!    ([`integrate::IntegrateSystems`]: limits, Euler step, solid rails,
+//!    track progress);
 //! 5. `Lure`: v9, the lure;
-//! 6. `Bookkeeping`: sections, finishes, bumps and checks;
+//! 6. `Bookkeeping`: sections and finishes, contacts and bumps
+//!    (`contact`), checks;
 //! 7. `Record`: the snapshot recorders read (only when recorders are
 //!    attached).
 //!
@@ -24,18 +29,20 @@
 
 pub mod bookkeeping;
 pub mod components;
+pub mod contact;
 pub mod factor;
 pub mod factors;
 mod field;
-mod heats;
+pub mod heats;
 pub mod inspect;
+pub mod integrate;
 pub mod lure;
 mod outcome;
 mod race;
 pub mod record;
-pub mod reduce;
 pub mod sense;
 mod spawn;
+pub mod tolerance;
 
 pub use factor::{FactorRegistry, VelocityFactor};
 pub use inspect::EntitySelector;
@@ -45,9 +52,11 @@ pub use record::{Recorder, TickSnapshot};
 
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, SingleThreadedExecutor, SystemSet};
-use bookkeeping::{begin_tick, congestion, track_progress};
+use bookkeeping::{begin_tick, detect_checks, sections_and_finishes};
+use contact::detect_contacts;
+use factors::sum_built_ins;
+use integrate::{IntegrateSystems, apply_limits, euler_step, solid_rails, start_runners, track_progress_step};
 use lure::drive_lure;
-use reduce::integrate;
 use sense::sense;
 
 /// The ordered stages of a tick.
@@ -72,16 +81,17 @@ pub enum RaceSystems {
 /// The ordered steps inside [`RaceSystems::Reduce`].
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ReduceSystems {
-    /// Set the velocity sums to the built-in factors' total.
+    /// Set the velocity sums to the velocity plus the built-in factors.
     Sum,
     /// Add each user factor (one [`AccumulateSlot`] per factor).
     Accumulate,
-    /// Limits and explicit Euler.
+    /// Start, limits, explicit Euler, rails, progress
+    /// ([`IntegrateSystems`]).
     Integrate,
 }
 
-/// The position of one factor in the summation order (the built-in eight
-/// take slots 0-7; a user factor's accumulate system is in its slot).
+/// The position of one factor in the summation order (the built-ins take
+/// the first slots; a user factor's accumulate system is in its slot).
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct AccumulateSlot(pub usize);
 
@@ -90,9 +100,10 @@ pub struct AccumulateSlot(pub usize);
 fn tick_schedule() -> Schedule {
     let mut schedule = Schedule::default();
     schedule.set_executor(SingleThreadedExecutor::new());
-    // The built-in systems queue no commands, so the end-of-tick pass
-    // over every system's command buffer is skipped until a user adds
-    // systems of their own (`add_factor`, `add_systems`).
+    // The only built-in system that queues commands (`start_runners`) is
+    // followed by an automatic sync point, so the end-of-tick pass over
+    // every system's command buffer is skipped until a user adds systems of
+    // their own (`add_factor`, `add_systems`).
     schedule.set_apply_final_deferred(false);
     schedule.set_build_settings(ScheduleBuildSettings {
         ambiguity_detection: LogLevel::Error,
@@ -115,12 +126,28 @@ fn tick_schedule() -> Schedule {
             .chain()
             .in_set(RaceSystems::Reduce),
     );
+    schedule.configure_sets(
+        (
+            IntegrateSystems::Limits,
+            IntegrateSystems::Step,
+            IntegrateSystems::Rails,
+            IntegrateSystems::Progress,
+        )
+            .chain()
+            .in_set(ReduceSystems::Integrate),
+    );
     schedule.add_systems((
-        begin_tick.in_set(RaceSystems::Clock),
+        (begin_tick, start_runners).chain().in_set(RaceSystems::Clock),
         sense.in_set(RaceSystems::Sense),
-        integrate.in_set(ReduceSystems::Integrate),
+        sum_built_ins.in_set(ReduceSystems::Sum),
+        apply_limits.in_set(IntegrateSystems::Limits),
+        euler_step.in_set(IntegrateSystems::Step),
+        solid_rails.in_set(IntegrateSystems::Rails),
+        track_progress_step.in_set(IntegrateSystems::Progress),
         drive_lure.in_set(RaceSystems::Lure),
-        (track_progress, congestion).chain().in_set(RaceSystems::Bookkeeping),
+        (sections_and_finishes, detect_contacts, detect_checks)
+            .chain()
+            .in_set(RaceSystems::Bookkeeping),
     ));
     schedule
 }

@@ -1,6 +1,5 @@
 //! A race's results: places by finish time, top speeds, congestion counts.
 
-use super::Race;
 use super::components::{Character, Congestion, Heat, RaceClock, RaceProgress, Runner};
 use bevy_ecs::prelude::*;
 use serde::Serialize;
@@ -26,9 +25,9 @@ pub struct RunnerResult {
     /// Largest |yaw rate| before finishing, rad/s.
     pub max_abs_yaw_rate: f64,
     /// Bumps and checks by section, in the track's section order
-    /// (`[bumps, checks]`).
+    /// (`[bumps, checks]`, one entry per section).
     #[serde(skip)]
-    pub by_section: [[u32; 2]; 4],
+    pub by_section: Vec<[u32; 2]>,
 }
 
 /// How a race went.
@@ -46,56 +45,45 @@ pub struct RaceOutcome {
     pub all_finished: bool,
 }
 
-impl Race {
-    /// The results so far (of the first heat, in a world of several).
-    pub fn outcome(&mut self) -> RaceOutcome {
-        match self.heats.first().and_then(|h| h.outcome.clone()) {
-            Some(o) => o,
-            None => self.heat_outcome(0),
-        }
+/// The results of heat `heat` of `world` as they stand now.
+pub fn heat_outcome(world: &mut World, heat: usize) -> RaceOutcome {
+    let clock = *world.resource::<RaceClock>();
+    let mut runners: Vec<(RunnerResult, Option<f64>)> = world
+        .query_filtered::<(&Heat, &Character, &RaceProgress, &Congestion), With<Runner>>()
+        .iter(world)
+        .filter(|(h, ..)| h.0 == heat)
+        .map(|(_, c, p, cong)| {
+            (
+                RunnerResult {
+                    box_number: c.0.box_number,
+                    name: c.0.name.clone(),
+                    place: None,
+                    finish_time_s: p.finish_time,
+                    top_speed_mps: p.top_speed,
+                    bumps: cong.bumps,
+                    checks: cong.checks,
+                    max_abs_yaw_rate: p.max_abs_yaw_rate,
+                    by_section: cong.by_section.clone(),
+                },
+                p.finish_time,
+            )
+        })
+        .collect();
+    runners.sort_by_key(|r| r.0.box_number);
+    let mut order: Vec<(f64, usize)> = runners
+        .iter()
+        .filter_map(|(r, t)| t.map(|t| (t, r.box_number)))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    for (place, (_, b)) in order.iter().enumerate() {
+        runners[b - 1].0.place = Some(place + 1);
     }
-
-    /// The results of heat `heat` as they stand now.
-    pub(super) fn heat_outcome(&mut self, heat: usize) -> RaceOutcome {
-        let clock = *self.world.resource::<RaceClock>();
-        let mut runners: Vec<(RunnerResult, Option<f64>)> = self
-            .world
-            .query_filtered::<(&Heat, &Character, &RaceProgress, &Congestion), With<Runner>>()
-            .iter(&self.world)
-            .filter(|(h, ..)| h.0 == heat)
-            .map(|(_, c, p, cong)| {
-                (
-                    RunnerResult {
-                        box_number: c.0.box_number,
-                        name: c.0.name.clone(),
-                        place: None,
-                        finish_time_s: p.finish_time,
-                        top_speed_mps: p.top_speed,
-                        bumps: cong.bumps,
-                        checks: cong.checks,
-                        max_abs_yaw_rate: p.max_abs_yaw_rate,
-                        by_section: cong.by_section,
-                    },
-                    p.finish_time,
-                )
-            })
-            .collect();
-        runners.sort_by_key(|r| r.0.box_number);
-        let mut order: Vec<(f64, usize)> = runners
-            .iter()
-            .filter_map(|(r, t)| t.map(|t| (t, r.box_number)))
-            .collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for (place, (_, b)) in order.iter().enumerate() {
-            runners[b - 1].0.place = Some(place + 1);
-        }
-        let all_finished = order.len() == runners.len();
-        RaceOutcome {
-            ticks: clock.tick,
-            time_s: clock.time,
-            winner_time_s: order.first().map(|o| o.0),
-            runners: runners.into_iter().map(|r| r.0).collect(),
-            all_finished,
-        }
+    let all_finished = order.len() == runners.len();
+    RaceOutcome {
+        ticks: clock.tick,
+        time_s: clock.time,
+        winner_time_s: order.first().map(|o| o.0),
+        runners: runners.into_iter().map(|r| r.0).collect(),
+        all_finished,
     }
 }

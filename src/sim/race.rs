@@ -1,14 +1,17 @@
-//! [`Race`]: builds the world from a scenario, owns the schedule, steps it
-//! and feeds the recorders.
+//! [`Race`]: builds the world from a scenario, owns the schedule, steps it,
+//! feeds the recorders and answers for its heats. Every method of `Race` is
+//! here; the modules beside it hold the free functions it calls (outcomes,
+//! inspection, the heats' bookkeeping).
 
 use super::components::*;
-use super::factor::{FactorRegistry, VelocityFactor, accumulate, sum_eight};
-use super::factors::*;
-use super::inspect::InspectRegistry;
-use super::outcome::RaceOutcome;
+use super::factor::{FactorRegistry, VelocityFactor, accumulate};
+use super::factors::register_built_ins;
+use super::heats::Heats;
+use super::inspect::{self, EntitySelector, InspectRegistry};
+use super::integrate::{Fault, LimitsChange, RailsChange, RuntimeFault};
+use super::outcome::{RaceOutcome, heat_outcome};
 use super::record::{Recorder, SnapshotEveryTick, TickSnapshot, snapshot};
-use super::reduce::{Fault, RuntimeFault};
-use super::spawn::race_world;
+use super::spawn::heats_world;
 use super::{AccumulateSlot, RaceSystems, ReduceSystems, tick_schedule};
 use crate::error::SimError;
 use crate::scenario::Scenario;
@@ -18,33 +21,20 @@ use bevy_ecs::schedule::ScheduleConfigs;
 use bevy_ecs::system::ScheduleSystem;
 use std::sync::Arc;
 
-/// A race being simulated.
+/// A race being simulated: one heat, or several heats of one scenario
+/// ticked in lockstep (see `sim::heats`).
 pub struct Race {
-    pub(super) world: World,
+    world: World,
     schedule: Schedule,
     recorders: Vec<Box<dyn Recorder>>,
     started: bool,
     ended: bool,
-    /// Race time at which every heat stops, s.
-    pub(super) time_limit: f64,
-    /// Time a heat runs on after its last runner finished, s.
-    pub(super) run_out: f64,
-    /// Per heat: its seed and, once it has ended, its outcome.
-    pub(super) heats: Vec<HeatSlot>,
-}
-
-/// One heat of a [`Race`]'s world.
-#[derive(Debug, Clone)]
-pub(super) struct HeatSlot {
-    /// The seed it runs.
-    pub(super) seed: u64,
-    /// Its results, taken at the tick it ended.
-    pub(super) outcome: Option<RaceOutcome>,
+    heats: Heats,
 }
 
 impl Race {
-    /// Builds the world of `scenario` (validated) with the eight built-in
-    /// factors registered.
+    /// Builds the world of `scenario` (validated) with the built-in factors
+    /// registered.
     pub fn new(scenario: &Scenario) -> Self {
         Self::with_track(scenario, Arc::new(Track::new(&scenario.track)))
     }
@@ -52,72 +42,92 @@ impl Race {
     /// Like [`Race::new`] with the scenario's track already built (many
     /// races on one track share it).
     pub fn with_track(scenario: &Scenario, track: Arc<Track>) -> Self {
-        Self::with_world(scenario, race_world(scenario, track), &[scenario.simulation.seed])
+        Self::with_heats(scenario, track, &[scenario.simulation.seed])
     }
 
-    /// The race of `world`, which holds one heat per seed of `seeds`, with
-    /// the eight built-in factors registered.
-    pub(super) fn with_world(scenario: &Scenario, world: World, seeds: &[u64]) -> Self {
-        let schedule = tick_schedule();
+    /// The race of one heat of `scenario` per seed of `seeds`, on `track`,
+    /// with the built-in factors registered.
+    pub(super) fn with_heats(scenario: &Scenario, track: Arc<Track>, seeds: &[u64]) -> Self {
         let mut race = Self {
-            world,
-            schedule,
+            world: heats_world(scenario, track, seeds),
+            schedule: tick_schedule(),
             recorders: Vec::new(),
             started: false,
             ended: false,
-            time_limit: scenario.simulation.time_limit,
-            run_out: scenario.simulation.run_out,
-            heats: seeds.iter().map(|&seed| HeatSlot { seed, outcome: None }).collect(),
+            heats: Heats::new(scenario, seeds),
         };
-        race.register_factor::<StrideFactor, _>(stride);
-        race.register_factor::<LureSightFactor, _>(lure_sight);
-        race.register_factor::<SteeringFactor, _>(steering);
-        race.register_factor::<AvoidanceFactor, _>(avoidance);
-        race.register_factor::<CamberFactor, _>(camber);
-        race.register_factor::<RailAvoidanceFactor, _>(rail_avoidance);
-        race.register_factor::<SurfaceFactor, _>(surface);
-        race.register_factor::<RailOffsetHabitFactor, _>(rail_offset_habit);
-        race.schedule.add_systems(
-            sum_eight::<
-                StrideFactor,
-                LureSightFactor,
-                SteeringFactor,
-                AvoidanceFactor,
-                CamberFactor,
-                RailAvoidanceFactor,
-                SurfaceFactor,
-                RailOffsetHabitFactor,
-            >
-                .in_set(ReduceSystems::Sum),
-        );
+        register_built_ins(&mut race).expect("the built-in factors have distinct names");
+        let mut registry = race.world.resource_mut::<FactorRegistry>();
+        registry
+            .register_correction::<LimitsChange>()
+            .and_then(|()| registry.register_correction::<RailsChange>())
+            .expect("the corrections' names are not factor names");
         race
+    }
+
+    /// Runs one race of `scenario` (validated) per seed of `seeds` on
+    /// `track`, as heats of one world, and returns their outcomes in the
+    /// order of `seeds`. A runtime fault stops them all; the error names the
+    /// seed of the heat it happened in.
+    pub fn run_heats(scenario: &Scenario, track: Arc<Track>, seeds: &[u64]) -> Result<Vec<RaceOutcome>, SimError> {
+        Self::with_heats(scenario, track, seeds).run_heats_to_end()
+    }
+
+    /// Steps every heat to its end; see [`Race::run_heats`].
+    pub(super) fn run_heats_to_end(mut self) -> Result<Vec<RaceOutcome>, SimError> {
+        loop {
+            match self.step() {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => {
+                    let heat = self.world.resource::<RuntimeFault>().fault.as_ref().map(|f| f.heat);
+                    return Err(match heat.and_then(|h| self.heats.seed(h)) {
+                        Some(seed) => SimError::Runtime(format!("seed {seed}: {e}")),
+                        None => e,
+                    });
+                }
+            }
+        }
+        Ok(self.heats.take_outcomes())
+    }
+
+    /// Refuses a change of the race's set-up once it has stepped.
+    fn before_first_step(&self, what: &str) -> Result<(), SimError> {
+        if self.started {
+            return Err(SimError::Runtime(format!(
+                "cannot {what} after the race's first step (set the race up before stepping it)"
+            )));
+        }
+        Ok(())
     }
 
     /// Registers velocity factor `F` written by `system`: the system goes in
     /// [`RaceSystems::Factors`], every runner gets an `F` component, and the
-    /// reducer sums `F` after the factors registered before it. Registering
-    /// a factor name twice, or after the race has started, does nothing.
+    /// reducer sums `F` after the factors registered before it. Refused
+    /// with an error naming the factor when its name is taken or the race
+    /// has already stepped.
     pub fn add_factor<F: VelocityFactor, M>(
         &mut self,
         system: impl IntoScheduleConfigs<ScheduleSystem, M>,
-    ) -> &mut Self {
-        if let Some(slot) = self.register_factor::<F, M>(system) {
-            self.schedule.add_systems(accumulate::<F>.in_set(AccumulateSlot(slot)));
-            self.schedule.set_apply_final_deferred(true);
-        }
-        self
+    ) -> Result<&mut Self, SimError> {
+        let slot = self.register_factor::<F, M>(system)?;
+        self.schedule.add_systems(accumulate::<F>.in_set(AccumulateSlot(slot)));
+        self.schedule.set_apply_final_deferred(true);
+        Ok(self)
     }
 
-    /// Registers factor `F` and its system, without a summing system;
-    /// returns its slot, or `None` when refused (see [`Self::add_factor`]).
-    fn register_factor<F: VelocityFactor, M>(
+    /// Registers factor `F` and its system, without a summing system (the
+    /// built-ins are summed together); returns its slot.
+    pub(super) fn register_factor<F: VelocityFactor, M>(
         &mut self,
         system: impl IntoScheduleConfigs<ScheduleSystem, M>,
-    ) -> Option<usize> {
-        if self.started {
-            return None;
-        }
-        let slot = self.world.resource_mut::<FactorRegistry>().register::<F>()?;
+    ) -> Result<usize, SimError> {
+        self.before_first_step(&format!("add factor `{}`", F::NAME))?;
+        let slot = self
+            .world
+            .resource_mut::<FactorRegistry>()
+            .register::<F>()
+            .map_err(SimError::Runtime)?;
         let runners: Vec<Entity> = self
             .world
             .query_filtered::<Entity, With<Runner>>()
@@ -133,28 +143,49 @@ impl Race {
             self.schedule
                 .configure_sets(AccumulateSlot(slot - 1).before(AccumulateSlot(slot)));
         }
-        self.world
-            .resource_mut::<InspectRegistry>()
-            .register_reader(F::NAME, |e| {
-                e.get::<F>().map(|f| {
-                    let v = f.velocity();
-                    serde_json::json!({ "x": v.x, "y": v.y })
-                })
-            });
-        Some(slot)
+        Ok(slot)
     }
 
     /// Adds systems that are not factors (a run condition, a recorder of
-    /// one's own) to `set`.
+    /// one's own) to `set`; refused once the race has stepped.
     pub fn add_systems<M>(
         &mut self,
         set: RaceSystems,
         systems: impl IntoScheduleConfigs<ScheduleSystem, M>,
-    ) -> &mut Self {
+    ) -> Result<&mut Self, SimError> {
+        self.before_first_step("add systems")?;
         let configs: ScheduleConfigs<ScheduleSystem> = systems.into_configs();
         self.schedule.add_systems(configs.in_set(set));
         self.schedule.set_apply_final_deferred(true);
-        self
+        Ok(self)
+    }
+
+    /// Attaches a recorder; it sees every tick from tick 0, so it is
+    /// refused once the race has stepped.
+    pub fn add_recorder(&mut self, recorder: Box<dyn Recorder>) -> Result<&mut Self, SimError> {
+        self.before_first_step("add a recorder")?;
+        self.recorders.push(recorder);
+        Ok(self)
+    }
+
+    /// Makes component `C` inspectable under `name` (see [`Race::inspect`]);
+    /// a name already registered is refused.
+    pub fn register_inspect<C: Component + serde::Serialize>(&mut self, name: &'static str) -> Result<&mut Self, SimError> {
+        let taken = self.world.resource::<FactorRegistry>().names().any(|n| n == name);
+        if taken {
+            return Err(SimError::Runtime(format!("`{name}` is the name of a factor column")));
+        }
+        self.world
+            .resource_mut::<InspectRegistry>()
+            .register::<C>(name)
+            .map_err(SimError::Runtime)?;
+        Ok(self)
+    }
+
+    /// Every inspectable component of the selected entities, as JSON
+    /// objects labelled `box:N` or `lure`, in box order then the lure.
+    pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
+        inspect::inspect(&mut self.world, selector)
     }
 
     /// Ticks completed so far.
@@ -165,12 +196,6 @@ impl Race {
     /// Race time now, s.
     pub fn time(&self) -> f64 {
         self.world.resource::<RaceClock>().time
-    }
-
-    /// Attaches a recorder; it sees every tick from tick 0.
-    pub fn add_recorder(&mut self, recorder: Box<dyn Recorder>) -> &mut Self {
-        self.recorders.push(recorder);
-        self
     }
 
     /// The world, for reading state between ticks.
@@ -197,6 +222,14 @@ impl Race {
     /// Whether the race has ended.
     pub fn is_over(&self) -> bool {
         self.ended
+    }
+
+    /// The results so far (of the first heat, in a world of several).
+    pub fn outcome(&mut self) -> RaceOutcome {
+        match self.heats.outcome(0) {
+            Some(o) => o.clone(),
+            None => heat_outcome(&mut self.world, 0),
+        }
     }
 
     /// Builds the schedule and records tick 0 (called by the first step).
@@ -231,7 +264,7 @@ impl Race {
     }
 
     /// Simulates one tick. Returns `false` once the race is over (every
-    /// runner finished plus the run-out, or the time limit).
+    /// heat's runners finished plus the run-out, or the time limit).
     pub fn step(&mut self) -> Result<bool, SimError> {
         if !self.started {
             self.begin()?;
@@ -248,6 +281,32 @@ impl Race {
         self.feed_recorders()?;
         self.ended = self.end_heats();
         Ok(!self.ended)
+    }
+
+    /// Ends every heat whose end has come this tick: takes its outcome and,
+    /// while other heats still run, despawns it. Returns whether every heat
+    /// has ended.
+    fn end_heats(&mut self) -> bool {
+        let time = self.world.resource::<RaceClock>().time;
+        let ending = self.heats.ending(time, &self.world.resource::<RaceLogs>().0);
+        for &i in &ending {
+            let outcome = heat_outcome(&mut self.world, i);
+            self.heats.set_outcome(i, outcome);
+        }
+        let over = self.heats.all_ended();
+        if !over && !ending.is_empty() {
+            let gone: Vec<Entity> = self
+                .world
+                .query_filtered::<(Entity, &Heat), Or<(With<Runner>, With<Lure>, With<StartBoxEntity>)>>()
+                .iter(&self.world)
+                .filter(|(_, h)| ending.contains(&h.0))
+                .map(|(e, _)| e)
+                .collect();
+            for e in gone {
+                self.world.despawn(e);
+            }
+        }
+        over
     }
 
     /// Names the factor behind a non-finite velocity.
@@ -268,7 +327,7 @@ impl Race {
         let culprit = entity.and_then(|e| {
             let er = self.world.entity(e);
             registry
-                .entries()
+                .factors()
                 .iter()
                 .find(|f| (f.read)(&er).is_some_and(|v| !v.is_finite()))
                 .map(|f| f.name)

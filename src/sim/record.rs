@@ -38,7 +38,8 @@ pub struct RunnerRow {
     pub section: &'static str,
     /// Whether it has finished.
     pub finished: bool,
-    /// Factor contributions in registry order, m/s.
+    /// Every recorded column's change of velocity this tick, m/s, in
+    /// registry order: the factors, then the integrator's corrections.
     pub factors: Vec<DVec2>,
 }
 
@@ -60,8 +61,8 @@ pub struct LureRow {
 pub struct RaceRow {
     /// Box of the runner with the most distance run.
     pub leader_box: usize,
-    /// Mean distance of the running (started, unfinished) runners from
-    /// their centroid, m; all runners once none is running.
+    /// Mean distance of the runners from the field's centroid, m (the
+    /// whole field at every tick).
     pub centroid_mean_dist: f64,
     /// Mean straight-line distance of the runners from the lure, m.
     pub lure_mean_dist: f64,
@@ -132,8 +133,7 @@ pub fn snapshot(world: &mut World) {
         row.factors.clear();
         row.factors.extend(
             registry
-                .entries()
-                .iter()
+                .columns()
                 .map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)),
         );
     }
@@ -160,19 +160,11 @@ pub fn snapshot(world: &mut World) {
             _ => Some(r),
         })
         .map_or(0, |r| r.box_number);
-    let running: Vec<DVec2> = snap
-        .runners
-        .iter()
-        .filter(|r| !r.finished && r.speed > 0.0)
-        .map(|r| r.position)
-        .collect();
-    let pack: Vec<DVec2> = if running.is_empty() {
-        snap.runners.iter().map(|r| r.position).collect()
-    } else {
-        running
-    };
-    let n = pack.len().max(1) as f64;
-    let centroid = pack.iter().copied().sum::<DVec2>() / n;
+    // The pack is the whole field at every tick, as in the paper's
+    // Figs. 10-11: a runner leaving its box or finishing does not make the
+    // figure jump.
+    let n = snap.runners.len().max(1) as f64;
+    let centroid = snap.runners.iter().map(|r| r.position).sum::<DVec2>() / n;
     let lure_mean = snap
         .runners
         .iter()
@@ -181,7 +173,7 @@ pub fn snapshot(world: &mut World) {
         / snap.runners.len().max(1) as f64;
     snap.race = RaceRow {
         leader_box: leader,
-        centroid_mean_dist: pack.iter().map(|p| p.distance(centroid)).sum::<f64>() / n,
+        centroid_mean_dist: snap.runners.iter().map(|r| r.position.distance(centroid)).sum::<f64>() / n,
         lure_mean_dist: lure_mean,
         bumps: log.bumps,
         checks: log.checks,

@@ -9,7 +9,7 @@ use super::factors::RailNeighbourhood;
 use super::inspect::InspectRegistry;
 use super::lure;
 use super::record::{SnapshotEveryTick, TickSnapshot};
-use super::reduce::RuntimeFault;
+use super::integrate::{LimitsChange, RailsChange, RuntimeFault};
 use crate::scenario::{Scenario, resolve_runners};
 use crate::track::{RaceLayout, Track};
 use bevy_ecs::prelude::*;
@@ -23,15 +23,9 @@ use std::sync::Arc;
 /// position `k·2^32` of it.
 pub const STRIDE_STREAM: u64 = 2;
 
-/// A world holding the race of `scenario` (validated) on `track` before
-/// its first tick. The factor components are added when the factors are
-/// registered.
-pub(super) fn race_world(scenario: &Scenario, track: Arc<Track>) -> World {
-    heats_world(scenario, track, &[scenario.simulation.seed])
-}
-
 /// A world holding one heat of `scenario` per seed of `seeds` (heat `i`
-/// runs `seeds[i]`), all on `track`, before their first tick.
+/// runs `seeds[i]`), all on `track`, before their first tick. The factor
+/// components are added when the factors are registered.
 pub(super) fn heats_world(scenario: &Scenario, track: Arc<Track>, seeds: &[u64]) -> World {
     let layout = Arc::new(RaceLayout::new(
         &track,
@@ -49,7 +43,6 @@ pub(super) fn heats_world(scenario: &Scenario, track: Arc<Track>, seeds: &[u64])
         model: scenario.model.clone(),
         distance: scenario.race.distance,
         min_speed: scenario.runners.min_speed,
-        dt: scenario.simulation.dt,
     });
     world.insert_resource(RaceLogs(vec![RaceLog::default(); seeds.len()]));
     world.insert_resource(RuntimeFault::default());
@@ -81,10 +74,7 @@ fn spawn_heat(
         world.spawn((
             StartBoxEntity,
             heat,
-            StartBoxState {
-                geometry: *b,
-                open: true,
-            },
+            StartBoxState { geometry: *b },
         ));
     }
     let characters = resolve_runners(scenario);
@@ -117,8 +107,18 @@ fn spawn_heat(
                 current: 0.0,
                 phase,
             },
-            Congestion::default(),
+            Congestion {
+                by_section: vec![[0, 0]; track.sections().len()],
+                ..Default::default()
+            },
             RailNeighbourhood::default(),
+            (
+                TickStart::default(),
+                Landing::default(),
+                Braking::default(),
+                LimitsChange::default(),
+                RailsChange::default(),
+            ),
         ));
     }
     let start = layout.start_s;

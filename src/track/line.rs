@@ -24,7 +24,7 @@ const CELL: f64 = 2.0;
 pub const PROJECTION_MARGIN: f64 = 5.0;
 
 /// A point in track coordinates.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct TrackCoord {
     /// Running-line arc length from the start of the home straight, m, in `[0, lap)`.
     pub s: f64,
@@ -129,6 +129,18 @@ impl RunningLine {
 
     /// `s` on `[0, lap]`: wrapped, except that `s = lap` stays the end of
     /// the last segment.
+    /// A change of `s` between two nearby points (m), unwrapped across the
+    /// lap's start: the short way round, in `[-lap/2, lap/2]`.
+    pub fn unwrap_ds(&self, ds: f64) -> f64 {
+        if ds > 0.5 * self.lap {
+            ds - self.lap
+        } else if ds < -0.5 * self.lap {
+            ds + self.lap
+        } else {
+            ds
+        }
+    }
+
     fn on_lap(&self, s: f64) -> f64 {
         if (0.0..=self.lap).contains(&s) { s } else { self.wrap(s) }
     }

@@ -23,13 +23,15 @@
 //! the drift), so later passes test only the rest. A neighbour that cannot
 //! intrude adds an exact zero, so the screening does not change the sum.
 //!
-//! A negative forward component of this factor is braking; the race
-//! bookkeeping turns sustained braking into **checks**.
+//! The part of the contribution against the heading is the runner's own
+//! braking: it is published as [`Braking`] (m/s this tick), which the race
+//! bookkeeping turns into **checks** when it is sustained.
 //!
 //! [`ModelSpec::avoidance_radius`]: crate::scenario::ModelSpec::avoidance_radius
 //! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
 
-use crate::sim::components::{Character, Kinematics, Neighbour, RaceParams, Runner, Senses};
+use crate::sim::components::{Braking, Character, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
+use crate::sim::tolerance::{OFFSET2_MIN, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -45,8 +47,9 @@ velocity_factor!(
 
 /// Writes [`AvoidanceFactor`] for every runner.
 pub fn avoidance(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor, &mut Braking), With<Running>>,
     mut screens: Local<Vec<Screen>>,
 ) {
     let m = &params.model;
@@ -57,9 +60,10 @@ pub fn avoidance(
         let dir = dir - outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
         dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
     };
-    for (k, Character(c), senses, mut f) in &mut runners {
-        if !k.started || senses.neighbours.is_empty() {
+    for (k, Character(c), senses, mut f, mut braking) in &mut runners {
+        if senses.neighbours.is_empty() {
             f.0 = DVec2::ZERO;
+            braking.0 = 0.0;
             continue;
         }
         let h = k.direction;
@@ -87,7 +91,7 @@ pub fn avoidance(
                 // The relative speed has changed by at most the clearance's
                 // drift from the first pass: a neighbour out of reach by
                 // more than that (and a rounding allowance) stays out.
-                let drift = (clearance - own).length() * m.avoidance_horizon + 1e-9;
+                let drift = (clearance - own).length() * m.avoidance_horizon + SCREEN_SLACK;
                 for (nb, screen) in senses.neighbours.iter().zip(screens.iter()) {
                     let skip = match *screen {
                         Screen::Behind => true,
@@ -112,7 +116,8 @@ pub fn avoidance(
                 break;
             }
         }
-        f.0 = (clearance - own).clamp_length_max(m.avoidance_max_accel * params.dt);
+        f.0 = (clearance - own).clamp_length_max(m.avoidance_max_accel * clock.dt);
+        braking.0 = (-f.0.dot(h)).max(0.0);
     }
 }
 
@@ -150,7 +155,7 @@ fn intrusion(
         return Err(Screen::OutOfReach(reach));
     }
     let speed2 = rel_v.length_squared();
-    let t = if speed2 > 1e-12 {
+    let t = if speed2 > RELATIVE_SPEED2_MIN {
         (-nb.offset.dot(rel_v) / speed2).clamp(0.0, horizon)
     } else {
         0.0
@@ -161,7 +166,7 @@ fn intrusion(
     let b = Ball::new((nb.radius + 0.5 * margin) as f32);
     Ok(match contact_ball_ball(&pose, &a, &b, 0.0) {
         Some(contact) if contact.dist < 0.0 => {
-            let dir = if at.length_squared() > 1e-12 {
+            let dir = if at.length_squared() > OFFSET2_MIN {
                 at.normalize()
             } else {
                 heading
@@ -170,11 +175,4 @@ fn intrusion(
         }
         _ => (DVec2::ZERO, 0.0, 0.0),
     })
-}
-
-/// Whether two bodies overlap now: parry circle-circle test on the centres'
-/// offset `offset` (m) with radii `ra`, `rb` (m).
-pub fn bodies_overlap(offset: DVec2, ra: f64, rb: f64) -> bool {
-    let pose = Pose::translation(offset.x as f32, offset.y as f32);
-    contact_ball_ball(&pose, &Ball::new(ra as f32), &Ball::new(rb as f32), 0.0).is_some_and(|c| c.dist < 0.0)
 }

@@ -12,7 +12,7 @@
 //! [`ModelSpec::camber_gain`]: crate::scenario::ModelSpec::camber_gain
 
 use super::{G, drag_constant};
-use crate::sim::components::{Character, Kinematics, RaceParams, Runner, Senses};
+use crate::sim::components::{RaceClock, Character, Kinematics, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -25,18 +25,19 @@ velocity_factor!(
 
 /// Writes [`CamberFactor`] for every runner.
 pub fn camber(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &Senses, &mut CamberFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &Character, &Senses, &mut CamberFactor), With<Running>>,
 ) {
     let gain = params.model.camber_gain;
     for (k, Character(c), senses, mut f) in &mut runners {
-        if !k.started || senses.surface_triangle.is_none() {
+        if senses.surface_triangle.is_none() {
             f.0 = DVec2::ZERO;
             continue;
         }
         let n = senses.surface_normal;
         // cos θ is the unit normal's vertical part.
         let normal_force = G * n.z + drag_constant(c) * k.speed;
-        f.0 = DVec2::new(n.x, n.y) * (gain * normal_force * params.dt);
+        f.0 = DVec2::new(n.x, n.y) * (gain * normal_force * clock.dt);
     }
 }

@@ -1,11 +1,15 @@
-//! v2, lure line of sight: the pull toward where the runner sees the lure,
+//! v2, lure line of sight: the turn toward where the runner sees the lure,
 //! with the centrifugal and paw-friction terms (paper eqs. 5-7).
 //!
-//! - Sight: the runner would turn its velocity onto the sight direction `d̂`
-//!   at once: `v·(d̂ − ĥ)`. The sight point is found by the sense set along
+//! - Sight: the heading closes on the sight direction `ψ_d` with the
+//!   first-order steering lag `τ` (a greyhound does not snap onto its
+//!   line but closes on it in many small moves, paper 2.3): the wanted turn
+//!   rate is `ψ̇ = (ψ_d − ψ)/τ`, and the velocity turned by `ψ̇·dt` changes by
+//!   `v·(R(ψ̇·dt)·ĥ − ĥ)`. The sight point is found by the sense set along
 //!   the lure path, not on the straight line to the lure, which crosses the
-//!   infield on a bend (see `sim::sense`). v3 (steering) turns this ideal
-//!   snap into a lagged, rate-limited turn.
+//!   infield on a bend (see `sim::sense`). v3 (steering) takes off what the
+//!   voluntary turn-rate limit does not allow, so this factor alone owns the
+//!   turn toward the sight line.
 //! - Centrifugal (eq. 6): `m·v²/R` with `R = v/|ω|` the runner's own path
 //!   radius; per unit mass `v·|ω|`, outward, scaled by
 //!   [`ModelSpec::centrifugal_gain`].
@@ -14,37 +18,35 @@
 //!   multiplier) plus [`ModelSpec::bank_friction_gain`]`·g·sin θ`, against
 //!   the heading.
 //!
-//! `v2 = v·(d̂ − ĥ) − k_c·v·|ω|·dt·n̂_turn − (μ·C·v + k_b·g·sin θ)·dt·ĥ` (m/s).
+//! `Δv2 = v·(R(ψ̇·dt)·ĥ − ĥ) − k_c·v·|ω|·dt·n̂_turn − (μ·C·v + k_b·g·sin θ)·dt·ĥ` (m/s).
 //!
 //! [`ModelSpec::centrifugal_gain`]: crate::scenario::ModelSpec::centrifugal_gain
 //! [`ModelSpec::bank_friction_gain`]: crate::scenario::ModelSpec::bank_friction_gain
 
-use super::{G, drag_constant};
-use crate::sim::components::{Character, Kinematics, RaceParams, Runner, Senses};
+use super::{G, drag_constant, wanted_turn_rate};
+use crate::angle::turn;
+use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
-use glam::DVec2;
 
 velocity_factor!(
-    /// v2: lure sight, centrifugal and friction terms, m/s.
+    /// v2: turn toward the sight line, centrifugal and friction terms, m/s.
     LureSightFactor,
     "lure_sight"
 );
 
-/// Writes [`LureSightFactor`] for every runner.
+/// Writes [`LureSightFactor`] for every running runner.
 pub fn lure_sight(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &Senses, &mut LureSightFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &Character, &Senses, &mut LureSightFactor), With<Running>>,
 ) {
     let m = &params.model;
-    let dt = params.dt;
+    let dt = clock.dt;
     for (k, Character(c), senses, mut f) in &mut runners {
-        if !k.started {
-            f.0 = DVec2::ZERO;
-            continue;
-        }
         let h = k.direction;
-        let sight = k.speed * (senses.sight_direction - h);
+        let rate = wanted_turn_rate(k, senses, m);
+        let sight = k.speed * (turn(h, rate * dt) - h);
         // The turn centre is on the left for ω > 0: outward is to the right.
         let outward = -k.yaw_rate.signum() * h.perp();
         let centrifugal = outward * (m.centrifugal_gain * k.speed * k.yaw_rate.abs() * dt);

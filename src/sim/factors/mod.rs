@@ -1,11 +1,14 @@
 //! The runner velocity factors v1-v8 of the paper (section 2.3), one file
-//! and one system each. Every system writes only its own factor component;
-//! the reducer sums them (paper eq. 1). A runner that has not left its box
-//! gets zero from every factor.
+//! and one system each, listed once in [`built_in_factors!`]'s invocation
+//! below: that list drives their registration, their sum, the recorded
+//! columns and the inspector. Every system writes only its own factor
+//! component, the change of velocity it makes this tick; the reducer sums
+//! them onto the current velocity (paper eq. 1). Factor systems run only for
+//! [`Running`] runners, so a runner in its box keeps zero contributions.
 //!
 //! Conventions: `ĥ` is the unit heading, `v` the speed (m/s), `dt` the time
-//! step (s); a contribution is a velocity (m/s) added to the next tick's
-//! velocity, so an acceleration `a` appears as `a·dt`.
+//! step (s); a contribution is a change of velocity (m/s), so an
+//! acceleration `a` appears as `a·dt`.
 
 mod avoidance;
 mod camber;
@@ -16,7 +19,7 @@ mod steering;
 mod stride;
 mod surface;
 
-pub use avoidance::{AvoidanceFactor, avoidance, bodies_overlap};
+pub use avoidance::{AvoidanceFactor, avoidance};
 pub use camber::{CamberFactor, camber};
 pub use lure_sight::{LureSightFactor, lure_sight};
 pub use rail_avoidance::{RailAvoidanceFactor, RailNeighbourhood, rail_avoidance};
@@ -25,7 +28,56 @@ pub use steering::{SteeringFactor, steering};
 pub use stride::{StrideFactor, stride};
 pub use surface::{SurfaceFactor, surface};
 
-use crate::scenario::RunnerCharacter;
+use super::Race;
+use super::components::{Kinematics, Running, Senses, VelocitySum};
+use super::factor::VelocityFactor;
+use crate::error::SimError;
+use crate::scenario::{ModelSpec, RunnerCharacter};
+use bevy_ecs::prelude::*;
+
+/// Declares the built-in factors once, in summation order: generates
+/// [`register_built_ins`] and [`sum_built_ins`] from the list. Bevy's
+/// tuples of query data take up to 15 factors.
+macro_rules! built_in_factors {
+    ($($ty:ident => $system:ident),+ $(,)?) => {
+        /// Registers the built-in factors with `race`, in summation order.
+        pub(crate) fn register_built_ins(race: &mut Race) -> Result<(), SimError> {
+            $(race.register_factor::<$ty, _>($system)?;)+
+            Ok(())
+        }
+
+        /// The built-in factors' names, in summation order.
+        pub const BUILT_IN_NAMES: &[&str] = &[$(<$ty as VelocityFactor>::NAME),+];
+
+        /// Sets each running runner's [`VelocitySum`] to its velocity plus
+        /// every built-in factor, in list order: one system instead of one
+        /// [`accumulate`](crate::sim::factor::accumulate) per factor (a system
+        /// costs ~70 ns per tick to dispatch), the same sum in the same order.
+        pub fn sum_built_ins(mut runners: Query<(&Kinematics, &mut VelocitySum, ($(&$ty,)+)), With<Running>>) {
+            for (k, mut sum, ($($system,)+)) in &mut runners {
+                sum.0 = k.velocity $(+ $system.velocity())+;
+            }
+        }
+    };
+}
+
+built_in_factors! {
+    StrideFactor => stride,
+    LureSightFactor => lure_sight,
+    SteeringFactor => steering,
+    AvoidanceFactor => avoidance,
+    CamberFactor => camber,
+    RailAvoidanceFactor => rail_avoidance,
+    SurfaceFactor => surface,
+    RailOffsetHabitFactor => rail_offset_habit,
+}
+
+/// The turn rate a runner wants toward its sight direction, rad/s: the gap
+/// closed with the first-order steering lag, `(ψ_d − ψ)/τ` (v2 turns at it,
+/// v3 takes off what exceeds the voluntary limit).
+pub fn wanted_turn_rate(k: &Kinematics, senses: &Senses, m: &ModelSpec) -> f64 {
+    (senses.sight_heading - k.heading) / m.steering_lag
+}
 
 /// Standard gravity, m/s².
 pub const G: f64 = 9.806_65;

@@ -20,8 +20,9 @@
 //!
 //! [`ModelSpec::rail_radius`]: crate::scenario::ModelSpec::rail_radius
 
-use crate::sim::components::{Kinematics, RaceParams, RaceProgress, Runner, TrackEntity, TrackGeometry};
+use crate::sim::components::{RaceClock, Kinematics, RaceParams, RaceProgress, Running, TrackEntity, TrackGeometry};
 use crate::sim::factor::velocity_factor;
+use crate::sim::tolerance::RAIL_DISTANCE2_MIN;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
@@ -47,6 +48,7 @@ pub struct RailNeighbourhood {
 /// Writes [`RailAvoidanceFactor`] for every runner.
 #[allow(clippy::type_complexity)]
 pub fn rail_avoidance(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut runners: Query<
@@ -56,7 +58,7 @@ pub fn rail_avoidance(
             &mut RailNeighbourhood,
             &mut RailAvoidanceFactor,
         ),
-        With<Runner>,
+        With<Running>,
     >,
 ) {
     let m = &params.model;
@@ -68,7 +70,7 @@ pub fn rail_avoidance(
         // farther than the radius from both has no rail point in range
         // (a small allowance covers the sampling between points).
         let clear = progress.rail_offset > m.rail_radius + 0.01 && width - progress.rail_offset > m.rail_radius + 0.01;
-        if !k.started || clear {
+        if clear {
             f.0 = DVec2::ZERO;
             continue;
         }
@@ -85,13 +87,13 @@ pub fn rail_avoidance(
         for &q in &near.points {
             let away = k.position - q;
             let d2 = away.length_squared();
-            if d2 <= r2 && d2 > 1e-18 {
+            if d2 <= r2 && d2 > RAIL_DISTANCE2_MIN {
                 let d = d2.sqrt();
                 let w = (1.0 - d / m.rail_radius).powi(2);
                 dir += away / d * w;
                 strongest = strongest.max(w);
             }
         }
-        f.0 = dir.normalize_or_zero() * (m.rail_gain * strongest * params.dt);
+        f.0 = dir.normalize_or_zero() * (m.rail_gain * strongest * clock.dt);
     }
 }

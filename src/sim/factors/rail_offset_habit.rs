@@ -14,10 +14,9 @@
 //! [`ModelSpec::rail_offset_min`]: crate::scenario::ModelSpec::rail_offset_min
 //! [`ModelSpec::rail_offset_scale`]: crate::scenario::ModelSpec::rail_offset_scale
 
-use crate::sim::components::{Character, Kinematics, RaceParams, RaceProgress, Runner, Senses};
+use crate::sim::components::{RaceClock, Character, RaceParams, RaceProgress, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
-use glam::DVec2;
 
 velocity_factor!(
     /// v8: rail offset when lagging, m/s.
@@ -33,24 +32,20 @@ pub fn wanted_offset(body_radius: f64, habit: f64, lure_distance: f64, min: f64,
 
 /// Writes [`RailOffsetHabitFactor`] for every runner.
 pub fn rail_offset_habit(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     mut runners: Query<
         (
-            &Kinematics,
             &Character,
             &RaceProgress,
             &Senses,
             &mut RailOffsetHabitFactor,
         ),
-        With<Runner>,
+        With<Running>,
     >,
 ) {
     let m = &params.model;
-    for (k, Character(c), progress, senses, mut f) in &mut runners {
-        if !k.started {
-            f.0 = DVec2::ZERO;
-            continue;
-        }
+    for (Character(c), progress, senses, mut f) in &mut runners {
         let wanted = wanted_offset(
             c.body_radius,
             c.rail_offset_habit,
@@ -59,6 +54,6 @@ pub fn rail_offset_habit(
             m.rail_offset_scale,
         );
         let short = (wanted - progress.rail_offset).max(0.0);
-        f.0 = senses.outward * (m.rail_offset_gain * short * params.dt);
+        f.0 = senses.outward * (m.rail_offset_gain * short * clock.dt);
     }
 }

@@ -1,43 +1,45 @@
-//! v3, steering: the lag and the turn-rate limit between seeing the lure and
-//! running toward it.
+//! v3, steering: the physical limit on how fast a runner turns by choice.
 //!
-//! Paper 2.3: a greyhound's heading does not step onto the lure-following
-//! path but closes on it in many small moves, and it has a physical turning
-//! limit. v2 asks for the full turn onto the sight direction `d̂`; v3 takes
-//! back what the runner cannot do this tick. The heading turns at
-//! `ψ̇ = clamp((ψ_d − ψ)/τ, ±ω_max)` with `τ` the steering lag and `ω_max`
-//! the voluntary turn-rate limit (~0.4 rad/s in real dogs outside bumps,
-//! Eager et al. 2021):
+//! v2 turns the heading toward the sight direction at the lagged rate
+//! `ψ̇ = (ψ_d − ψ)/τ`. A greyhound cannot turn as fast as it likes: outside
+//! bumps real dogs stay at or under ~0.4 rad/s (Eager et al., Animals 2021),
+//! so the voluntary turn rate is clamped to `±ω_max`
+//! ([`ModelSpec::steering_max_yaw_rate`]). This factor is what the clamp
+//! takes off v2's turn, zero whenever the wanted rate is within the limit:
 //!
-//! `v3 = v·(R(ψ̇·dt)·ĥ − d̂)` (m/s), so `v2 + v3` rotates the velocity by
-//! exactly `ψ̇·dt`.
+//! `Δv3 = v·(R(clamp(ψ̇, ±ω_max)·dt)·ĥ − R(ψ̇·dt)·ĥ)` (m/s), so `v2 + v3`
+//! turns the velocity by exactly the limited rate.
+//!
+//! [`ModelSpec::steering_max_yaw_rate`]: crate::scenario::ModelSpec::steering_max_yaw_rate
 
+use super::wanted_turn_rate;
 use crate::angle::turn;
-use crate::sim::components::{Kinematics, RaceParams, Runner, Senses};
+use crate::sim::components::{Kinematics, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
 velocity_factor!(
-    /// v3: steering lag and turn-rate limit, m/s.
+    /// v3: what the voluntary turn-rate limit takes off the sight turn, m/s.
     SteeringFactor,
     "steering"
 );
 
-/// Writes [`SteeringFactor`] for every runner.
+/// Writes [`SteeringFactor`] for every running runner.
 pub fn steering(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Senses, &mut SteeringFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &Senses, &mut SteeringFactor), With<Running>>,
 ) {
     let m = &params.model;
     for (k, senses, mut f) in &mut runners {
-        if !k.started {
-            f.0 = DVec2::ZERO;
-            continue;
-        }
-        let rate = ((senses.sight_heading - k.heading) / m.steering_lag)
-            .clamp(-m.steering_max_yaw_rate, m.steering_max_yaw_rate);
-        let turned = turn(k.direction, rate * params.dt);
-        f.0 = k.speed * (turned - senses.sight_direction);
+        let rate = wanted_turn_rate(k, senses, m);
+        let limit = m.steering_max_yaw_rate;
+        f.0 = if rate.abs() <= limit {
+            DVec2::ZERO
+        } else {
+            let h = k.direction;
+            k.speed * (turn(h, limit.copysign(rate) * clock.dt) - turn(h, rate * clock.dt))
+        };
     }
 }

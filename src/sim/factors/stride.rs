@@ -6,21 +6,19 @@
 //! calibrated fatigue rate `f` ([`ModelSpec::fatigue_rate`]). Against the v2
 //! drag `C·v` (with `C = a_s/v_top`, see [`super::drag_constant`]) the
 //! speed settles on `v_eq`, so after top speed it falls at `f` (paper 4.1.2:
-//! ~0.13 m/s²). The factor also carries the runner's current velocity
-//! (`v·ĥ`): the superposition of eq. 1 gives the next velocity, and the
-//! stride is what keeps a galloping dog moving.
+//! ~0.13 m/s²). Like every factor it is a change of velocity: the reducer
+//! starts from the current velocity.
 //!
-//! `v1 = ĥ·(v + a_s·(v_eq/v_top)·dt)` (m/s).
+//! `Δv1 = ĥ·a_s·(v_eq/v_top)·dt` (m/s).
 //!
 //! [`ModelSpec::fatigue_rate`]: crate::scenario::ModelSpec::fatigue_rate
 
-use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Runner};
+use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Running};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
-use glam::DVec2;
 
 velocity_factor!(
-    /// v1: stride thrust plus the carried velocity, m/s.
+    /// v1: the stride thrust's change of velocity, m/s.
     StrideFactor,
     "stride"
 );
@@ -29,17 +27,13 @@ velocity_factor!(
 pub fn stride(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &mut StrideFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &Character, &mut StrideFactor), With<Running>>,
 ) {
     let m = &params.model;
     for (k, Character(c), mut f) in &mut runners {
-        if !k.started {
-            f.0 = DVec2::ZERO;
-            continue;
-        }
         let running = (clock.time - k.start_time - m.fatigue_onset).max(0.0);
         let v_eq = (c.top_speed - m.fatigue_rate * running).max(0.0);
         let thrust = c.stride_acceleration * v_eq / c.top_speed;
-        f.0 = k.direction * (k.speed + thrust * clock.dt);
+        f.0 = k.direction * (thrust * clock.dt);
     }
 }

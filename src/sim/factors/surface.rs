@@ -12,10 +12,9 @@
 //!
 //! [`ModelSpec::stride_frequency`]: crate::scenario::ModelSpec::stride_frequency
 
-use crate::sim::components::{Character, Kinematics, RaceParams, Runner, Senses, StrideRng};
+use crate::sim::components::{RaceClock, Character, Kinematics, RaceParams, Running, Senses, StrideRng};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
-use glam::DVec2;
 use rand_distr::{Distribution, StandardNormal};
 
 velocity_factor!(
@@ -26,22 +25,19 @@ velocity_factor!(
 
 /// Writes [`SurfaceFactor`] for every runner, advancing its stride.
 pub fn surface(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &Senses, &mut StrideRng, &mut SurfaceFactor), With<Runner>>,
+    mut runners: Query<(&Kinematics, &Character, &Senses, &mut StrideRng, &mut SurfaceFactor), With<Running>>,
 ) {
     let m = &params.model;
     for (k, Character(c), senses, mut stride, mut f) in &mut runners {
-        if !k.started {
-            f.0 = DVec2::ZERO;
-            continue;
-        }
-        stride.phase += m.stride_frequency * params.dt;
+        stride.phase += m.stride_frequency * clock.dt;
         if stride.phase >= 1.0 {
             stride.phase -= 1.0;
             let z: f64 = StandardNormal.sample(&mut stride.rng);
             stride.current = m.stride_variation * z;
         }
         let relative = stride.current + m.hardness_gain * (senses.hardness - 1.0);
-        f.0 = k.direction * (c.stride_acceleration * relative * params.dt);
+        f.0 = k.direction * (c.stride_acceleration * relative * clock.dt);
     }
 }

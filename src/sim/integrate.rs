@@ -1,0 +1,317 @@
+//! The integrator: from the summed velocity to the new state, as small
+//! chained systems ([`IntegrateSystems`], in the style of avian's
+//! integrator), each doing one job. Before them, at the start of the tick,
+//! [`start_runners`] lets a runner whose reaction time has passed leave its
+//! box: it gets the [`Running`] marker, so this tick's factors and
+//! integrator act on it.
+//!
+//! 1. [`apply_limits`]: the summed velocity `V` (paper eq. 1) is limited:
+//!    heading change to `±max_yaw_rate·min(1, v/turn_speed)·dt` rad (no
+//!    pivoting at a standstill), speed to `[min_speed, speed_cap_ratio·v_top]`
+//!    m/s. What the limits changed is [`LimitsChange`] (m/s);
+//! 2. [`euler_step`]: explicit Euler (paper eq. 19), `p += v·dt`, and where
+//!    that lands on the track ([`Landing`]);
+//! 3. [`solid_rails`]: a runner whose body would cross the inside rail or
+//!    the fence is put back against it and loses the velocity component
+//!    into it, turning along the rail within the same hard limit; what that
+//!    changed is [`RailsChange`] (m/s);
+//! 4. [`track_progress_step`]: the running-line coordinates and the
+//!    distance run.
+//!
+//! So for every running runner and tick, the velocity after the tick is
+//! exactly `v + Σ factors + limits + rails` (up to rounding): the columns of
+//! `runners.csv` add up to the change of velocity.
+//!
+//! A non-finite velocity, or a step off the track, stops the race: the
+//! fault is stored in [`RuntimeFault`] with the tick and the runner, and the
+//! driver names the factor that produced it.
+
+use super::components::{
+    Character, Heat, Kinematics, Landing, RaceClock, RaceParams, RaceProgress, Runner, Running, TickStart, TrackEntity,
+    TrackGeometry, VelocitySum,
+};
+use super::factor::velocity_factor;
+use super::tolerance::{DIRECTION_MIN_SPEED, TIME_EPSILON};
+use crate::angle::{signed_angle, turn};
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::SystemSet;
+use glam::DVec2;
+
+velocity_factor!(
+    /// What the reducer's limits (turn rate, speed range) changed of the
+    /// summed velocity this tick, m/s. Not a factor: recorded after them.
+    LimitsChange,
+    "limits"
+);
+
+velocity_factor!(
+    /// What the solid rails changed of the limited velocity this tick, m/s
+    /// (zero unless the runner's body met the rail or the fence).
+    RailsChange,
+    "rails"
+);
+
+/// The ordered steps of the integrator, chained in `sim::tick_schedule`.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum IntegrateSystems {
+    /// Turn-rate and speed limits on the summed velocity.
+    Limits,
+    /// Explicit Euler and the landing point on the track.
+    Step,
+    /// The inside rail and the fence are solid.
+    Rails,
+    /// Running-line coordinates and distance run.
+    Progress,
+}
+
+/// A runtime fault found by the integrator.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct RuntimeFault {
+    /// The first fault.
+    pub fault: Option<Fault>,
+}
+
+/// Where and what a runtime fault was.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fault {
+    /// Tick it happened in.
+    pub tick: u64,
+    /// The runner's heat.
+    pub heat: usize,
+    /// The runner's box number.
+    pub box_number: usize,
+    /// What went wrong.
+    pub what: String,
+}
+
+impl RuntimeFault {
+    /// Records a fault; of several in one tick the lowest heat and box is
+    /// kept, whatever the query order.
+    fn report(&mut self, tick: u64, heat: usize, box_number: usize, what: String) {
+        if self
+            .fault
+            .as_ref()
+            .is_none_or(|f| (heat, box_number) < (f.heat, f.box_number))
+        {
+            self.fault = Some(Fault {
+                tick,
+                heat,
+                box_number,
+                what,
+            });
+        }
+    }
+}
+
+/// Starts the runners whose reaction time has passed by the start of this
+/// tick: the boxes open at t = 0 and a runner leaves `reaction_time` later,
+/// so its first step is the first tick that begins at or after that time.
+pub fn start_runners(
+    clock: Res<RaceClock>,
+    mut commands: Commands,
+    mut runners: Query<(Entity, &Character, &mut Kinematics), (With<Runner>, Without<Running>)>,
+) {
+    let tick_start = (clock.tick - 1) as f64 * clock.dt;
+    for (entity, Character(c), mut k) in &mut runners {
+        if tick_start + TIME_EPSILON >= c.reaction_time {
+            k.start_time = c.reaction_time;
+            commands.entity(entity).insert(Running);
+        }
+    }
+}
+
+/// Limits the summed velocity: the heading turns toward it by at most the
+/// hard turn limit, the speed is clamped to the runner's range.
+#[allow(clippy::type_complexity)]
+pub fn apply_limits(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    mut fault: ResMut<RuntimeFault>,
+    mut runners: Query<
+        (
+            &Heat,
+            &Character,
+            &VelocitySum,
+            &mut Kinematics,
+            &mut TickStart,
+            &mut LimitsChange,
+        ),
+        With<Running>,
+    >,
+) {
+    let m = &params.model;
+    for (heat, Character(c), sum, mut k, mut start, mut change) in &mut runners {
+        let v = sum.0;
+        if !v.is_finite() {
+            fault.report(clock.tick, heat.0, c.box_number, format!("velocity sum {v}"));
+            continue;
+        }
+        let max_turn = m.max_yaw_rate * (k.speed / m.turn_speed).min(1.0) * clock.dt;
+        *start = TickStart {
+            heading: k.heading,
+            direction: k.direction,
+            max_turn,
+        };
+        let raw = v.length();
+        let (heading, direction) = if raw > DIRECTION_MIN_SPEED {
+            limited_turn(k.heading, k.direction, v / raw, max_turn)
+        } else {
+            (k.heading, k.direction)
+        };
+        let speed = raw.clamp(params.min_speed, m.speed_cap_ratio * c.top_speed);
+        let velocity = direction * speed;
+        change.0 = velocity - v;
+        k.yaw_rate = (heading - k.heading) / clock.dt;
+        k.heading = heading;
+        k.direction = direction;
+        k.speed = speed;
+        k.velocity = velocity;
+    }
+}
+
+/// Explicit Euler, `p += v·dt`, and the track coordinates of the new
+/// position (projected from the segment under the old one).
+pub fn euler_step(
+    clock: Res<RaceClock>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut fault: ResMut<RuntimeFault>,
+    mut runners: Query<(&Heat, &Character, &RaceProgress, &mut Kinematics, &mut Landing), With<Running>>,
+) {
+    let line = track.track.line();
+    for (heat, Character(c), progress, mut k, mut landing) in &mut runners {
+        let position = k.position + k.velocity * clock.dt;
+        let Some((coord, track_direction)) = line.project_near(position, progress.s) else {
+            fault.report(clock.tick, heat.0, c.box_number, format!("left the track at {position}"));
+            continue;
+        };
+        k.position = position;
+        *landing = Landing { coord, track_direction };
+    }
+}
+
+/// The inside rail and the fence are solid: a body past either is put back
+/// against it and loses its velocity into it.
+#[allow(clippy::type_complexity)]
+pub fn solid_rails(
+    clock: Res<RaceClock>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut runners: Query<
+        (
+            &Character,
+            &TickStart,
+            &mut Kinematics,
+            &mut Landing,
+            &mut RailsChange,
+        ),
+        With<Running>,
+    >,
+) {
+    let line = track.track.line();
+    let width = track.track.width();
+    for (Character(c), start, mut k, mut landing, mut change) in &mut runners {
+        let (lo, hi) = (c.body_radius, width - c.body_radius);
+        let n = landing.coord.n;
+        if (lo..=hi).contains(&n) {
+            change.0 = DVec2::ZERO;
+            continue;
+        }
+        landing.coord.n = n.clamp(lo, hi);
+        k.position = line.to_world(landing.coord);
+        let outward = -landing.track_direction.perp();
+        let into = if n < lo { -outward } else { outward };
+        let before = k.velocity;
+        let push = before.dot(into);
+        if push > 0.0 {
+            let along = before - into * push;
+            let speed = along.length();
+            // Sliding along a rail turns the runner with it, but no faster
+            // than the hard turn-rate limit.
+            if speed > DIRECTION_MIN_SPEED {
+                let (heading, direction) = limited_turn(start.heading, start.direction, along / speed, start.max_turn);
+                k.yaw_rate = (heading - start.heading) / clock.dt;
+                k.heading = heading;
+                k.direction = direction;
+            }
+            k.speed = speed;
+            k.velocity = k.direction * speed;
+        }
+        change.0 = k.velocity - before;
+    }
+}
+
+/// Commits the landing point: running-line `s`, rail offset and the
+/// distance run (the change of `s`, unwrapped across the lap).
+pub fn track_progress_step(
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut runners: Query<(&Landing, &mut RaceProgress), With<Running>>,
+) {
+    let line = track.track.line();
+    for (landing, mut progress) in &mut runners {
+        let ds = line.unwrap_ds(landing.coord.s - progress.s);
+        progress.s = landing.coord.s;
+        progress.track_direction = landing.track_direction;
+        progress.rail_offset = landing.coord.n;
+        progress.previous_distance = progress.distance;
+        progress.distance += ds;
+    }
+}
+
+/// Turns heading `heading` (rad, unit vector `dir`) toward unit vector
+/// `wanted` by at most `max_turn` rad; returns the new heading and its unit
+/// vector (exactly `wanted` when within the limit).
+fn limited_turn(heading: f64, dir: DVec2, wanted: DVec2, max_turn: f64) -> (f64, DVec2) {
+    let delta = signed_angle(dir, wanted);
+    if delta.abs() <= max_turn {
+        (heading + delta, wanted)
+    } else {
+        let step = max_turn.copysign(delta);
+        (heading + step, turn(dir, step))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+    use crate::sim::{FactorRegistry, Race};
+    use glam::DVec2;
+
+    /// Runs `race` to its end and checks, for every runner and tick, that
+    /// the recorded columns (factors, limits, rails) add up to the tick's
+    /// change of velocity; returns how many ticks the limits and the rails
+    /// changed something (m/s beyond rounding).
+    fn columns_add_up(mut race: Race) -> (usize, usize) {
+        let names: Vec<&str> = race.world().resource::<FactorRegistry>().names().collect();
+        let limits = names.iter().position(|&n| n == "limits").expect("a limits column");
+        let rails = names.iter().position(|&n| n == "rails").expect("a rails column");
+        let mut before: Vec<DVec2> = race.snapshot().runners.iter().map(|r| r.velocity).collect();
+        let (mut limited, mut railed) = (0, 0);
+        while race.step().expect("the race runs") {
+            let snap = race.snapshot();
+            for (r, v0) in snap.runners.iter().zip(&mut before) {
+                let sum: DVec2 = *v0 + r.factors.iter().copied().sum::<DVec2>();
+                let gap = (sum - r.velocity).length();
+                assert!(gap < 1e-9, "tick {} box {}: columns miss by {gap} m/s", snap.tick, r.box_number);
+                limited += usize::from(r.factors[limits].length() > 1e-9);
+                railed += usize::from(r.factors[rails].length() > 1e-9);
+                *v0 = r.velocity;
+            }
+        }
+        (limited, railed)
+    }
+
+    #[test]
+    fn a_tick_s_columns_add_up_to_its_change_of_velocity() {
+        let s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
+        let (limited, _) = columns_add_up(Race::new(&s));
+        assert!(limited > 0, "the limits never acted");
+        // A crowded start pushes runners into the rail: the rails column
+        // is exercised too.
+        let mut crowded = s.clone();
+        crowded.boxes.spacing = 0.72;
+        crowded.boxes.angle = 20.0;
+        crowded.model.avoidance_gain = 0.2;
+        crowded.model.rail_gain = 0.5;
+        let (_, railed) = columns_add_up(Race::new(&crowded));
+        assert!(railed > 0, "no runner met the rails");
+    }
+}
