@@ -130,10 +130,14 @@ fn path_at(table: &DeTable<'_>, offset: usize) -> Option<String> {
     None
 }
 
-/// The allowed range of the number field at `path`, found by asking the
-/// validator about the default scenario with that field set to NaN, so the
-/// ranges are written once, in `validate.rs`.
+/// The allowed range of the number field at `path`: a `[model]` constant's
+/// from its table entry; any other's found by asking the validator about the
+/// default scenario with that field set to NaN, so the ranges are written
+/// once, in `validate.rs`.
 fn allowed_range_of(path: &str) -> Option<String> {
+    if let Some(name) = path.strip_prefix("model.") {
+        return super::model::allowed_range(name).map(|range| range.to_string());
+    }
     let mut doc: toml::Table = toml::from_str(DEFAULT_SCENARIO_TOML).ok()?;
     let mut slot: &mut toml::Value = doc.get_mut(path.split('.').next()?)?;
     for part in path.split('.').skip(1) {
