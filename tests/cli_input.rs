@@ -154,6 +154,52 @@ fn time_step_out_of_range() {
 }
 
 #[test]
+fn model_constant_out_of_range() {
+    // A calibrated constant and the ones added since: each names
+    // `model.<field>`, its line and its interval with the unit.
+    let to = "steering_lag = 0.0";
+    assert_rejected(
+        "model-steering-lag",
+        "steering_lag = 0.3",
+        to,
+        &[
+            "field `model.steering_lag`",
+            "0 is out of range",
+            "(0, 5] s",
+            &line_of("steering_lag = 0.3", to, "steering_lag ="),
+        ],
+    );
+    let to = "speed_cap_ratio = 0.9";
+    assert_rejected(
+        "model-speed-cap",
+        "speed_cap_ratio = 1.1",
+        to,
+        &[
+            "field `model.speed_cap_ratio`",
+            "0.9 is out of range",
+            "(allowed: [1, 2])",
+            &line_of("speed_cap_ratio = 1.1", to, "speed_cap_ratio ="),
+        ],
+    );
+    assert_rejected(
+        "model-recovery-share",
+        "check_recovery_share = 0.5",
+        "check_recovery_share = 1.0",
+        &[
+            "field `model.check_recovery_share`",
+            "1 is out of range",
+            "(allowed: (0, 1))",
+        ],
+    );
+    assert_rejected(
+        "model-braking-share",
+        "check_braking_share = 0.5",
+        "check_braking_share = \"half\"",
+        &["field `model.check_braking_share`", "invalid type", "(allowed: (0, 1])"],
+    );
+}
+
+#[test]
 fn runner_count_against_boxes() {
     assert_rejected(
         "too-many",

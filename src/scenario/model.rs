@@ -120,6 +120,13 @@ model_constants! {
     /// m/s: a greyhound driving out of the box in its first strides cannot
     /// pivot, so it leaves along its box heading.
     turn_speed: f64 = 5.0, in Interval::open_closed(0.0, 20.0, "m/s");
+    /// Speed cap of the reducer, as a multiple of the runner's own top
+    /// speed, dimensionless: the summed velocity's speed is clamped to at
+    /// most `speed_cap_ratio · top_speed` (m/s). A little above 1 so that a
+    /// bump or the camber can carry a runner briefly past its top speed,
+    /// while a runaway sum of the factors cannot; 1.1 is the bound the
+    /// model was calibrated with.
+    speed_cap_ratio: f64 = 1.1, in Interval::closed(1.0, 2.0, "");
     /// Centrifugal term of v2 (paper eq. 6): the outward push is
     /// `centrifugal_gain · v²/R` (m/s², R the runner's own path radius);
     /// dimensionless. Below 1 because the dog leans into the bend: only the
@@ -174,6 +181,17 @@ model_constants! {
     check_speed_drop: f64 = 1.0, in Interval::open_closed(0.0, 20.0, "m/s");
     /// A check: the window the speed drop is measured over, s.
     check_window: f64 = 0.5, in Interval::open_closed(0.0, 5.0, "s");
+    /// A check: the least share of the speed drop that must be the runner's
+    /// own braking (the avoidance factor's), dimensionless, so that a runner
+    /// merely fading or pushed about is not counted as checked. Half: at
+    /// least as much of the slowing is its own as anything else's.
+    check_braking_share: f64 = 0.5, in Interval::open_closed(0.0, 1.0, "");
+    /// A check episode ends once the speed drop falls below this share of
+    /// `check_speed_drop`, dimensionless; until then the same episode
+    /// cannot count again. Below 1 so that a drop hovering at the threshold
+    /// is one check, not one per tick it crosses; half is recovered enough
+    /// to tell one check from the next.
+    check_recovery_share: f64 = 0.5, in Interval::open(0.0, 1.0, "");
 }
 
 /// Checks that relate two `[model]` constants (each one's own range is in
