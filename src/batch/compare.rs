@@ -50,7 +50,7 @@ fn run_all(
     seeds: &[u64],
     pool: &rayon::ThreadPool,
 ) -> Result<Vec<Vec<f64>>, SimError> {
-    let first_bend = track.sections().iter().position(|x| x.name == "first_bend");
+    let first_bend = track.sections().iter().position(|x| x.name == crate::track::FIRST_BEND);
     super::race_seeds(s, track, seeds, pool, |_, o| metrics(o, s.runners.count, first_bend))
         .map_err(|e| SimError::Runtime(format!("{}: {e}", s.name)))
 }

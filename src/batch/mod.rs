@@ -106,7 +106,7 @@ fn race_rows(seed: u64, o: &RaceOutcome, sections: &[&'static str]) -> (String, 
     for r in &o.runners {
         let first_bend = sections
             .iter()
-            .position(|s| *s == "first_bend")
+            .position(|s| *s == crate::track::FIRST_BEND)
             .map_or([0, 0], |i| r.by_section[i]);
         results.push_str(&format!(
             "{seed},{},{},{},{:.6},{},{},{:.6},{},{}\n",

@@ -47,8 +47,19 @@ impl Section {
     }
 }
 
-/// Names of the oval's sections, in chain order.
-pub const SECTION_NAMES: [&str; 4] = ["home_straight", "first_bend", "back_straight", "second_bend"];
+/// Name of the straight the race starts and finishes on.
+pub const HOME_STRAIGHT: &str = "home_straight";
+/// Name of the bend after the home straight.
+pub const FIRST_BEND: &str = "first_bend";
+/// Name of the straight opposite the home straight.
+pub const BACK_STRAIGHT: &str = "back_straight";
+/// Name of the bend back into the home straight.
+pub const SECOND_BEND: &str = "second_bend";
+
+/// Names of the oval's sections, in chain order: the one place the names
+/// are spelled (the files, plots and summaries take them from here or from
+/// [`Track::sections`](super::Track::sections)).
+pub const SECTION_NAMES: [&str; 4] = [HOME_STRAIGHT, FIRST_BEND, BACK_STRAIGHT, SECOND_BEND];
 
 /// Builds the segment chain and the sections of the oval described by `t`.
 pub fn oval(t: &TrackSpec) -> (Vec<Segment>, Vec<Section>) {

@@ -17,7 +17,7 @@ mod surface;
 
 pub use camber::CamberProfile;
 pub use grid::UniformGrid;
-pub use layout::{SECTION_NAMES, Section, SectionKind};
+pub use layout::{BACK_STRAIGHT, FIRST_BEND, HOME_STRAIGHT, SECOND_BEND, SECTION_NAMES, Section, SectionKind};
 pub use line::{PROJECTION_MARGIN, Pose, RunningLine, TrackCoord};
 pub use rails::{RailKind, RailPoint, Rails};
 pub use segment::{Segment, SegmentKind};
