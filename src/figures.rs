@@ -1,6 +1,7 @@
 //! The published figures of a race (MODEL.md, "Published figures to
 //! reproduce"), computed from a race folder's own files (`runners.csv`,
-//! `race.csv`, `lure.csv`, `summary.json`, `scenario.toml`).
+//! `race.csv`, `lure.csv`, `summary.json`, `scenario.toml`), as read by
+//! [`crate::race_folder`].
 //!
 //! One function, [`RaceFigures::from_dir`], so the calibration tests and any
 //! later report compute the figures the same way. Definitions (all per
@@ -31,8 +32,9 @@
 //! - `non_finite`: the count of NaN or infinite numbers in `runners.csv`.
 
 use crate::error::SimError;
-use crate::scenario::{load_file, resolve_runners};
-use std::collections::HashMap;
+use crate::race_folder::{RaceFolder, RunnerRows};
+use crate::scenario::resolve_runners;
+use crate::track::{FIRST_BEND, HOME_STRAIGHT, SECOND_BEND};
 use std::path::Path;
 
 /// The figures of one race.
@@ -71,56 +73,6 @@ pub struct RaceFigures {
     pub close_pair_fraction: f64,
     /// NaN or infinite values in `runners.csv`.
     pub non_finite: usize,
-}
-
-/// A CSV file as columns by header name (numbers only; other cells are NaN
-/// and counted).
-pub(crate) struct Table {
-    columns: HashMap<String, Vec<f64>>,
-    text: HashMap<String, Vec<String>>,
-    non_finite: usize,
-}
-
-impl Table {
-    pub(crate) fn read(path: &Path, text_columns: &[&str]) -> Result<Self, SimError> {
-        let data = std::fs::read_to_string(path).map_err(|e| SimError::io(path, e))?;
-        let mut lines = data.lines();
-        let header: Vec<String> = lines
-            .next()
-            .unwrap_or_default()
-            .split(',')
-            .map(str::to_string)
-            .collect();
-        let mut columns: HashMap<String, Vec<f64>> = HashMap::new();
-        let mut text: HashMap<String, Vec<String>> = HashMap::new();
-        let mut non_finite = 0;
-        for line in lines {
-            for (name, cell) in header.iter().zip(line.split(',')) {
-                if text_columns.contains(&name.as_str()) {
-                    text.entry(name.clone()).or_default().push(cell.to_string());
-                } else {
-                    let v: f64 = cell.parse().unwrap_or(f64::NAN);
-                    if !v.is_finite() {
-                        non_finite += 1;
-                    }
-                    columns.entry(name.clone()).or_default().push(v);
-                }
-            }
-        }
-        Ok(Self {
-            columns,
-            text,
-            non_finite,
-        })
-    }
-
-    pub(crate) fn col(&self, name: &str) -> &[f64] {
-        self.columns.get(name).map_or(&[], Vec::as_slice)
-    }
-
-    pub(crate) fn text(&self, name: &str) -> &[String] {
-        self.text.get(name).map_or(&[], Vec::as_slice)
-    }
 }
 
 /// Least-squares slope of `y` on `x`.
@@ -164,48 +116,44 @@ struct RunnerSeries {
     finished: Vec<bool>,
 }
 
+impl RunnerSeries {
+    fn of(r: &RunnerRows) -> Self {
+        Self {
+            t: r.series(|row| row.t),
+            speed: r.series(|row| row.speed),
+            yaw: r.series(|row| row.yaw_rate.abs()),
+            x: r.series(|row| row.position.x),
+            y: r.series(|row| row.position.y),
+            section: r.series(|row| row.section.clone()),
+            finished: r.series(|row| row.finished),
+        }
+    }
+}
+
 impl RaceFigures {
     /// Computes the figures of the race written in `dir`.
     pub fn from_dir(dir: &Path) -> Result<Self, SimError> {
-        let scenario = load_file(&dir.join("scenario.toml"))?;
-        let radii: Vec<f64> = resolve_runners(&scenario).iter().map(|c| c.body_radius).collect();
-        let runners = Table::read(&dir.join("runners.csv"), &["section"])?;
-        let race = Table::read(&dir.join("race.csv"), &[])?;
-        let lure = Table::read(&dir.join("lure.csv"), &[])?;
-        let summary: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(dir.join("summary.json"))
-                .map_err(|e| SimError::io(&dir.join("summary.json"), e))?,
-        )
-        .map_err(|e| SimError::Runtime(format!("summary.json: {e}")))?;
-        let winner = summary["winner_time_s"].as_f64().unwrap_or(f64::NAN);
+        Ok(Self::from_folder(&RaceFolder::read(dir)?))
+    }
 
-        let boxes = runners.col("box");
-        let n_runners = radii.len();
-        let mut series: Vec<RunnerSeries> = (0..n_runners)
-            .map(|_| RunnerSeries {
-                t: vec![],
-                speed: vec![],
-                yaw: vec![],
-                x: vec![],
-                y: vec![],
-                section: vec![],
-                finished: vec![],
-            })
+    /// Computes the figures of a race folder already read.
+    pub fn from_folder(folder: &RaceFolder) -> Self {
+        let radii: Vec<f64> = resolve_runners(&folder.scenario)
+            .iter()
+            .map(|c| c.body_radius)
             .collect();
-        let sections = &runners.text["section"];
-        for (i, b) in boxes.iter().enumerate() {
-            let s = &mut series[*b as usize - 1];
-            s.t.push(runners.col("t")[i]);
-            s.speed.push(runners.col("speed")[i]);
-            s.yaw.push(runners.col("yaw_rate")[i].abs());
-            s.x.push(runners.col("x")[i]);
-            s.y.push(runners.col("y")[i]);
-            s.section.push(sections[i].clone());
-            s.finished.push(runners.col("finished")[i] > 0.5);
-        }
+        let winner = folder.winner_time();
+        let n_runners = radii.len();
+        let series: Vec<RunnerSeries> = folder.runners.iter().map(RunnerSeries::of).collect();
+        let non_finite = folder
+            .runners
+            .iter()
+            .flat_map(|r| &r.rows)
+            .map(|row| row.non_finite())
+            .sum();
         let mut f = Self {
             runners: n_runners,
-            non_finite: runners.non_finite,
+            non_finite,
             ..Self::default()
         };
         let mut bend = [Vec::new(), Vec::new()];
@@ -232,7 +180,7 @@ impl RaceFigures {
             } else {
                 f64::NAN
             });
-            for (k, name) in ["first_bend", "second_bend"].iter().enumerate() {
+            for (k, name) in [FIRST_BEND, SECOND_BEND].iter().enumerate() {
                 let idx: Vec<usize> = (0..end).filter(|&i| s.section[i] == *name).collect();
                 if idx.len() >= 4 {
                     let mid = &idx[idx.len() / 4..3 * idx.len() / 4];
@@ -240,7 +188,7 @@ impl RaceFigures {
                 }
             }
             let window: Vec<usize> = (0..end)
-                .filter(|&i| (1.0..=4.0).contains(&s.t[i]) && s.section[i] == "home_straight")
+                .filter(|&i| (1.0..=4.0).contains(&s.t[i]) && s.section[i] == HOME_STRAIGHT)
                 .collect();
             if let Some(&peak) = window.iter().max_by(|&&a, &&b| s.yaw[a].total_cmp(&s.yaw[b])) {
                 spikes.push(s.yaw[peak]);
@@ -253,17 +201,19 @@ impl RaceFigures {
         f.early_spike = median(&spikes);
         f.early_spike_time = median(&spike_times);
 
-        let rt = race.col("t");
+        let rt: Vec<f64> = folder.race.iter().map(|r| r.t).collect();
         let at = |t: f64| {
             rt.iter()
                 .position(|&x| x >= t - 1e-9)
                 .unwrap_or(rt.len().saturating_sub(1))
         };
-        let centroid = race.col("centroid_mean_dist");
+        let centroid: Vec<f64> = folder.race.iter().map(|r| r.centroid_mean_dist).collect();
         f.centroid_3s = centroid[at(3.0)];
         f.centroid_at_win = centroid[at(winner)];
-        let lt = lure.col("t");
-        let (sep, lure_speed, mean_dist) = (lure.col("separation"), lure.col("speed"), race.col("lure_mean_dist"));
+        let lt: Vec<f64> = folder.lure.iter().map(|l| l.t).collect();
+        let sep: Vec<f64> = folder.lure.iter().map(|l| l.separation).collect();
+        let lure_speed: Vec<f64> = folder.lure.iter().map(|l| l.speed).collect();
+        let mean_dist: Vec<f64> = folder.race.iter().map(|r| r.lure_mean_dist).collect();
         f.lure_margin_min = (0..lt.len())
             .filter(|&i| lt[i] > 2.0)
             .map(|i| mean_dist[i] - sep[i])
@@ -291,6 +241,6 @@ impl RaceFigures {
             }
         }
         f.close_pair_fraction = close as f64 / pairs.max(1) as f64;
-        Ok(f)
+        f
     }
 }

@@ -16,6 +16,7 @@
 //! - [`validation`]: the published figures against N races of a scenario;
 //! - [`race_files`]: the files of a race run (CSV streams, summary, resolved
 //!   scenario);
+//! - [`race_folder`]: those files read back, typed (figures, plots, replay);
 //! - [`render`]: headless replay frames (offscreen `wgpu`), PNG sequences
 //!   and MP4 video;
 //! - [`plots`]: the paper's figures of one race as PNG plots;
@@ -37,6 +38,7 @@ pub mod figures;
 pub mod output;
 pub mod plots;
 pub mod race_files;
+pub mod race_folder;
 pub mod render;
 pub mod report;
 pub mod scenario;

@@ -5,6 +5,10 @@
 //! Every file goes through a temporary name and is renamed into place when
 //! complete. Numbers are written with fixed decimals (6 for state, 4 for
 //! time), so the same race gives the same bytes on every machine.
+//!
+//! The file and column names are constants here, read back by
+//! [`race_folder`](crate::race_folder), so the writer and the reader cannot
+//! drift apart.
 
 use crate::error::SimError;
 use crate::output::{AtomicFile, OutputDir};
@@ -12,6 +16,56 @@ use crate::scenario::{RunnerOverride, Scenario, resolve_runners};
 use crate::sim::{RaceOutcome, Recorder, TickSnapshot};
 use serde::Serialize;
 use std::io::Write;
+
+/// `runners.csv`: one row per runner per recorded tick.
+pub const RUNNERS_FILE: &str = "runners.csv";
+/// `lure.csv`: one row per recorded tick.
+pub const LURE_FILE: &str = "lure.csv";
+/// `race.csv`: one row per recorded tick.
+pub const RACE_FILE: &str = "race.csv";
+/// `events.csv`: one row per bump or check.
+pub const EVENTS_FILE: &str = "events.csv";
+/// `summary.json`.
+pub const SUMMARY_FILE: &str = "summary.json";
+/// `scenario.toml`: the resolved scenario.
+pub const SCENARIO_FILE: &str = "scenario.toml";
+
+/// The fixed columns of `runners.csv` (m, s, m/s, rad, rad/s; `finished`
+/// 0 or 1), before the factor columns `<factor>_x,<factor>_y` (m/s), one
+/// pair per registered factor in summation order.
+pub const RUNNER_COLUMNS: [&str; 14] = [
+    "tick",
+    "t",
+    "box",
+    "x",
+    "y",
+    "vx",
+    "vy",
+    "speed",
+    "heading",
+    "yaw_rate",
+    "distance",
+    "rail_offset",
+    "section",
+    "finished",
+];
+/// The columns of `lure.csv` (m, s, m/s).
+pub const LURE_COLUMNS: [&str; 7] = ["tick", "t", "x", "y", "speed", "distance", "separation"];
+/// The columns of `race.csv` (m, s; `bumps`, `checks` totals so far).
+pub const RACE_COLUMNS: [&str; 7] = [
+    "tick",
+    "t",
+    "leader_box",
+    "centroid_mean_dist",
+    "lure_mean_dist",
+    "bumps",
+    "checks",
+];
+/// The columns of `events.csv` (m, s; `box_b` empty for a check).
+pub const EVENT_COLUMNS: [&str; 9] = ["tick", "t", "kind", "box_a", "box_b", "x", "y", "distance", "section"];
+/// The endings of a factor's two columns in `runners.csv`: `<factor>_x`,
+/// `<factor>_y`.
+pub const FACTOR_SUFFIXES: [&str; 2] = ["_x", "_y"];
 
 /// Streams the per-tick CSV files of a race.
 pub struct RaceFiles {
@@ -27,10 +81,10 @@ impl RaceFiles {
     /// `record_every` ticks (events always).
     pub fn create(out: &OutputDir, record_every: u32) -> Result<Self, SimError> {
         Ok(Self {
-            runners: Some(out.create("runners.csv")?),
-            lure: Some(out.create("lure.csv")?),
-            race: Some(out.create("race.csv")?),
-            events: Some(out.create("events.csv")?),
+            runners: Some(out.create(RUNNERS_FILE)?),
+            lure: Some(out.create(LURE_FILE)?),
+            race: Some(out.create(RACE_FILE)?),
+            events: Some(out.create(EVENTS_FILE)?),
             record_every: u64::from(record_every.max(1)),
         })
     }
@@ -52,22 +106,17 @@ fn put(
 impl Recorder for RaceFiles {
     fn begin(&mut self, factor_names: &[&'static str]) -> Result<(), SimError> {
         put(&mut self.runners, |w| {
-            write!(
-                w,
-                "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished"
-            )?;
+            write!(w, "{}", RUNNER_COLUMNS.join(","))?;
             for name in factor_names {
-                write!(w, ",{name}_x,{name}_y")?;
+                for suffix in FACTOR_SUFFIXES {
+                    write!(w, ",{name}{suffix}")?;
+                }
             }
             writeln!(w)
         })?;
-        put(&mut self.lure, |w| writeln!(w, "tick,t,x,y,speed,distance,separation"))?;
-        put(&mut self.race, |w| {
-            writeln!(w, "tick,t,leader_box,centroid_mean_dist,lure_mean_dist,bumps,checks")
-        })?;
-        put(&mut self.events, |w| {
-            writeln!(w, "tick,t,kind,box_a,box_b,x,y,distance,section")
-        })
+        put(&mut self.lure, |w| writeln!(w, "{}", LURE_COLUMNS.join(",")))?;
+        put(&mut self.race, |w| writeln!(w, "{}", RACE_COLUMNS.join(",")))?;
+        put(&mut self.events, |w| writeln!(w, "{}", EVENT_COLUMNS.join(",")))
     }
 
     fn record(&mut self, s: &TickSnapshot) -> Result<(), SimError> {
@@ -218,7 +267,7 @@ pub fn write_summary(
         checks: outcome.runners.iter().map(|r| r.checks).sum(),
         runners: &outcome.runners,
     };
-    out.write_with("summary.json", |w| {
+    out.write_with(SUMMARY_FILE, |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
     })
@@ -249,7 +298,7 @@ pub fn resolved_scenario(scenario: &Scenario) -> Scenario {
 pub fn write_scenario(out: &OutputDir, scenario: &Scenario) -> Result<(), SimError> {
     let text = toml::to_string(&resolved_scenario(scenario))
         .map_err(|e| SimError::Runtime(format!("cannot serialise the scenario: {e}")))?;
-    out.write_with("scenario.toml", |w| {
+    out.write_with(SCENARIO_FILE, |w| {
         writeln!(
             w,
             "# The fully resolved scenario of this run: `greyhound-sim race --scenario scenario.toml`"

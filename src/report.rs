@@ -6,6 +6,8 @@ use crate::error::SimError;
 use crate::figures::RaceFigures;
 use crate::output::OutputDir;
 use crate::plots::PLOT_FILES;
+use crate::race_files::EVENTS_FILE;
+use crate::race_folder::RaceFolder;
 use crate::validation::validate;
 use base64::Engine;
 use std::fmt::Write as _;
@@ -20,11 +22,9 @@ fn escape(s: &str) -> String {
 
 /// Writes `dir/report.html` from the race folder `dir` (after its plots).
 pub fn write_report(dir: &Path) -> Result<(), SimError> {
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("summary.json")).map_err(|e| SimError::io(&dir.join("summary.json"), e))?,
-    )
-    .map_err(|e| SimError::Runtime(format!("summary.json: {e}")))?;
-    let figures = RaceFigures::from_dir(dir)?;
+    let folder = RaceFolder::read(dir)?;
+    let summary = &folder.summary;
+    let figures = RaceFigures::from_folder(&folder);
     let rows = validate(std::slice::from_ref(&figures));
     let mut h = String::new();
     let name = escape(summary["scenario"].as_str().unwrap_or(""));
@@ -81,8 +81,10 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
         );
     }
     h.push_str("</table>\n<h2>Congestion events</h2>\n");
-    let events =
-        std::fs::read_to_string(dir.join("events.csv")).map_err(|e| SimError::io(&dir.join("events.csv"), e))?;
+    // The events as written, cell for cell (the typed rows would have to
+    // be formatted again to show the same text).
+    let path = dir.join(EVENTS_FILE);
+    let events = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
     let mut lines = events.lines();
     let header = lines.next().unwrap_or_default();
     let body: Vec<&str> = lines.collect();

@@ -1,0 +1,210 @@
+//! One CSV file of a race folder, streamed row by row: the header's
+//! columns found by name, each row parsed into a typed [`Row`], and every
+//! problem reported as an [`InputError`] (exit 2) naming the file, the line
+//! and the column, so a damaged or foreign folder says where it went wrong.
+//!
+//! The files are simple (no quoting: greyhound-sim writes no commas inside
+//! a cell), so a row is its line split at commas.
+
+use crate::error::{InputError, SimError};
+use glam::DVec2;
+use std::fs::File;
+use std::io::{BufRead, BufReader, Lines};
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+/// Why every error here says the same thing first: the reader only reads
+/// what greyhound-sim writes.
+const NOT_OURS: &str = "not a race file written by greyhound-sim";
+
+/// An error at `line` of `path`.
+fn bad(path: &Path, line: usize, what: &str) -> SimError {
+    SimError::Input(InputError::file(
+        format!("{}:{line}", path.display()),
+        format!("{NOT_OURS}: {what}"),
+    ))
+}
+
+/// A file's header line: the column names in file order.
+pub struct Header {
+    path: PathBuf,
+    names: Vec<String>,
+}
+
+impl Header {
+    /// The position of column `name`; an error at line 1 when it is missing.
+    pub fn column(&self, name: &str) -> Result<usize, SimError> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| bad(&self.path, 1, &format!("no `{name}` column")))
+    }
+
+    /// The positions of `names`, in their order.
+    pub fn columns<const N: usize>(&self, names: &[&str; N]) -> Result<[usize; N], SimError> {
+        let mut out = [0; N];
+        for (slot, name) in out.iter_mut().zip(names) {
+            *slot = self.column(name)?;
+        }
+        Ok(out)
+    }
+
+    /// Every column name, in file order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// An error about the header (line 1).
+    pub fn error(&self, what: &str) -> SimError {
+        bad(&self.path, 1, what)
+    }
+}
+
+/// The cells of one row, with what an error about one of them needs.
+pub struct Cells<'a> {
+    path: &'a Path,
+    header: &'a [String],
+    line: usize,
+    cells: Vec<&'a str>,
+}
+
+impl<'a> Cells<'a> {
+    /// An error about the cell in column `column` of this row.
+    pub fn error(&self, column: usize, what: &str) -> SimError {
+        let name = self.header.get(column).map_or("?", String::as_str);
+        bad(self.path, self.line, &format!("column `{name}`: {what}"))
+    }
+
+    /// The text of the cell in `column`.
+    pub fn text(&self, column: usize) -> Result<&'a str, SimError> {
+        self.cells
+            .get(column)
+            .copied()
+            .ok_or_else(|| self.error(column, "missing (short row)"))
+    }
+
+    /// The cell parsed as a `T` (`what` names the kind of value for the error).
+    pub fn parse<T: FromStr>(&self, column: usize, what: &str) -> Result<T, SimError> {
+        let text = self.text(column)?;
+        text.parse()
+            .map_err(|_| self.error(column, &format!("`{text}` is not {what}")))
+    }
+
+    /// The cell as a number (`NaN` and `inf` parse: a faulty race writes them).
+    pub fn number(&self, column: usize) -> Result<f64, SimError> {
+        self.parse(column, "a number")
+    }
+
+    /// The cell as a whole number.
+    pub fn whole<T: FromStr>(&self, column: usize) -> Result<T, SimError> {
+        self.parse(column, "a whole number")
+    }
+
+    /// The cell as a whole number, or `None` when it is empty.
+    pub fn optional_whole<T: FromStr>(&self, column: usize) -> Result<Option<T>, SimError> {
+        if self.text(column)?.is_empty() {
+            Ok(None)
+        } else {
+            self.whole(column).map(Some)
+        }
+    }
+
+    /// The cells in columns `x` and `y` as a vector.
+    pub fn vec2(&self, x: usize, y: usize) -> Result<DVec2, SimError> {
+        Ok(DVec2::new(self.number(x)?, self.number(y)?))
+    }
+}
+
+/// A row type of one of the race folder's CSV files.
+pub trait Row: Sized {
+    /// The file's name in the race folder.
+    const FILE: &'static str;
+    /// Where this row's fields are in the file, found from its header.
+    type Columns;
+    /// Finds the columns in `header`.
+    fn columns(header: &Header) -> Result<Self::Columns, SimError>;
+    /// Parses one row.
+    fn parse(cells: &Cells, columns: &Self::Columns) -> Result<Self, SimError>;
+}
+
+/// The rows of one file of a race folder, read as they are asked for, so
+/// memory does not grow with the race.
+pub struct Rows<R: Row> {
+    header: Header,
+    columns: R::Columns,
+    lines: Lines<BufReader<File>>,
+    line: usize,
+    row: PhantomData<R>,
+}
+
+impl<R: Row> Rows<R> {
+    /// Opens `R::FILE` in the race folder `dir` and reads its header.
+    pub fn open(dir: &Path) -> Result<Self, SimError> {
+        let path = dir.join(R::FILE);
+        let file = File::open(&path).map_err(|e| {
+            SimError::Input(InputError::file(
+                path.display().to_string(),
+                format!("cannot read the race folder's {}: {e}", R::FILE),
+            ))
+        })?;
+        let mut lines = BufReader::new(file).lines();
+        let first = lines.next().transpose().map_err(|e| SimError::io(&path, e))?;
+        let header = Header {
+            names: first.unwrap_or_default().split(',').map(str::to_string).collect(),
+            path,
+        };
+        let columns = R::columns(&header)?;
+        Ok(Self {
+            header,
+            columns,
+            lines,
+            line: 1,
+            row: PhantomData,
+        })
+    }
+
+    /// The file's header.
+    pub fn header(&self) -> &Header {
+        &self.header
+    }
+
+    /// Where the row's fields are.
+    pub fn columns(&self) -> &R::Columns {
+        &self.columns
+    }
+
+    /// The line number (1-based) of the row read last (1: the header).
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    /// An error at the line read last.
+    pub fn error(&self, what: &str) -> SimError {
+        self.error_at(self.line, what)
+    }
+
+    /// An error at `line` of this file.
+    pub fn error_at(&self, line: usize, what: &str) -> SimError {
+        bad(&self.header.path, line, what)
+    }
+}
+
+impl<R: Row> Iterator for Rows<R> {
+    type Item = Result<R, SimError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let line = match self.lines.next()? {
+            Ok(line) => line,
+            Err(e) => return Some(Err(SimError::io(&self.header.path, e))),
+        };
+        self.line += 1;
+        let cells = Cells {
+            path: &self.header.path,
+            header: &self.header.names,
+            line: self.line,
+            cells: line.split(',').collect(),
+        };
+        Some(R::parse(&cells, &self.columns))
+    }
+}

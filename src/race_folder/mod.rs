@@ -1,0 +1,138 @@
+//! Reading a race folder back: the one reader of the files `race` writes
+//! ([`crate::race_files`]), shared by the figures, the plots, the report
+//! and the replay.
+//!
+//! [`RaceFolder::read`] loads the whole folder, the runners' rows grouped
+//! per box in box order (the figures and plots want whole series);
+//! [`Rows`] streams one file row by row (the replay, whose memory should
+//! not grow with the race). Columns are found by the writer's names, the
+//! factor columns of `runners.csv` by its header, and every malformed row
+//! is an [`InputError`](crate::error::InputError) (exit 2) naming the
+//! file, the line and the column.
+
+mod csv;
+mod rows;
+
+pub use csv::{Cells, Header, Row, Rows};
+pub use rows::{EventRow, LureRow, RaceRow, RunnerColumns, RunnerRow};
+
+use crate::error::{InputError, SimError};
+use crate::race_files::{RUNNERS_FILE, SCENARIO_FILE, SUMMARY_FILE};
+use crate::scenario::{Scenario, load_file};
+use std::path::{Path, PathBuf};
+
+/// One runner's rows, in tick order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunnerRows {
+    /// Box number, from 1.
+    pub box_number: usize,
+    /// Its rows of `runners.csv`.
+    pub rows: Vec<RunnerRow>,
+}
+
+impl RunnerRows {
+    /// One value per row (a series to plot or reduce).
+    pub fn series<T>(&self, value: impl Fn(&RunnerRow) -> T) -> Vec<T> {
+        self.rows.iter().map(value).collect()
+    }
+}
+
+/// A whole race folder, read.
+#[derive(Debug, Clone)]
+pub struct RaceFolder {
+    /// The folder.
+    pub dir: PathBuf,
+    /// Its resolved scenario (`scenario.toml`).
+    pub scenario: Scenario,
+    /// `summary.json`.
+    pub summary: serde_json::Value,
+    /// The factors of `runners.csv`, in summation order.
+    pub factor_names: Vec<String>,
+    /// Every runner's rows, one entry per box of the scenario, in box order.
+    pub runners: Vec<RunnerRows>,
+    /// `lure.csv`.
+    pub lure: Vec<LureRow>,
+    /// `race.csv`.
+    pub race: Vec<RaceRow>,
+    /// `events.csv`.
+    pub events: Vec<EventRow>,
+}
+
+impl RaceFolder {
+    /// Reads the race folder `dir`.
+    pub fn read(dir: &Path) -> Result<Self, SimError> {
+        let scenario = read_scenario(dir)?;
+        let summary = read_summary(dir)?;
+        let count = scenario.runners.count;
+        let mut runners: Vec<RunnerRows> = (1..=count)
+            .map(|box_number| RunnerRows {
+                box_number,
+                rows: Vec::new(),
+            })
+            .collect();
+        let mut stream = Rows::<RunnerRow>::open(dir)?;
+        let factor_names = stream.columns().factor_names().to_vec();
+        while let Some(row) = stream.next_of(count)? {
+            runners[row.box_number - 1].rows.push(row);
+        }
+        if let Some(empty) = runners.iter().find(|r| r.rows.is_empty()) {
+            return Err(InputError::file(
+                dir.join(RUNNERS_FILE).display().to_string(),
+                format!("no rows for box {}", empty.box_number),
+            )
+            .into());
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            scenario,
+            summary,
+            factor_names,
+            runners,
+            lure: Rows::open(dir)?.collect::<Result<_, _>>()?,
+            race: Rows::open(dir)?.collect::<Result<_, _>>()?,
+            events: Rows::open(dir)?.collect::<Result<_, _>>()?,
+        })
+    }
+
+    /// The winner's box from `summary.json` (place 1), if any finished.
+    pub fn winner_box(&self) -> Option<usize> {
+        self.summary["runners"]
+            .as_array()
+            .and_then(|rs| rs.iter().find(|r| r["place"] == 1))
+            .and_then(|r| r["box"].as_u64())
+            .map(|b| b as usize)
+    }
+
+    /// The winning time from `summary.json`, s (NaN when none finished).
+    pub fn winner_time(&self) -> f64 {
+        self.summary["winner_time_s"].as_f64().unwrap_or(f64::NAN)
+    }
+}
+
+impl Rows<RunnerRow> {
+    /// The next row, its box checked to be one of the race's `count`.
+    pub fn next_of(&mut self, count: usize) -> Result<Option<RunnerRow>, SimError> {
+        let Some(row) = self.next().transpose()? else {
+            return Ok(None);
+        };
+        if !(1..=count).contains(&row.box_number) {
+            return Err(self.error(&format!(
+                "column `box`: box {} is not in the race (1..={count})",
+                row.box_number
+            )));
+        }
+        Ok(Some(row))
+    }
+}
+
+/// The folder's resolved scenario, `scenario.toml`.
+pub fn read_scenario(dir: &Path) -> Result<Scenario, SimError> {
+    Ok(load_file(&dir.join(SCENARIO_FILE))?)
+}
+
+/// The folder's `summary.json`.
+pub fn read_summary(dir: &Path) -> Result<serde_json::Value, SimError> {
+    let path = dir.join(SUMMARY_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
+    serde_json::from_str(&text).map_err(|e| SimError::Runtime(format!("{SUMMARY_FILE}: {e}")))
+}
