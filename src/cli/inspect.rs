@@ -4,6 +4,7 @@
 
 use super::load_scenario;
 use greyhound_sim::error::{InputError, SimError};
+use greyhound_sim::sim::inspect::WatchRow;
 use greyhound_sim::sim::{EntitySelector, Race};
 use serde_json::Value;
 use std::path::PathBuf;
@@ -151,27 +152,10 @@ pub fn run(args: &InspectArgs) -> Result<(), SimError> {
             .into());
         }
         run_to(&mut race, t1, "--from")?;
-        outln!("tick,t,entity,x,y,speed,heading,yaw_rate,distance,rail_offset,section");
+        outln!("{}", WatchRow::HEADER);
         loop {
-            for (label, v) in race.inspect(who) {
-                let k = &v["kinematics"];
-                let p = &v["progress"];
-                let l = &v["lure"];
-                let pick = |a: &Value, b: &Value| if a.is_null() { b.clone() } else { a.clone() };
-                let pos = pick(&k["position"], &l["position"]);
-                outln!(
-                    "{},{:.4},{label},{},{},{},{},{},{},{},{}",
-                    race.tick(),
-                    race.time(),
-                    scalar(&pos[0]),
-                    scalar(&pos[1]),
-                    scalar(&pick(&k["speed"], &l["speed"])),
-                    scalar(&k["heading"]),
-                    scalar(&k["yaw_rate"]),
-                    scalar(&pick(&p["distance"], &l["distance"])),
-                    scalar(&p["rail_offset"]),
-                    scalar(&v["section"])
-                );
+            for row in race.watch(who) {
+                outln!("{row}");
             }
             if race.tick() >= t2 {
                 break;

@@ -5,6 +5,9 @@
 //! up in `greyhound-sim inspect` and [`Race::inspect`](super::Race::inspect)
 //! for every entity that has it, with no more code. Velocity factors are
 //! registered automatically by `add_factor`, under their factor names.
+//!
+//! [`Race::watch`] gives the few kinematic columns of `inspect --watch` as
+//! typed [`WatchRow`]s, read from the components themselves.
 
 use super::Race;
 use super::components::{
@@ -105,16 +108,17 @@ impl Race {
         self
     }
 
-    /// Every inspectable component of the selected entities, as JSON
-    /// objects labelled `box:N` or `lure`, in box order then the lure.
-    pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
-        let registry = self.world.resource::<InspectRegistry>().clone();
-        let sections: Vec<&'static str> = {
-            let mut q = self.world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
-            q.single(&self.world)
-                .map(|t| t.track.sections().iter().map(|s| s.name).collect())
-                .unwrap_or_default()
-        };
+    /// The names of the track's sections, by index (empty without a track).
+    fn section_names(&mut self) -> Vec<&'static str> {
+        let mut q = self.world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
+        q.single(&self.world)
+            .map(|t| t.track.sections().iter().map(|s| s.name).collect())
+            .unwrap_or_default()
+    }
+
+    /// The selected entities, labelled `box:N` or `lure`, in box order then
+    /// the lure.
+    fn chosen(&mut self, selector: EntitySelector) -> Vec<(String, Entity)> {
         let mut runners: Vec<(usize, Entity)> = self
             .world
             .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
@@ -141,8 +145,16 @@ impl Race {
                 chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e)));
             }
         }
-        let clock = *self.world.resource::<RaceClock>();
         chosen
+    }
+
+    /// Every inspectable component of the selected entities, as JSON
+    /// objects labelled `box:N` or `lure`, in box order then the lure.
+    pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
+        let registry = self.world.resource::<InspectRegistry>().clone();
+        let sections = self.section_names();
+        let clock = *self.world.resource::<RaceClock>();
+        self.chosen(selector)
             .into_iter()
             .map(|(label, e)| {
                 let entity = self.world.entity(e);
@@ -158,5 +170,96 @@ impl Race {
                 (label, serde_json::Value::Object(map))
             })
             .collect()
+    }
+
+    /// One [`WatchRow`] per selected entity at this tick (what
+    /// `greyhound-sim inspect --watch` prints), in the order of
+    /// [`Race::inspect`].
+    pub fn watch(&mut self, selector: EntitySelector) -> Vec<WatchRow> {
+        let sections = self.section_names();
+        let clock = *self.world.resource::<RaceClock>();
+        self.chosen(selector)
+            .into_iter()
+            .filter_map(|(entity, e)| {
+                let e = self.world.entity(e);
+                let row = |position, speed, distance| WatchRow {
+                    tick: clock.tick,
+                    t: clock.time,
+                    entity: entity.clone(),
+                    position,
+                    speed,
+                    heading: None,
+                    yaw_rate: None,
+                    distance,
+                    rail_offset: None,
+                    section: None,
+                };
+                if let (Some(k), Some(p)) = (e.get::<Kinematics>(), e.get::<RaceProgress>()) {
+                    Some(WatchRow {
+                        heading: Some(k.heading),
+                        yaw_rate: Some(k.yaw_rate),
+                        rail_offset: Some(p.rail_offset),
+                        section: Some(sections.get(p.section).copied().unwrap_or("")),
+                        ..row(k.position, k.speed, p.distance)
+                    })
+                } else {
+                    e.get::<LureState>().map(|l| row(l.position, l.speed, l.distance))
+                }
+            })
+            .collect()
+    }
+}
+
+/// One entity at one tick, as `inspect --watch` prints it: a CSV row under
+/// [`WatchRow::HEADER`]. A field the entity does not have (the lure has no
+/// heading, yaw rate, rail offset or section) is `None`, written `null` as
+/// in `inspect --json`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WatchRow {
+    /// Tick.
+    pub tick: u64,
+    /// Race time, s.
+    pub t: f64,
+    /// `box:N` or `lure`.
+    pub entity: String,
+    /// Position, m.
+    pub position: glam::DVec2,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Heading, rad.
+    pub heading: Option<f64>,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: Option<f64>,
+    /// Distance run (the lure: along its path), m.
+    pub distance: f64,
+    /// Lateral offset from the inside rail, m.
+    pub rail_offset: Option<f64>,
+    /// Track section name.
+    pub section: Option<&'static str>,
+}
+
+impl WatchRow {
+    /// The header line of the rows.
+    pub const HEADER: &'static str = "tick,t,entity,x,y,speed,heading,yaw_rate,distance,rail_offset,section";
+}
+
+impl std::fmt::Display for WatchRow {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let opt = |v: Option<f64>| v.map_or("null".to_string(), |v| format!("{v:.6}"));
+        write!(
+            f,
+            "{},{:.4},{},{:.6},{:.6},{:.6},{},{},{:.6},{},{}",
+            self.tick,
+            self.t,
+            self.entity,
+            self.position.x,
+            self.position.y,
+            self.speed,
+            opt(self.heading),
+            opt(self.yaw_rate),
+            self.distance,
+            opt(self.rail_offset),
+            self.section.unwrap_or("null")
+        )
     }
 }
