@@ -136,3 +136,75 @@ pub fn read_summary(dir: &Path) -> Result<serde_json::Value, SimError> {
     let text = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
     serde_json::from_str(&text).map_err(|e| SimError::Runtime(format!("{SUMMARY_FILE}: {e}")))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::race_files::{LURE_FILE, RUNNER_COLUMNS};
+
+    /// A scratch folder holding `files` (name, text).
+    fn folder(name: &str, files: &[(&str, &str)]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("greyhound-sim-race-folder-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        for (file, text) in files {
+            std::fs::write(dir.join(file), text).unwrap();
+        }
+        dir
+    }
+
+    fn message(e: SimError) -> String {
+        assert!(matches!(e, SimError::Input(_)), "an input error: {e}");
+        e.to_string()
+    }
+
+    #[test]
+    fn errors_name_the_file_line_and_column() {
+        let good = "tick,t,x,y,speed,distance,separation\n0,0.0000,1,2,3,4,5\n";
+        let dir = folder("errors", &[(LURE_FILE, good)]);
+        let rows: Vec<LureRow> = Rows::open(&dir).unwrap().collect::<Result<_, _>>().unwrap();
+        assert_eq!(rows[0].position, glam::DVec2::new(1.0, 2.0));
+        assert_eq!(rows[0].separation, 5.0);
+        std::fs::write(dir.join(LURE_FILE), format!("{good}1,0.0100,1,2,fast,4,5\n")).unwrap();
+        let e = message(Rows::<LureRow>::open(&dir).unwrap().nth(1).unwrap().unwrap_err());
+        assert!(
+            e.contains("lure.csv:3:") && e.contains("column `speed`") && e.contains("`fast`"),
+            "{e}"
+        );
+        std::fs::write(dir.join(LURE_FILE), "tick,t,x,y,speed,distance\n").unwrap();
+        let e = message(Rows::<LureRow>::open(&dir).err().unwrap());
+        assert!(e.contains("lure.csv:1:") && e.contains("no `separation` column"), "{e}");
+        let e = message(Rows::<EventRow>::open(&dir).err().unwrap());
+        assert!(e.contains("events.csv") && e.contains("cannot read"), "{e}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn factor_columns_come_from_the_header() {
+        let header = format!("{},stride_x,stride_y,startle_x,startle_y", RUNNER_COLUMNS.join(","));
+        let row = "5,0.0500,2,1,2,3,4,5,0.1,0.2,6,1.5,home_straight,0,0.5,0.25,-1,inf";
+        let dir = folder("factors", &[(RUNNERS_FILE, &format!("{header}\n{row}\n"))]);
+        let mut rows = Rows::<RunnerRow>::open(&dir).unwrap();
+        assert_eq!(rows.columns().factor_names(), ["stride", "startle"]);
+        let r = rows.next_of(8).unwrap().unwrap();
+        assert_eq!(
+            (r.tick, r.box_number, r.section.as_str(), r.finished),
+            (5, 2, "home_straight", false)
+        );
+        assert_eq!(
+            r.factors,
+            [glam::DVec2::new(0.5, 0.25), glam::DVec2::new(-1.0, f64::INFINITY)]
+        );
+        assert_eq!(r.non_finite(), 1);
+        // A box outside the race, and a factor column without its pair.
+        let e = message(Rows::<RunnerRow>::open(&dir).unwrap().next_of(1).unwrap_err());
+        assert!(
+            e.contains("runners.csv:2:") && e.contains("box 2 is not in the race"),
+            "{e}"
+        );
+        std::fs::write(dir.join(RUNNERS_FILE), format!("{header},odd\n")).unwrap();
+        let e = message(Rows::<RunnerRow>::open(&dir).err().unwrap());
+        assert!(e.contains("runners.csv:1:") && e.contains("`odd`"), "{e}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
