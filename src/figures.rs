@@ -112,7 +112,7 @@ struct RunnerSeries {
     yaw: Vec<f64>,
     x: Vec<f64>,
     y: Vec<f64>,
-    section: Vec<String>,
+    section: Vec<&'static str>,
     finished: Vec<bool>,
 }
 
@@ -124,7 +124,7 @@ impl RunnerSeries {
             yaw: r.series(|row| row.yaw_rate.abs()),
             x: r.series(|row| row.position.x),
             y: r.series(|row| row.position.y),
-            section: r.series(|row| row.section.clone()),
+            section: r.series(|row| row.section),
             finished: r.series(|row| row.finished),
         }
     }

@@ -53,7 +53,7 @@ struct Runner {
     y: Vec<f64>,
     speed: Vec<f64>,
     yaw: Vec<f64>,
-    section: Vec<String>,
+    section: Vec<&'static str>,
 }
 
 fn rug(scenario: &Scenario, box_number: usize) -> RGBColor {
@@ -97,12 +97,12 @@ impl PlotInput {
     }
 
     /// A lure series against time, in blue.
-    fn lure_line(&self, label: &str, value: fn(&crate::race_folder::LureRow) -> f64) -> Vec<Series> {
+    fn lure_line(&self, label: &str, value: fn(&crate::race_folder::LureRecord) -> f64) -> Vec<Series> {
         one(label, self.folder.lure.iter().map(|l| (l.t, value(l))).collect())
     }
 
     /// A `race.csv` series against time, in blue.
-    fn race_line(&self, label: &str, value: fn(&crate::race_folder::RaceRow) -> f64) -> Vec<Series> {
+    fn race_line(&self, label: &str, value: fn(&crate::race_folder::RaceRecord) -> f64) -> Vec<Series> {
         one(label, self.folder.race.iter().map(|r| (r.t, value(r))).collect())
     }
 
@@ -149,7 +149,7 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
             y: r.series(|row| row.position.y),
             speed: r.series(|row| row.speed),
             yaw: r.series(|row| row.yaw_rate),
-            section: r.series(|row| row.section.clone()),
+            section: r.series(|row| row.section),
         })
         .collect();
     let input = PlotInput {

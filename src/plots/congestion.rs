@@ -77,7 +77,7 @@ fn by_time(p: &PlotInput, right: &Area) -> DrawResult {
     let bins = (end / BIN).ceil() as usize;
     let mut hist = vec![(0usize, 0usize); bins.max(1)];
     for e in &p.folder.events {
-        let bin = ((e.t / BIN) as usize).min(hist.len() - 1);
+        let bin = ((e.time / BIN) as usize).min(hist.len() - 1);
         match e.kind {
             EventKind::Bump => hist[bin].0 += 1,
             EventKind::Check => hist[bin].1 += 1,

@@ -14,11 +14,12 @@ mod csv;
 mod rows;
 
 pub use csv::{Cells, Header, Row, Rows};
-pub use rows::{EventRow, LureRow, RaceRow, RunnerColumns, RunnerRow};
+pub use rows::{LureRecord, RaceRecord, Recorded, RunnerColumns, RunnerRecord};
 
 use crate::error::{InputError, SimError};
 use crate::race_files::{RUNNERS_FILE, SCENARIO_FILE, SUMMARY_FILE};
 use crate::scenario::{Scenario, load_file};
+use crate::sim::components::CongestionEvent;
 use std::path::{Path, PathBuf};
 
 /// One runner's rows, in tick order.
@@ -27,12 +28,12 @@ pub struct RunnerRows {
     /// Box number, from 1.
     pub box_number: usize,
     /// Its rows of `runners.csv`.
-    pub rows: Vec<RunnerRow>,
+    pub rows: Vec<RunnerRecord>,
 }
 
 impl RunnerRows {
     /// One value per row (a series to plot or reduce).
-    pub fn series<T>(&self, value: impl Fn(&RunnerRow) -> T) -> Vec<T> {
+    pub fn series<T>(&self, value: impl Fn(&RunnerRecord) -> T) -> Vec<T> {
         self.rows.iter().map(value).collect()
     }
 }
@@ -51,11 +52,11 @@ pub struct RaceFolder {
     /// Every runner's rows, one entry per box of the scenario, in box order.
     pub runners: Vec<RunnerRows>,
     /// `lure.csv`.
-    pub lure: Vec<LureRow>,
+    pub lure: Vec<LureRecord>,
     /// `race.csv`.
-    pub race: Vec<RaceRow>,
+    pub race: Vec<RaceRecord>,
     /// `events.csv`.
-    pub events: Vec<EventRow>,
+    pub events: Vec<CongestionEvent>,
 }
 
 impl RaceFolder {
@@ -70,7 +71,7 @@ impl RaceFolder {
                 rows: Vec::new(),
             })
             .collect();
-        let mut stream = Rows::<RunnerRow>::open(dir)?;
+        let mut stream = Rows::<RunnerRecord>::open(dir)?;
         let factor_names = stream.columns().factor_names().to_vec();
         while let Some(row) = stream.next_of(count)? {
             runners[row.box_number - 1].rows.push(row);
@@ -109,9 +110,9 @@ impl RaceFolder {
     }
 }
 
-impl Rows<RunnerRow> {
+impl Rows<RunnerRecord> {
     /// The next row, its box checked to be one of the race's `count`.
-    pub fn next_of(&mut self, count: usize) -> Result<Option<RunnerRow>, SimError> {
+    pub fn next_of(&mut self, count: usize) -> Result<Option<RunnerRecord>, SimError> {
         let Some(row) = self.next().transpose()? else {
             return Ok(None);
         };
@@ -162,19 +163,19 @@ mod tests {
     fn errors_name_the_file_line_and_column() {
         let good = "tick,t,x,y,speed,distance,separation\n0,0.0000,1,2,3,4,5\n";
         let dir = folder("errors", &[(LURE_FILE, good)]);
-        let rows: Vec<LureRow> = Rows::open(&dir).unwrap().collect::<Result<_, _>>().unwrap();
+        let rows: Vec<LureRecord> = Rows::open(&dir).unwrap().collect::<Result<_, _>>().unwrap();
         assert_eq!(rows[0].position, glam::DVec2::new(1.0, 2.0));
         assert_eq!(rows[0].separation, 5.0);
         std::fs::write(dir.join(LURE_FILE), format!("{good}1,0.0100,1,2,fast,4,5\n")).unwrap();
-        let e = message(Rows::<LureRow>::open(&dir).unwrap().nth(1).unwrap().unwrap_err());
+        let e = message(Rows::<LureRecord>::open(&dir).unwrap().nth(1).unwrap().unwrap_err());
         assert!(
             e.contains("lure.csv:3:") && e.contains("column `speed`") && e.contains("`fast`"),
             "{e}"
         );
         std::fs::write(dir.join(LURE_FILE), "tick,t,x,y,speed,distance\n").unwrap();
-        let e = message(Rows::<LureRow>::open(&dir).err().unwrap());
+        let e = message(Rows::<LureRecord>::open(&dir).err().unwrap());
         assert!(e.contains("lure.csv:1:") && e.contains("no `separation` column"), "{e}");
-        let e = message(Rows::<EventRow>::open(&dir).err().unwrap());
+        let e = message(Rows::<CongestionEvent>::open(&dir).err().unwrap());
         assert!(e.contains("events.csv") && e.contains("cannot read"), "{e}");
         std::fs::remove_dir_all(dir).unwrap();
     }
@@ -184,11 +185,11 @@ mod tests {
         let header = format!("{},stride_x,stride_y,startle_x,startle_y", RUNNER_COLUMNS.join(","));
         let row = "5,0.0500,2,1,2,3,4,5,0.1,0.2,6,1.5,home_straight,0,0.5,0.25,-1,inf";
         let dir = folder("factors", &[(RUNNERS_FILE, &format!("{header}\n{row}\n"))]);
-        let mut rows = Rows::<RunnerRow>::open(&dir).unwrap();
+        let mut rows = Rows::<RunnerRecord>::open(&dir).unwrap();
         assert_eq!(rows.columns().factor_names(), ["stride", "startle"]);
         let r = rows.next_of(8).unwrap().unwrap();
         assert_eq!(
-            (r.tick, r.box_number, r.section.as_str(), r.finished),
+            (r.tick, r.box_number, r.section, r.finished),
             (5, 2, "home_straight", false)
         );
         assert_eq!(
@@ -197,13 +198,13 @@ mod tests {
         );
         assert_eq!(r.non_finite(), 1);
         // A box outside the race, and a factor column without its pair.
-        let e = message(Rows::<RunnerRow>::open(&dir).unwrap().next_of(1).unwrap_err());
+        let e = message(Rows::<RunnerRecord>::open(&dir).unwrap().next_of(1).unwrap_err());
         assert!(
             e.contains("runners.csv:2:") && e.contains("box 2 is not in the race"),
             "{e}"
         );
         std::fs::write(dir.join(RUNNERS_FILE), format!("{header},odd\n")).unwrap();
-        let e = message(Rows::<RunnerRow>::open(&dir).err().unwrap());
+        let e = message(Rows::<RunnerRecord>::open(&dir).err().unwrap());
         assert!(e.contains("runners.csv:1:") && e.contains("`odd`"), "{e}");
         std::fs::remove_dir_all(dir).unwrap();
     }

@@ -1,6 +1,7 @@
-//! The typed rows of the race folder's four CSV files, each found by the
-//! column names the writer uses ([`crate::race_files`]). Units are those
-//! of the files: m, s, m/s, rad, rad/s.
+//! The typed rows of the race folder's four CSV files: the snapshot rows
+//! and congestion events the writer ([`crate::race_files`]) wrote them
+//! from, each column found by the writer's name. Units are those of the
+//! files: m, s, m/s, rad, rad/s.
 
 use super::csv::{Cells, Header, Row};
 use crate::error::SimError;
@@ -8,60 +9,59 @@ use crate::race_files::{
     EVENT_COLUMNS, EVENTS_FILE, FACTOR_SUFFIXES, LURE_COLUMNS, LURE_FILE, RACE_COLUMNS, RACE_FILE, RUNNER_COLUMNS,
     RUNNERS_FILE,
 };
-use crate::sim::components::EventKind;
-use glam::DVec2;
+use crate::sim::components::{CongestionEvent, EventKind};
+use crate::sim::record::{LureRow, RaceRow, RunnerRow};
+use crate::track::SECTION_NAMES;
 
-/// One runner at one recorded tick (`runners.csv`).
+/// A row of a per-tick file: the tick, its time and the snapshot's row it
+/// was written from (so the reader returns the writer's own types; the
+/// row's fields read through, as `record.speed`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RunnerRow {
+pub struct Recorded<T> {
     /// Tick (0: the boxes opening).
     pub tick: u64,
     /// Race time, s.
     pub t: f64,
-    /// Box number, from 1.
-    pub box_number: usize,
-    /// Position, m.
-    pub position: DVec2,
-    /// Velocity, m/s.
-    pub velocity: DVec2,
-    /// Speed, m/s.
-    pub speed: f64,
-    /// Heading, rad.
-    pub heading: f64,
-    /// Yaw rate, rad/s.
-    pub yaw_rate: f64,
-    /// Distance run along the running line from the start line, m.
-    pub distance: f64,
-    /// Lateral offset from the inside rail, m.
-    pub rail_offset: f64,
-    /// Track section name.
-    pub section: String,
-    /// Whether the runner has finished.
-    pub finished: bool,
-    /// Each factor's contribution, m/s, in the order of
-    /// [`RunnerColumns::factor_names`].
-    pub factors: Vec<DVec2>,
+    /// What the snapshot held.
+    pub row: T,
 }
 
-impl RunnerRow {
+impl<T> std::ops::Deref for Recorded<T> {
+    type Target = T;
+
+    fn deref(&self) -> &T {
+        &self.row
+    }
+}
+
+/// One runner at one recorded tick (`runners.csv`).
+pub type RunnerRecord = Recorded<RunnerRow>;
+/// The lure at one recorded tick (`lure.csv`).
+pub type LureRecord = Recorded<LureRow>;
+/// The field at one recorded tick (`race.csv`).
+pub type RaceRecord = Recorded<RaceRow>;
+
+impl RunnerRecord {
     /// How many of the row's real numbers are NaN or infinite.
     pub fn non_finite(&self) -> usize {
-        let scalars = [
-            self.t,
-            self.speed,
-            self.heading,
-            self.yaw_rate,
-            self.distance,
-            self.rail_offset,
-        ];
-        let vectors = [self.position, self.velocity]
-            .into_iter()
-            .chain(self.factors.iter().copied());
+        let r = &self.row;
+        let scalars = [self.t, r.speed, r.heading, r.yaw_rate, r.distance, r.rail_offset];
+        let vectors = [r.position, r.velocity].into_iter().chain(r.factors.iter().copied());
         scalars.iter().filter(|v| !v.is_finite()).count()
             + vectors
                 .map(|v| usize::from(!v.x.is_finite()) + usize::from(!v.y.is_finite()))
                 .sum::<usize>()
     }
+}
+
+/// The section named in the cell: one of the track's [`SECTION_NAMES`].
+fn section(c: &Cells, column: usize) -> Result<&'static str, SimError> {
+    let name = c.text(column)?;
+    SECTION_NAMES
+        .iter()
+        .copied()
+        .find(|s| *s == name)
+        .ok_or_else(|| c.error(column, &format!("`{name}` is not a section of the track")))
 }
 
 /// Where a `runners.csv` row's fields are: the fixed columns and, after
@@ -80,7 +80,7 @@ impl RunnerColumns {
     }
 }
 
-impl Row for RunnerRow {
+impl Row for RunnerRecord {
     const FILE: &'static str = RUNNERS_FILE;
     type Columns = RunnerColumns;
 
@@ -121,7 +121,7 @@ impl Row for RunnerRow {
             yaw_rate,
             distance,
             rail_offset,
-            section,
+            sec,
             finished,
         ] = columns.fixed;
         let factors = columns
@@ -129,46 +129,31 @@ impl Row for RunnerRow {
             .iter()
             .map(|&[fx, fy]| c.vec2(fx, fy))
             .collect::<Result<_, _>>()?;
-        Ok(Self {
+        Ok(Recorded {
             tick: c.whole(tick)?,
             t: c.number(t)?,
-            box_number: c.whole(b)?,
-            position: c.vec2(x, y)?,
-            velocity: c.vec2(vx, vy)?,
-            speed: c.number(speed)?,
-            heading: c.number(heading)?,
-            yaw_rate: c.number(yaw_rate)?,
-            distance: c.number(distance)?,
-            rail_offset: c.number(rail_offset)?,
-            section: c.text(section)?.to_string(),
-            finished: match c.text(finished)? {
-                "0" => false,
-                "1" => true,
-                other => return Err(c.error(finished, &format!("`{other}` is not 0 or 1"))),
+            row: RunnerRow {
+                box_number: c.whole(b)?,
+                position: c.vec2(x, y)?,
+                velocity: c.vec2(vx, vy)?,
+                speed: c.number(speed)?,
+                heading: c.number(heading)?,
+                yaw_rate: c.number(yaw_rate)?,
+                distance: c.number(distance)?,
+                rail_offset: c.number(rail_offset)?,
+                section: section(c, sec)?,
+                finished: match c.text(finished)? {
+                    "0" => false,
+                    "1" => true,
+                    other => return Err(c.error(finished, &format!("`{other}` is not 0 or 1"))),
+                },
+                factors,
             },
-            factors,
         })
     }
 }
 
-/// The lure at one recorded tick (`lure.csv`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LureRow {
-    /// Tick.
-    pub tick: u64,
-    /// Race time, s.
-    pub t: f64,
-    /// Position, m.
-    pub position: DVec2,
-    /// Speed, m/s.
-    pub speed: f64,
-    /// Distance along the lure path, m.
-    pub distance: f64,
-    /// Along-track distance from the leader to the lure, m.
-    pub separation: f64,
-}
-
-impl Row for LureRow {
+impl Row for LureRecord {
     const FILE: &'static str = LURE_FILE;
     type Columns = [usize; LURE_COLUMNS.len()];
 
@@ -178,37 +163,20 @@ impl Row for LureRow {
 
     fn parse(c: &Cells, columns: &Self::Columns) -> Result<Self, SimError> {
         let [tick, t, x, y, speed, distance, separation] = *columns;
-        Ok(Self {
+        Ok(Recorded {
             tick: c.whole(tick)?,
             t: c.number(t)?,
-            position: c.vec2(x, y)?,
-            speed: c.number(speed)?,
-            distance: c.number(distance)?,
-            separation: c.number(separation)?,
+            row: LureRow {
+                position: c.vec2(x, y)?,
+                speed: c.number(speed)?,
+                distance: c.number(distance)?,
+                separation: c.number(separation)?,
+            },
         })
     }
 }
 
-/// The field at one recorded tick (`race.csv`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RaceRow {
-    /// Tick.
-    pub tick: u64,
-    /// Race time, s.
-    pub t: f64,
-    /// The leader's box number.
-    pub leader_box: usize,
-    /// Mean distance of the runners from the pack centroid, m.
-    pub centroid_mean_dist: f64,
-    /// Mean distance of the runners from the lure, m.
-    pub lure_mean_dist: f64,
-    /// Bumps so far.
-    pub bumps: u64,
-    /// Checks so far.
-    pub checks: u64,
-}
-
-impl Row for RaceRow {
+impl Row for RaceRecord {
     const FILE: &'static str = RACE_FILE;
     type Columns = [usize; RACE_COLUMNS.len()];
 
@@ -218,40 +186,22 @@ impl Row for RaceRow {
 
     fn parse(c: &Cells, columns: &Self::Columns) -> Result<Self, SimError> {
         let [tick, t, leader, centroid, lure, bumps, checks] = *columns;
-        Ok(Self {
+        Ok(Recorded {
             tick: c.whole(tick)?,
             t: c.number(t)?,
-            leader_box: c.whole(leader)?,
-            centroid_mean_dist: c.number(centroid)?,
-            lure_mean_dist: c.number(lure)?,
-            bumps: c.whole(bumps)?,
-            checks: c.whole(checks)?,
+            row: RaceRow {
+                leader_box: c.whole(leader)?,
+                centroid_mean_dist: c.number(centroid)?,
+                lure_mean_dist: c.number(lure)?,
+                bumps: c.whole(bumps)?,
+                checks: c.whole(checks)?,
+            },
         })
     }
 }
 
-/// One bump or check (`events.csv`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct EventRow {
-    /// Tick.
-    pub tick: u64,
-    /// Race time, s.
-    pub t: f64,
-    /// Bump or check.
-    pub kind: EventKind,
-    /// The runner (a bump: the lower box of the two).
-    pub box_a: usize,
-    /// The other runner of a bump.
-    pub box_b: Option<usize>,
-    /// Where, m.
-    pub position: DVec2,
-    /// Distance run by `box_a`, m.
-    pub distance: f64,
-    /// Track section name.
-    pub section: String,
-}
-
-impl Row for EventRow {
+/// One bump or check (`events.csv`): the event as the race logged it.
+impl Row for CongestionEvent {
     const FILE: &'static str = EVENTS_FILE;
     type Columns = [usize; EVENT_COLUMNS.len()];
 
@@ -260,7 +210,7 @@ impl Row for EventRow {
     }
 
     fn parse(c: &Cells, columns: &Self::Columns) -> Result<Self, SimError> {
-        let [tick, t, kind, box_a, box_b, x, y, distance, section] = *columns;
+        let [tick, t, kind, box_a, box_b, x, y, distance, sec] = *columns;
         let name = c.text(kind)?;
         let kind = [EventKind::Bump, EventKind::Check]
             .into_iter()
@@ -268,13 +218,13 @@ impl Row for EventRow {
             .ok_or_else(|| c.error(kind, &format!("`{name}` is not an event kind")))?;
         Ok(Self {
             tick: c.whole(tick)?,
-            t: c.number(t)?,
+            time: c.number(t)?,
             kind,
             box_a: c.whole(box_a)?,
             box_b: c.optional_whole(box_b)?,
             position: c.vec2(x, y)?,
             distance: c.number(distance)?,
-            section: c.text(section)?.to_string(),
+            section: section(c, sec)?,
         })
     }
 }

@@ -7,8 +7,8 @@ use super::frames::{RenderOptions, Replay};
 use super::scene::RunnerPose;
 use crate::error::SimError;
 use crate::output::OutputDir;
-use crate::race_folder::{EventRow, LureRow, Rows, RunnerRow, read_scenario};
-use crate::sim::components::EventKind;
+use crate::race_folder::{LureRecord, Rows, RunnerRecord, read_scenario};
+use crate::sim::components::{CongestionEvent, EventKind};
 use glam::DVec2;
 use std::collections::HashMap;
 use std::path::Path;
@@ -16,7 +16,7 @@ use std::path::Path;
 /// The bumps of `events.csv` by tick (events are few: read them all).
 fn bumps_by_tick(dir: &Path) -> Result<HashMap<u64, Vec<DVec2>>, SimError> {
     let mut bumps: HashMap<u64, Vec<DVec2>> = HashMap::new();
-    for event in Rows::<EventRow>::open(dir)? {
+    for event in Rows::<CongestionEvent>::open(dir)? {
         let event = event?;
         if event.kind == EventKind::Bump {
             bumps.entry(event.tick).or_default().push(event.position);
@@ -25,7 +25,7 @@ fn bumps_by_tick(dir: &Path) -> Result<HashMap<u64, Vec<DVec2>>, SimError> {
     Ok(bumps)
 }
 
-fn pose(row: &RunnerRow) -> RunnerPose {
+fn pose(row: &RunnerRecord) -> RunnerPose {
     RunnerPose {
         box_number: row.box_number,
         position: row.position,
@@ -40,8 +40,8 @@ fn pose(row: &RunnerRow) -> RunnerPose {
 pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError> {
     let scenario = read_scenario(dir)?;
     let count = scenario.runners.count;
-    let mut runners = Rows::<RunnerRow>::open(dir)?;
-    let mut lure = Rows::<LureRow>::open(dir)?;
+    let mut runners = Rows::<RunnerRecord>::open(dir)?;
+    let mut lure = Rows::<LureRecord>::open(dir)?;
     let mut bumps = bumps_by_tick(dir)?;
     let expected = scenario.simulation.time_limit;
     let out = OutputDir::prepare(dir, true)?;
