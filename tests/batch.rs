@@ -6,13 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 mod common;
-use common::bin;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("batch", name)
-}
-
-const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
+use common::{DEFAULT, bin, scratch};
 
 /// A short race (100 m) so debug-build tests stay quick.
 fn short_scenario(dir: &Path) -> PathBuf {

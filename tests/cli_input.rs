@@ -2,17 +2,11 @@
 //! message naming the file, the field (with line:column where known) and the
 //! allowed range; nothing is written.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
 mod common;
-use common::bin;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("cli", name)
-}
-
-const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
+use common::{DEFAULT, bin, scratch};
 
 fn run_track(scenario: &Path, out: &Path) -> Output {
     bin()

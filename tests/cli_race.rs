@@ -1,16 +1,8 @@
 //! `greyhound-sim race` as a user runs it: the result table, the files, the
 //! seed flag, and bad input (exit code 2, nothing written).
 
-use std::path::PathBuf;
-
 mod common;
-use common::bin;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("cli-race", name)
-}
-
-const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
+use common::{DEFAULT, bin, scratch};
 
 #[test]
 fn race_prints_the_table_and_writes_every_file() {

@@ -1,17 +1,13 @@
 //! `greyhound-sim validate`: passes on the default scenario, fails (exit 1,
 //! rows named) on runners far faster than the paper's.
 
-use std::process::Command;
-
-const DEFAULT: &str = include_str!("../assets/scenarios/meadows-525.toml");
+mod common;
+use common::{DEFAULT, bin, scratch};
 
 #[test]
 fn validate_passes_the_default_and_fails_a_25_mps_field() {
-    let bin = env!("CARGO_BIN_EXE_greyhound-sim");
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-validate-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let o = Command::new(bin)
+    let dir = scratch("validate");
+    let o = bin()
         .args(["validate", "--races", "5", "--out"])
         .arg(dir.join("ok"))
         .output()
@@ -33,7 +29,7 @@ fn validate_passes_the_default_and_fails_a_25_mps_field() {
     let fast = DEFAULT.replacen(line, "top_speed = { mean = 25.0, sd = 0.0, min = 25.0, max = 25.0 }", 1);
     let file = dir.join("fast.toml");
     std::fs::write(&file, fast).unwrap();
-    let o = Command::new(bin)
+    let o = bin()
         .args(["validate", "--races", "3", "--scenario"])
         .arg(&file)
         .arg("--out")
@@ -46,7 +42,7 @@ fn validate_passes_the_default_and_fails_a_25_mps_field() {
     let md = std::fs::read_to_string(dir.join("fast/validation.md")).unwrap();
     assert!(md.contains("| FAIL |"));
     // Bad input is exit 2.
-    let o = Command::new(bin).args(["validate", "--races", "0"]).output().unwrap();
+    let o = bin().args(["validate", "--races", "0"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     std::fs::remove_dir_all(dir).unwrap();
 }

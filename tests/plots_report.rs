@@ -2,15 +2,11 @@
 //! identical bytes when drawn twice, and a report that opens in headless
 //! Chromium with all its images and no script errors.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 mod common;
-use common::bin;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_path("plots", name)
-}
+use common::{bin, scratch};
 
 fn race(dir: &Path, extra: &[&str]) {
     let o = bin()

@@ -7,13 +7,10 @@ use greyhound_sim::race_files::{run_with_files, write_scenario};
 use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario, parse_str};
 use greyhound_sim::sim::components::{Kinematics, Runner};
 use greyhound_sim::sim::{Race, VelocityFactor};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 mod common;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_path("race", name)
-}
+use common::scratch;
 
 fn default_scenario() -> Scenario {
     parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).unwrap()
@@ -130,11 +127,7 @@ fn output_columns_ticks_and_summary() {
 
 #[test]
 fn a_crowded_start_records_bumps() {
-    // Boxes packed tight and angled hard at the rail, weak avoidance: the field collides.
-    let mut s = default_scenario();
-    s.boxes.spacing = 0.72;
-    s.boxes.angle = 20.0;
-    s.model.avoidance_gain = 0.2;
+    let s = common::crowded_start();
     let dir = scratch("crowded");
     run_into(Race::new(&s), &s, &dir).unwrap();
     let events = read(&dir, "events.csv");

@@ -10,11 +10,7 @@ use greyhound_sim::render::{GOLDEN_SIZE, golden_frame, padded_row_bytes, unpad_r
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::bin;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("render", name)
-}
+use common::{bin, scratch};
 
 /// Mean and max absolute difference per channel value (0-255).
 fn difference(a: &[u8], b: &[u8]) -> (f64, u8) {

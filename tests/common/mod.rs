@@ -1,6 +1,7 @@
-//! Helpers shared by the integration tests: the binary under test and
-//! per-test scratch folders under the system temp dir (one per test name
-//! and process, so parallel tests and repeated runs never share one).
+//! Helpers shared by the integration tests: the binary under test,
+//! per-test scratch folders under the system temp dir (one per test file,
+//! test name and process, so parallel tests and repeated runs never share
+//! one), the default scenario's text and the crowded-start scenario.
 
 #![allow(dead_code)] // each test file uses its own subset
 
@@ -22,18 +23,31 @@ pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
 }
 
-/// A fresh, empty scratch folder `greyhound-sim-<area>-<name>-<pid>`.
-pub fn scratch(area: &str, name: &str) -> PathBuf {
-    let dir = scratch_path(area, name);
+/// A fresh, empty scratch folder `greyhound-sim-<test file>-<name>-<pid>`
+/// (a command may write into it: an empty output folder needs no `--force`).
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "greyhound-sim-{}-{name}-{}",
+        env!("CARGO_CRATE_NAME"),
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
-/// The same path with nothing there yet, for a command that creates it.
-pub fn scratch_path(area: &str, name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("greyhound-sim-{area}-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// The default scenario file's text, as shipped (the binary's embedded
+/// default is checked against it).
+pub const DEFAULT: &str = include_str!("../../assets/scenarios/meadows-525.toml");
+
+/// The default race with a crowded start: boxes packed tight and angled
+/// hard at the rail, weak avoidance, so the field bumps.
+pub fn crowded_start() -> greyhound_sim::scenario::Scenario {
+    let mut s = greyhound_sim::scenario::parse_str(DEFAULT, "crowded start").unwrap();
+    s.boxes.spacing = 0.72;
+    s.boxes.angle = 20.0;
+    s.model.avoidance_gain = 0.2;
+    s
 }
 
 /// The box number of the winner in a race's `summary.json`.
