@@ -138,7 +138,7 @@ fn a_crowded_start_records_bumps() {
         let f: Vec<&str> = b.split(',').collect();
         let (a, c): (usize, usize) = (f[3].parse().unwrap(), f[4].parse().unwrap());
         assert!(a < c);
-        assert!(["home_straight", "first_bend", "back_straight", "second_bend"].contains(&f[8]));
+        assert!(greyhound_sim::track::SECTION_NAMES.contains(&f[8]));
     }
     // A contact counts once: no pair bumps on two consecutive ticks.
     let keyed: Vec<(u64, &str, &str)> = bumps

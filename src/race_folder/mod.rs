@@ -7,7 +7,7 @@
 //! [`Rows`] streams one file row by row (the replay, whose memory should
 //! not grow with the race). Columns are found by the writer's names, the
 //! factor columns of `runners.csv` by its header, and every malformed row
-//! is an [`InputError`](crate::error::InputError) (exit 2) naming the
+//! is an [`InputError`] (exit 2) naming the
 //! file, the line and the column.
 
 mod csv;
