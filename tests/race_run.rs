@@ -5,15 +5,12 @@ use glam::DVec2;
 use greyhound_sim::output::OutputDir;
 use greyhound_sim::race_files::{run_with_files, write_scenario};
 use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario, parse_str};
-use greyhound_sim::sim::components::Runner;
 use greyhound_sim::sim::Race;
-use std::path::{Path, PathBuf};
+use greyhound_sim::sim::components::Runner;
+use std::path::Path;
 
 mod common;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_path("race", name)
-}
+use common::scratch;
 
 fn default_scenario() -> Scenario {
     parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).unwrap()
@@ -64,7 +61,7 @@ fn output_columns_ticks_and_summary() {
         "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished,\
          stride_x,stride_y,lure_sight_x,lure_sight_y,steering_x,steering_y,avoidance_x,avoidance_y,\
          camber_x,camber_y,rail_avoidance_x,rail_avoidance_y,surface_x,surface_y,\
-         rail_offset_habit_x,rail_offset_habit_y"
+         rail_offset_habit_x,rail_offset_habit_y,limits_x,limits_y,rails_x,rails_y"
     );
     assert_eq!(
         read(&dir, "lure.csv").lines().next().unwrap(),
@@ -130,11 +127,7 @@ fn output_columns_ticks_and_summary() {
 
 #[test]
 fn a_crowded_start_records_bumps() {
-    // Boxes packed tight and angled hard at the rail, weak avoidance: the field collides.
-    let mut s = default_scenario();
-    s.boxes.spacing = 0.72;
-    s.boxes.angle = 20.0;
-    s.model.avoidance_gain = 0.2;
+    let s = common::crowded_start();
     let dir = scratch("crowded");
     run_into(Race::new(&s), &s, &dir).unwrap();
     let events = read(&dir, "events.csv");
@@ -145,7 +138,7 @@ fn a_crowded_start_records_bumps() {
         let f: Vec<&str> = b.split(',').collect();
         let (a, c): (usize, usize) = (f[3].parse().unwrap(), f[4].parse().unwrap());
         assert!(a < c);
-        assert!(["home_straight", "first_bend", "back_straight", "second_bend"].contains(&f[8]));
+        assert!(greyhound_sim::track::SECTION_NAMES.contains(&f[8]));
     }
     // A contact counts once: no pair bumps on two consecutive ticks.
     let keyed: Vec<(u64, &str, &str)> = bumps
@@ -257,7 +250,14 @@ fn a_non_finite_factor_stops_the_race_and_is_named() {
     assert!(summary["error"].as_str().unwrap().contains("faulty"));
     // The files written so far are kept, with the custom factor's columns.
     let runners = read(&dir, "runners.csv");
-    assert!(runners.lines().next().unwrap().ends_with(",faulty_x,faulty_y"));
+    // User factors come after the built-in ones, the corrections last.
+    assert!(
+        runners
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with(",rail_offset_habit_y,faulty_x,faulty_y,limits_x,limits_y,rails_x,rails_y")
+    );
     assert_eq!(runners.lines().count(), 1 + 8 * 200);
     std::fs::remove_dir_all(dir).unwrap();
 }
@@ -333,7 +333,8 @@ fn an_unordered_conflicting_pair_fails_to_build() {
     // the executor, so the schedule refuses to build.
     let s = default_scenario();
     let mut race = Race::new(&s);
-    race.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b)).unwrap();
+    race.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b))
+        .unwrap();
     let err = race.step().unwrap_err().to_string();
     assert!(err.contains("schedule does not build"), "{err}");
     // Ordered, the same pair is fine.

@@ -9,8 +9,8 @@
 //! Pairs are only ever formed within a heat.
 
 use super::components::{
-    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Heat, Kinematics, RaceClock, RaceLogs,
-    RaceProgress, Runner, TrackEntity, TrackGeometry,
+    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Heat, Kinematics, RaceClock, RaceLogs, RaceProgress,
+    Runner, TrackEntity, TrackGeometry,
 };
 use super::field::ByHeat;
 use bevy_ecs::prelude::*;
@@ -33,7 +33,17 @@ pub fn detect_contacts(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<(&Heat, &BoxNumber, &Character, &Kinematics, &RaceProgress, &mut Congestion), With<Runner>>,
+    mut runners: Query<
+        (
+            &Heat,
+            &BoxNumber,
+            &Character,
+            &Kinematics,
+            &RaceProgress,
+            &mut Congestion,
+        ),
+        With<Runner>,
+    >,
     mut scratch: Local<ContactScratch>,
 ) {
     let sections = track.track.sections();

@@ -86,7 +86,6 @@ impl<T: Copy> ByHeat<T> {
 }
 
 impl<T> ByHeat<T> {
-
     /// The entries of heat `heat`, in box order.
     pub fn heat(&self, heat: usize) -> &[T] {
         self.ranges.get(heat).map_or(&[], |r| &self.entries[r.clone()])

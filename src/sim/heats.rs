@@ -87,13 +87,13 @@ impl Heats {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
     use crate::sim::Race;
     use crate::sim::components::{Heat, RaceClock};
     use crate::track::Track;
     use bevy_ecs::prelude::*;
-    use std::sync::Arc;
-    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
     use glam::DVec2;
+    use std::sync::Arc;
 
     /// The default race with a crowded start, so that heats bump and check.
     fn crowded() -> Scenario {

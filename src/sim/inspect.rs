@@ -7,6 +7,9 @@
 //! the integrator's corrections) are read from the one
 //! [`FactorRegistry`], under their column names: registering a factor is
 //! all it takes to inspect it.
+//!
+//! [`watch`] gives the few kinematic columns of `inspect --watch` as typed
+//! [`WatchRow`]s, read from the components themselves.
 
 use super::components::{
     BoxNumber, Braking, Character, Congestion, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Running,
@@ -100,18 +103,17 @@ pub enum EntitySelector {
     All,
 }
 
-/// Every inspectable component of the selected entities of `world`, as
-/// JSON objects labelled `box:N` or `lure`, in box order then the lure
-/// (see [`Race::inspect`](super::Race::inspect)).
-pub fn inspect(world: &mut World, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
-    let registry = world.resource::<InspectRegistry>().clone();
-    let factors = world.resource::<FactorRegistry>().clone();
-    let sections: Vec<&'static str> = {
-        let mut q = world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
-        q.single(world)
-            .map(|t| t.track.sections().iter().map(|s| s.name).collect())
-            .unwrap_or_default()
-    };
+/// The names of the track's sections, by index (empty without a track).
+fn section_names(world: &mut World) -> Vec<&'static str> {
+    let mut q = world.query_filtered::<&TrackGeometry, With<TrackEntity>>();
+    q.single(world)
+        .map(|t| t.track.sections().iter().map(|s| s.name).collect())
+        .unwrap_or_default()
+}
+
+/// The selected entities, labelled `box:N` or `lure`, in box order then the
+/// lure.
+fn chosen(world: &mut World, selector: EntitySelector) -> Vec<(String, Entity)> {
     let mut runners: Vec<(usize, Entity)> = world
         .query_filtered::<(Entity, &BoxNumber), With<Runner>>()
         .iter(world)
@@ -133,8 +135,18 @@ pub fn inspect(world: &mut World, selector: EntitySelector) -> Vec<(String, serd
             chosen.extend(lure.iter().map(|&e| ("lure".to_string(), e)));
         }
     }
-    let clock = *world.resource::<RaceClock>();
     chosen
+}
+
+/// Every inspectable component of the selected entities of `world`, as
+/// JSON objects labelled `box:N` or `lure`, in box order then the lure
+/// (see [`Race::inspect`](super::Race::inspect)).
+pub fn inspect(world: &mut World, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
+    let registry = world.resource::<InspectRegistry>().clone();
+    let factors = world.resource::<FactorRegistry>().clone();
+    let sections = section_names(world);
+    let clock = *world.resource::<RaceClock>();
+    chosen(world, selector)
         .into_iter()
         .map(|(label, e)| {
             let entity = world.entity(e);
@@ -156,4 +168,94 @@ pub fn inspect(world: &mut World, selector: EntitySelector) -> Vec<(String, serd
             (label, serde_json::Value::Object(map))
         })
         .collect()
+}
+
+/// One [`WatchRow`] per selected entity of `world` at this tick (what
+/// `greyhound-sim inspect --watch` prints), in the order of [`inspect`].
+pub fn watch(world: &mut World, selector: EntitySelector) -> Vec<WatchRow> {
+    let sections = section_names(world);
+    let clock = *world.resource::<RaceClock>();
+    chosen(world, selector)
+        .into_iter()
+        .filter_map(|(entity, e)| {
+            let e = world.entity(e);
+            let row = |position, speed, distance| WatchRow {
+                tick: clock.tick,
+                t: clock.time,
+                entity: entity.clone(),
+                position,
+                speed,
+                heading: None,
+                yaw_rate: None,
+                distance,
+                rail_offset: None,
+                section: None,
+            };
+            if let (Some(k), Some(p)) = (e.get::<Kinematics>(), e.get::<RaceProgress>()) {
+                Some(WatchRow {
+                    heading: Some(k.heading),
+                    yaw_rate: Some(k.yaw_rate),
+                    rail_offset: Some(p.rail_offset),
+                    section: Some(sections.get(p.section).copied().unwrap_or("")),
+                    ..row(k.position, k.speed, p.distance)
+                })
+            } else {
+                e.get::<LureState>().map(|l| row(l.position, l.speed, l.distance))
+            }
+        })
+        .collect()
+}
+
+/// One entity at one tick, as `inspect --watch` prints it: a CSV row under
+/// [`WatchRow::HEADER`]. A field the entity does not have (the lure has no
+/// heading, yaw rate, rail offset or section) is `None`, written `null` as
+/// in `inspect --json`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WatchRow {
+    /// Tick.
+    pub tick: u64,
+    /// Race time, s.
+    pub t: f64,
+    /// `box:N` or `lure`.
+    pub entity: String,
+    /// Position, m.
+    pub position: glam::DVec2,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Heading, rad.
+    pub heading: Option<f64>,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: Option<f64>,
+    /// Distance run (the lure: along its path), m.
+    pub distance: f64,
+    /// Lateral offset from the inside rail, m.
+    pub rail_offset: Option<f64>,
+    /// Track section name.
+    pub section: Option<&'static str>,
+}
+
+impl WatchRow {
+    /// The header line of the rows.
+    pub const HEADER: &'static str = "tick,t,entity,x,y,speed,heading,yaw_rate,distance,rail_offset,section";
+}
+
+impl std::fmt::Display for WatchRow {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let opt = |v: Option<f64>| v.map_or("null".to_string(), |v| format!("{v:.6}"));
+        write!(
+            f,
+            "{},{:.4},{},{:.6},{:.6},{:.6},{},{},{:.6},{},{}",
+            self.tick,
+            self.t,
+            self.entity,
+            self.position.x,
+            self.position.y,
+            self.speed,
+            opt(self.heading),
+            opt(self.yaw_rate),
+            self.distance,
+            opt(self.rail_offset),
+            self.section.unwrap_or("null")
+        )
+    }
 }

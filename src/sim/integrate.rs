@@ -103,13 +103,16 @@ impl RuntimeFault {
     }
 }
 
+/// A runner still in its box.
+type InBox = (With<Runner>, Without<Running>);
+
 /// Starts the runners whose reaction time has passed by the start of this
 /// tick: the boxes open at t = 0 and a runner leaves `reaction_time` later,
 /// so its first step is the first tick that begins at or after that time.
 pub fn start_runners(
     clock: Res<RaceClock>,
     mut commands: Commands,
-    mut runners: Query<(Entity, &Character, &mut Kinematics), (With<Runner>, Without<Running>)>,
+    mut runners: Query<(Entity, &Character, &mut Kinematics), InBox>,
 ) {
     let tick_start = (clock.tick - 1) as f64 * clock.dt;
     for (entity, Character(c), mut k) in &mut runners {
@@ -181,7 +184,12 @@ pub fn euler_step(
     for (heat, Character(c), progress, mut k, mut landing) in &mut runners {
         let position = k.position + k.velocity * clock.dt;
         let Some((coord, track_direction)) = line.project_near(position, progress.s) else {
-            fault.report(clock.tick, heat.0, c.box_number, format!("left the track at {position}"));
+            fault.report(
+                clock.tick,
+                heat.0,
+                c.box_number,
+                format!("left the track at {position}"),
+            );
             continue;
         };
         k.position = position;
@@ -195,16 +203,7 @@ pub fn euler_step(
 pub fn solid_rails(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut runners: Query<
-        (
-            &Character,
-            &TickStart,
-            &mut Kinematics,
-            &mut Landing,
-            &mut RailsChange,
-        ),
-        With<Running>,
-    >,
+    mut runners: Query<(&Character, &TickStart, &mut Kinematics, &mut Landing, &mut RailsChange), With<Running>>,
 ) {
     let line = track.track.line();
     let width = track.track.width();
@@ -290,7 +289,12 @@ mod tests {
             for (r, v0) in snap.runners.iter().zip(&mut before) {
                 let sum: DVec2 = *v0 + r.factors.iter().copied().sum::<DVec2>();
                 let gap = (sum - r.velocity).length();
-                assert!(gap < 1e-9, "tick {} box {}: columns miss by {gap} m/s", snap.tick, r.box_number);
+                assert!(
+                    gap < 1e-9,
+                    "tick {} box {}: columns miss by {gap} m/s",
+                    snap.tick,
+                    r.box_number
+                );
                 limited += usize::from(r.factors[limits].length() > 1e-9);
                 railed += usize::from(r.factors[rails].length() > 1e-9);
                 *v0 = r.velocity;

@@ -170,7 +170,10 @@ impl Race {
 
     /// Makes component `C` inspectable under `name` (see [`Race::inspect`]);
     /// a name already registered is refused.
-    pub fn register_inspect<C: Component + serde::Serialize>(&mut self, name: &'static str) -> Result<&mut Self, SimError> {
+    pub fn register_inspect<C: Component + serde::Serialize>(
+        &mut self,
+        name: &'static str,
+    ) -> Result<&mut Self, SimError> {
         let taken = self.world.resource::<FactorRegistry>().names().any(|n| n == name);
         if taken {
             return Err(SimError::Runtime(format!("`{name}` is the name of a factor column")));
@@ -186,6 +189,13 @@ impl Race {
     /// objects labelled `box:N` or `lure`, in box order then the lure.
     pub fn inspect(&mut self, selector: EntitySelector) -> Vec<(String, serde_json::Value)> {
         inspect::inspect(&mut self.world, selector)
+    }
+
+    /// One [`WatchRow`](inspect::WatchRow) per selected entity at this tick
+    /// (what `greyhound-sim inspect --watch` prints), in the order of
+    /// [`Race::inspect`].
+    pub fn watch(&mut self, selector: EntitySelector) -> Vec<inspect::WatchRow> {
+        inspect::watch(&mut self.world, selector)
     }
 
     /// Ticks completed so far.

@@ -131,11 +131,8 @@ pub fn snapshot(world: &mut World) {
         row.section = sections.get(p.section).map_or("", |s| s.name);
         row.finished = p.finish_time.is_some();
         row.factors.clear();
-        row.factors.extend(
-            registry
-                .columns()
-                .map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)),
-        );
+        row.factors
+            .extend(registry.columns().map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)));
     }
     let lure = world
         .query_filtered::<&LureState, With<Lure>>()
@@ -193,5 +190,35 @@ pub trait Recorder {
     /// files written so far are kept).
     fn finish(&mut self) -> Result<(), crate::error::SimError> {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+    use crate::sim::Race;
+
+    #[test]
+    fn the_pack_figure_moves_no_faster_than_the_runners() {
+        let s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
+        let mut race = Race::new(&s);
+        let mut last = race.snapshot().race.centroid_mean_dist;
+        let mut largest_jump: f64 = 0.0;
+        while race.step().expect("the race runs") {
+            let snap = race.snapshot();
+            let now = snap.race.centroid_mean_dist;
+            // Each runner moves at most v·dt and so does the centroid: a
+            // runner's distance from it changes by at most 2·v_max·dt.
+            let v_max = snap.runners.iter().map(|r| r.speed).fold(0.0, f64::max);
+            let bound = 2.0 * v_max * s.simulation.dt + 1e-9;
+            assert!(
+                (now - last).abs() <= bound,
+                "tick {}: {last} -> {now} m (bound {bound} m)",
+                snap.tick
+            );
+            largest_jump = largest_jump.max((now - last).abs());
+            last = now;
+        }
+        assert!(largest_jump > 0.0, "the figure never moved");
     }
 }

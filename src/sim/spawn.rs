@@ -7,9 +7,9 @@ use super::components::*;
 use super::factor::FactorRegistry;
 use super::factors::RailNeighbourhood;
 use super::inspect::InspectRegistry;
+use super::integrate::{LimitsChange, RailsChange, RuntimeFault};
 use super::lure;
 use super::record::{SnapshotEveryTick, TickSnapshot};
-use super::integrate::{LimitsChange, RailsChange, RuntimeFault};
 use crate::scenario::{Scenario, resolve_runners};
 use crate::track::{RaceLayout, Track};
 use bevy_ecs::prelude::*;
@@ -71,11 +71,7 @@ fn spawn_heat(
     reference_speed: f64,
 ) {
     for b in &layout.boxes {
-        world.spawn((
-            StartBoxEntity,
-            heat,
-            StartBoxState { geometry: *b },
-        ));
+        world.spawn((StartBoxEntity, heat, StartBoxState { geometry: *b }));
     }
     let characters = resolve_runners(scenario);
     let pace = characters.iter().map(|c| c.top_speed).sum::<f64>() / characters.len().max(1) as f64;

@@ -31,8 +31,8 @@
 //! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
 
 use crate::sim::components::{Braking, Character, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
-use crate::sim::tolerance::{OFFSET2_MIN, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
 use crate::sim::factor::velocity_factor;
+use crate::sim::tolerance::{OFFSET2_MIN, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 use parry2d::math::Pose;

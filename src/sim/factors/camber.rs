@@ -12,7 +12,7 @@
 //! [`ModelSpec::camber_gain`]: crate::scenario::ModelSpec::camber_gain
 
 use super::{G, drag_constant};
-use crate::sim::components::{RaceClock, Character, Kinematics, RaceParams, Running, Senses};
+use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use glam::DVec2;

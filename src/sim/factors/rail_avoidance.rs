@@ -20,7 +20,7 @@
 //!
 //! [`ModelSpec::rail_radius`]: crate::scenario::ModelSpec::rail_radius
 
-use crate::sim::components::{RaceClock, Kinematics, RaceParams, RaceProgress, Running, TrackEntity, TrackGeometry};
+use crate::sim::components::{Kinematics, RaceClock, RaceParams, RaceProgress, Running, TrackEntity, TrackGeometry};
 use crate::sim::factor::velocity_factor;
 use crate::sim::tolerance::RAIL_DISTANCE2_MIN;
 use bevy_ecs::prelude::*;

@@ -14,7 +14,7 @@
 //! [`ModelSpec::rail_offset_min`]: crate::scenario::ModelSpec::rail_offset_min
 //! [`ModelSpec::rail_offset_scale`]: crate::scenario::ModelSpec::rail_offset_scale
 
-use crate::sim::components::{RaceClock, Character, RaceParams, RaceProgress, Running, Senses};
+use crate::sim::components::{Character, RaceClock, RaceParams, RaceProgress, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 
@@ -34,15 +34,7 @@ pub fn wanted_offset(body_radius: f64, habit: f64, lure_distance: f64, min: f64,
 pub fn rail_offset_habit(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<
-        (
-            &Character,
-            &RaceProgress,
-            &Senses,
-            &mut RailOffsetHabitFactor,
-        ),
-        With<Running>,
-    >,
+    mut runners: Query<(&Character, &RaceProgress, &Senses, &mut RailOffsetHabitFactor), With<Running>>,
 ) {
     let m = &params.model;
     for (Character(c), progress, senses, mut f) in &mut runners {

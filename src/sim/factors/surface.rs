@@ -12,7 +12,7 @@
 //!
 //! [`ModelSpec::stride_frequency`]: crate::scenario::ModelSpec::stride_frequency
 
-use crate::sim::components::{RaceClock, Character, Kinematics, RaceParams, Running, Senses, StrideRng};
+use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Running, Senses, StrideRng};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 use rand_distr::{Distribution, StandardNormal};
