@@ -23,6 +23,18 @@ pub fn load_file(path: &Path) -> Result<Scenario, InputError> {
     parse_str(&text, &label)
 }
 
+/// The default race with a crowded start: boxes packed tight (0.72 m
+/// apart) and angled 20° at the rail, and weak avoidance (gain 0.2), so the
+/// field bumps from the first strides. The one copy of the scenario that
+/// the tests of the congestion detectors and the heats use.
+pub fn crowded_start() -> Scenario {
+    let mut s = parse_str(DEFAULT_SCENARIO_TOML, "crowded start").expect("the embedded default is valid");
+    s.boxes.spacing = 0.72;
+    s.boxes.angle = 20.0;
+    s.model.avoidance_gain = 0.2;
+    s
+}
+
 /// Parses and validates scenario `text`; `file` names it in errors.
 pub fn parse_str(text: &str, file: &str) -> Result<Scenario, InputError> {
     let scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, file, &e))?;

@@ -23,7 +23,7 @@ mod render;
 mod runners;
 mod validate;
 
-pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, load_file, parse_str};
+pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runners::{RunnerCharacter, resolve_runners};

@@ -87,7 +87,7 @@ impl Heats {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+    use crate::scenario::Scenario;
     use crate::sim::Race;
     use crate::sim::components::{Heat, RaceClock};
     use crate::track::Track;
@@ -95,13 +95,8 @@ mod tests {
     use glam::DVec2;
     use std::sync::Arc;
 
-    /// The default race with a crowded start, so that heats bump and check.
     fn crowded() -> Scenario {
-        let mut s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
-        s.boxes.spacing = 0.72;
-        s.boxes.angle = 20.0;
-        s.model.avoidance_gain = 0.2;
-        s
+        crate::scenario::crowded_start()
     }
 
     fn alone(s: &Scenario, track: &Arc<Track>, seed: u64) -> RaceOutcome {

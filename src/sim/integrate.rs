@@ -310,10 +310,7 @@ mod tests {
         assert!(limited > 0, "the limits never acted");
         // A crowded start pushes runners into the rail: the rails column
         // is exercised too.
-        let mut crowded = s.clone();
-        crowded.boxes.spacing = 0.72;
-        crowded.boxes.angle = 20.0;
-        crowded.model.avoidance_gain = 0.2;
+        let mut crowded = crate::scenario::crowded_start();
         crowded.model.rail_gain = 0.5;
         let (_, railed) = columns_add_up(Race::new(&crowded));
         assert!(railed > 0, "no runner met the rails");

@@ -43,11 +43,7 @@ pub const DEFAULT: &str = include_str!("../../assets/scenarios/meadows-525.toml"
 /// The default race with a crowded start: boxes packed tight and angled
 /// hard at the rail, weak avoidance, so the field bumps.
 pub fn crowded_start() -> greyhound_sim::scenario::Scenario {
-    let mut s = greyhound_sim::scenario::parse_str(DEFAULT, "crowded start").unwrap();
-    s.boxes.spacing = 0.72;
-    s.boxes.angle = 20.0;
-    s.model.avoidance_gain = 0.2;
-    s
+    greyhound_sim::scenario::crowded_start()
 }
 
 /// The box number of the winner in a race's `summary.json`.
