@@ -7,8 +7,10 @@
 //! - `ci`: the same as `test`.
 //! - `golden`: regenerate `tests/golden/frame.png`, the reference of the
 //!   golden-image test (never done by the test itself).
-//! - `bench [--races N]`: the speed and scale benchmarks with their targets
-//!   (see `bench.rs`).
+//! - `bench [--races N] [--baseline EXE] [--skip-criterion]`: the speed and
+//!   scale benchmarks with their targets; with `--baseline`, also a
+//!   side-by-side comparison of the current release build with another build
+//!   of `greyhound-sim` (see `bench.rs`).
 
 mod bench;
 
@@ -26,11 +28,13 @@ fn main() -> ExitCode {
         Some("golden") => cargo(&["run", "--example", "write_golden", "--", "tests/golden/frame.png"]),
         Some("-h" | "--help") | None => {
             println!(
-                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] criterion race_525, a timed release race with files, batch throughput, scaling and memory against the targets\n  golden regenerate the golden-image reference tests/golden/frame.png"
+                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] [--baseline EXE] [--skip-criterion]\n         criterion race_525 (unless --skip-criterion), a timed release race with files, batch throughput,\n         scaling and memory against the targets; with --baseline EXE (another greyhound-sim build) also\n         3 alternating rounds of the all-core batch of each build (median wall, races/s, CPU per race,\n         current/baseline) and, with valgrind on PATH, their instruction counts\n  golden regenerate the golden-image reference tests/golden/frame.png"
             );
             Ok(())
         }
-        Some(other) => Err(format!("unknown xtask command `{other}` (expected test or ci)")),
+        Some(other) => Err(format!(
+            "unknown xtask command `{other}` (expected test, ci, bench or golden)"
+        )),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
