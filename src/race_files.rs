@@ -23,7 +23,7 @@ pub const RUNNERS_FILE: &str = "runners.csv";
 pub const LURE_FILE: &str = "lure.csv";
 /// `race.csv`: one row per recorded tick.
 pub const RACE_FILE: &str = "race.csv";
-/// `events.csv`: one row per bump or check.
+/// `events.csv`: one row per bump, check, crowd or fall.
 pub const EVENTS_FILE: &str = "events.csv";
 /// `summary.json`.
 pub const SUMMARY_FILE: &str = "summary.json";
@@ -51,8 +51,9 @@ pub const RUNNER_COLUMNS: [&str; 14] = [
 ];
 /// The columns of `lure.csv` (m, s, m/s).
 pub const LURE_COLUMNS: [&str; 7] = ["tick", "t", "x", "y", "speed", "distance", "separation"];
-/// The columns of `race.csv` (m, s; `bumps`, `checks` totals so far).
-pub const RACE_COLUMNS: [&str; 7] = [
+/// The columns of `race.csv` (m, s; `bumps`, `checks`, `crowds`, `falls`
+/// totals so far).
+pub const RACE_COLUMNS: [&str; 9] = [
     "tick",
     "t",
     "leader_box",
@@ -60,9 +61,16 @@ pub const RACE_COLUMNS: [&str; 7] = [
     "lure_mean_dist",
     "bumps",
     "checks",
+    "crowds",
+    "falls",
 ];
-/// The columns of `events.csv` (m, s; `box_b` empty for a check).
-pub const EVENT_COLUMNS: [&str; 9] = ["tick", "t", "kind", "box_a", "box_b", "x", "y", "distance", "section"];
+/// The columns of `events.csv` (m, s; `box_b` empty for a check or a fall;
+/// `severity`: a bump's relative normal speed m/s, a check's speed lost m/s
+/// or forced yaw rate rad/s, a crowd's lateral room lacking m, a fall's
+/// speed m/s).
+pub const EVENT_COLUMNS: [&str; 10] = [
+    "tick", "t", "kind", "box_a", "box_b", "x", "y", "distance", "section", "severity",
+];
 /// The endings of a factor's two columns in `runners.csv`: `<factor>_x`,
 /// `<factor>_y`.
 pub const FACTOR_SUFFIXES: [&str; 2] = ["_x", "_y"];
@@ -126,7 +134,7 @@ impl Recorder for RaceFiles {
                 let b = e.box_b.map(|b| b.to_string()).unwrap_or_default();
                 writeln!(
                     w,
-                    "{},{:.4},{},{},{},{:.6},{:.6},{:.6},{}",
+                    "{},{:.4},{},{},{},{:.6},{:.6},{:.6},{},{:.6}",
                     e.tick,
                     e.time,
                     e.kind.name(),
@@ -135,7 +143,8 @@ impl Recorder for RaceFiles {
                     e.position.x,
                     e.position.y,
                     e.distance,
-                    e.section
+                    e.section,
+                    e.severity
                 )?;
             }
             Ok(())
@@ -180,8 +189,8 @@ impl Recorder for RaceFiles {
         put(&mut self.race, |w| {
             writeln!(
                 w,
-                "{tick},{t:.4},{},{:.6},{:.6},{},{}",
-                r.leader_box, r.centroid_mean_dist, r.lure_mean_dist, r.bumps, r.checks
+                "{tick},{t:.4},{},{:.6},{:.6},{},{},{},{}",
+                r.leader_box, r.centroid_mean_dist, r.lure_mean_dist, r.bumps, r.checks, r.crowds, r.falls
             )
         })
     }
@@ -241,6 +250,10 @@ pub struct Summary<'a> {
     pub bumps: u32,
     /// Checks in the race.
     pub checks: u32,
+    /// Crowding episodes in the race.
+    pub crowds: u32,
+    /// Falls in the race.
+    pub falls: u32,
     /// Per-runner results in box order.
     pub runners: &'a [crate::sim::RunnerResult],
 }
@@ -265,6 +278,8 @@ pub fn write_summary(
         all_finished: outcome.all_finished,
         bumps: outcome.runners.iter().map(|r| r.bumps).sum::<u32>() / 2,
         checks: outcome.runners.iter().map(|r| r.checks).sum(),
+        crowds: outcome.runners.iter().map(|r| r.crowds).sum(),
+        falls: outcome.runners.iter().map(|r| u32::from(r.fell)).sum(),
         runners: &outcome.runners,
     };
     out.write_with(SUMMARY_FILE, |w| {
@@ -289,6 +304,7 @@ pub fn resolved_scenario(scenario: &Scenario) -> Scenario {
             rail_offset_habit: Some(c.rail_offset_habit),
             mass: Some(c.mass),
             body_radius: Some(c.body_radius),
+            style: Some(c.style),
         })
         .collect();
     s

@@ -69,11 +69,11 @@ fn output_columns_ticks_and_summary() {
     );
     assert_eq!(
         read(&dir, "race.csv").lines().next().unwrap(),
-        "tick,t,leader_box,centroid_mean_dist,lure_mean_dist,bumps,checks"
+        "tick,t,leader_box,centroid_mean_dist,lure_mean_dist,bumps,checks,crowds,falls"
     );
     assert_eq!(
         read(&dir, "events.csv").lines().next().unwrap(),
-        "tick,t,kind,box_a,box_b,x,y,distance,section"
+        "tick,t,kind,box_a,box_b,x,y,distance,section,severity"
     );
     let summary: serde_json::Value = serde_json::from_str(&read(&dir, "summary.json")).unwrap();
     let ticks = summary["ticks"].as_u64().unwrap();

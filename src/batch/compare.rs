@@ -8,6 +8,7 @@ use super::stats::{Estimate, RunningMean};
 use crate::error::SimError;
 use crate::scenario::Scenario;
 use crate::sim::RaceOutcome;
+use crate::sim::components::EventKind;
 use crate::track::Track;
 use serde::Serialize;
 use std::sync::Arc;
@@ -38,9 +39,9 @@ fn metrics(o: &RaceOutcome, runners: usize, first_bend: Option<usize>) -> Vec<f6
     m.push(o.winner_time_s.unwrap_or(f64::NAN));
     m.push(f64::from(o.runners.iter().map(|r| r.bumps).sum::<u32>() / 2));
     m.push(f64::from(o.runners.iter().map(|r| r.checks).sum::<u32>()));
-    let fb = |k: usize| first_bend.map_or(0, |i| o.runners.iter().map(|r| r.by_section[i][k]).sum::<u32>());
-    m.push(f64::from(fb(0) / 2));
-    m.push(f64::from(fb(1)));
+    let fb = |k: EventKind| first_bend.map_or(0, |i| o.runners.iter().map(|r| r.by_section[i].of(k)).sum::<u32>());
+    m.push(f64::from(fb(EventKind::Bump) / 2));
+    m.push(f64::from(fb(EventKind::Check)));
     m
 }
 

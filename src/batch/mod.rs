@@ -101,13 +101,15 @@ pub fn parse_shard(text: &str) -> Result<(u64, u64), SimError> {
     Ok((i, k))
 }
 
+use crate::sim::components::EventCounts;
+
 fn race_rows(seed: u64, o: &RaceOutcome, sections: &[&'static str]) -> (String, String) {
     let mut results = String::new();
     for r in &o.runners {
         let first_bend = sections
             .iter()
             .position(|s| *s == crate::track::FIRST_BEND)
-            .map_or([0, 0], |i| r.by_section[i]);
+            .map_or(EventCounts::default(), |i| r.by_section[i]);
         results.push_str(&format!(
             "{seed},{},{},{},{:.6},{},{},{:.6},{},{}\n",
             r.box_number,
@@ -117,15 +119,15 @@ fn race_rows(seed: u64, o: &RaceOutcome, sections: &[&'static str]) -> (String, 
             r.bumps,
             r.checks,
             r.max_abs_yaw_rate,
-            first_bend[0],
-            first_bend[1]
+            first_bend.bumps,
+            first_bend.checks
         ));
     }
     let mut by_section = String::new();
     for (i, name) in sections.iter().enumerate() {
         // A bump involves two runners and is counted once for the race.
-        let bumps: u32 = o.runners.iter().map(|r| r.by_section[i][0]).sum::<u32>() / 2;
-        let checks: u32 = o.runners.iter().map(|r| r.by_section[i][1]).sum();
+        let bumps: u32 = o.runners.iter().map(|r| r.by_section[i].bumps).sum::<u32>() / 2;
+        let checks: u32 = o.runners.iter().map(|r| r.by_section[i].checks).sum();
         by_section.push_str(&format!("{seed},{name},{bumps},{checks}\n"));
     }
     (results, by_section)

@@ -80,7 +80,8 @@ fn by_time(p: &PlotInput, right: &Area) -> DrawResult {
         let bin = ((e.time / BIN) as usize).min(hist.len() - 1);
         match e.kind {
             EventKind::Bump => hist[bin].0 += 1,
-            EventKind::Check => hist[bin].1 += 1,
+            // The congestion plot's other kinds come with the contact model.
+            EventKind::Check | EventKind::Crowd | EventKind::Fall => hist[bin].1 += 1,
         }
     }
     let hmax = hist.iter().map(|h| h.0.max(h.1)).max().unwrap_or(0).max(1);

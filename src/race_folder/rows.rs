@@ -185,7 +185,7 @@ impl Row for RaceRecord {
     }
 
     fn parse(c: &Cells, columns: &Self::Columns) -> Result<Self, SimError> {
-        let [tick, t, leader, centroid, lure, bumps, checks] = *columns;
+        let [tick, t, leader, centroid, lure, bumps, checks, crowds, falls] = *columns;
         Ok(Recorded {
             tick: c.whole(tick)?,
             t: c.number(t)?,
@@ -195,12 +195,14 @@ impl Row for RaceRecord {
                 lure_mean_dist: c.number(lure)?,
                 bumps: c.whole(bumps)?,
                 checks: c.whole(checks)?,
+                crowds: c.whole(crowds)?,
+                falls: c.whole(falls)?,
             },
         })
     }
 }
 
-/// One bump or check (`events.csv`): the event as the race logged it.
+/// One bump, check, crowd or fall (`events.csv`): the event as the race logged it.
 impl Row for CongestionEvent {
     const FILE: &'static str = EVENTS_FILE;
     type Columns = [usize; EVENT_COLUMNS.len()];
@@ -210,9 +212,9 @@ impl Row for CongestionEvent {
     }
 
     fn parse(c: &Cells, columns: &Self::Columns) -> Result<Self, SimError> {
-        let [tick, t, kind, box_a, box_b, x, y, distance, sec] = *columns;
+        let [tick, t, kind, box_a, box_b, x, y, distance, sec, severity] = *columns;
         let name = c.text(kind)?;
-        let kind = [EventKind::Bump, EventKind::Check]
+        let kind = EventKind::ALL
             .into_iter()
             .find(|k| k.name() == name)
             .ok_or_else(|| c.error(kind, &format!("`{name}` is not an event kind")))?;
@@ -225,6 +227,7 @@ impl Row for CongestionEvent {
             position: c.vec2(x, y)?,
             distance: c.number(distance)?,
             section: section(c, sec)?,
+            severity: c.number(severity)?,
         })
     }
 }

@@ -192,6 +192,13 @@ pub struct RunnersSpec {
     pub body_radius: Distribution,
     /// Greyhound minimum speed once running, m/s.
     pub min_speed: f64,
+    /// Shares of the running styles the runners are drawn from (each in
+    /// [0, 1], summing to 1). No published share of each style was found
+    /// (REAL-RACES.md); the default, 40 % railers, 35 % middle and 25 %
+    /// wide runners, is this simulator's choice: most runners prefer the
+    /// rail, many do not.
+    #[serde(default)]
+    pub styles: StyleShares,
     /// Per-runner values that replace the drawn ones.
     #[serde(default)]
     pub overrides: Vec<RunnerOverride>,
@@ -218,6 +225,71 @@ pub struct RunnerOverride {
     pub mass: Option<f64>,
     /// Body radius, m.
     pub body_radius: Option<f64>,
+    /// Running style (`railer`, `middle` or `wide`).
+    pub style: Option<RunningStyle>,
+}
+
+/// A runner's preferred line, as the form guides class it (R/M/W).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunningStyle {
+    /// Runs the rail.
+    Railer,
+    /// Runs off the rail, in the middle of the track.
+    Middle,
+    /// Runs wide and holds its line into the bends.
+    Wide,
+}
+
+impl RunningStyle {
+    /// Every style, in the order railer, middle, wide.
+    pub const ALL: [Self; 3] = [Self::Railer, Self::Middle, Self::Wide];
+
+    /// Name used in files (`railer`, `middle`, `wide`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Railer => "railer",
+            Self::Middle => "middle",
+            Self::Wide => "wide",
+        }
+    }
+}
+
+/// The shares of the running styles in a field (each in [0, 1], summing
+/// to 1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StyleShares {
+    /// Share of railers.
+    pub railer: f64,
+    /// Share of middle runners.
+    pub middle: f64,
+    /// Share of wide runners.
+    pub wide: f64,
+}
+
+impl Default for StyleShares {
+    fn default() -> Self {
+        Self {
+            railer: 0.4,
+            middle: 0.35,
+            wide: 0.25,
+        }
+    }
+}
+
+impl StyleShares {
+    /// The style of a uniform draw `u` in [0, 1): railers first, then
+    /// middle, then wide runners.
+    pub fn pick(&self, u: f64) -> RunningStyle {
+        if u < self.railer {
+            RunningStyle::Railer
+        } else if u < self.railer + self.middle {
+            RunningStyle::Middle
+        } else {
+            RunningStyle::Wide
+        }
+    }
 }
 
 /// Which way the lure is off its target separation in a [`LureRule`].

@@ -2,7 +2,7 @@
 //! distributions with the scenario seed, then overridden where the scenario
 //! names a value for that box.
 
-use super::{Distribution, Scenario};
+use super::{Distribution, RunningStyle, Scenario};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rand_distr::{Distribution as _, Normal};
@@ -31,6 +31,8 @@ pub struct RunnerCharacter {
     pub mass: f64,
     /// Collision-circle radius, m.
     pub body_radius: f64,
+    /// Preferred line.
+    pub style: RunningStyle,
 }
 
 /// Draws from `d`: a normal variate, redrawn until it falls in
@@ -69,6 +71,9 @@ pub fn resolve_runners(s: &Scenario) -> Vec<RunnerCharacter> {
                 rail_offset_habit: draw(&r.rail_offset_habit, &mut rng),
                 mass: draw(&r.mass, &mut rng),
                 body_radius: draw(&r.body_radius, &mut rng),
+                // Drawn after the other fields, so adding the styles did not
+                // change any runner's other draws.
+                style: r.styles.pick(rand::RngExt::random::<f64>(&mut rng)),
             };
             if let Some(o) = r.overrides.iter().find(|o| o.box_number == box_number) {
                 if let Some(name) = &o.name {
@@ -86,6 +91,9 @@ pub fn resolve_runners(s: &Scenario) -> Vec<RunnerCharacter> {
                     if let Some(v) = value {
                         *slot = v;
                     }
+                }
+                if let Some(style) = o.style {
+                    c.style = style;
                 }
             }
             c

@@ -229,6 +229,22 @@ fn validate_runners(r: &RunnersSpec, boxes: usize) -> Check {
         r.min_speed,
         Interval::closed_open(0.0, r.top_speed.min, "m/s (below top_speed.min)"),
     )?;
+    let shares = [
+        ("railer", r.styles.railer),
+        ("middle", r.styles.middle),
+        ("wide", r.styles.wide),
+    ];
+    for (name, v) in shares {
+        in_range(&format!("runners.styles.{name}"), v, Interval::closed(0.0, 1.0, ""))?;
+    }
+    let total: f64 = shares.iter().map(|s| s.1).sum();
+    if (total - 1.0).abs() > 1e-6 {
+        return Err(problem(
+            "runners.styles",
+            format!("the shares sum to {}", fmt_num(total)),
+            "railer + middle + wide = 1",
+        ));
+    }
     let mut seen = vec![false; r.count + 1];
     for (i, o) in r.overrides.iter().enumerate() {
         let f = |name: &str| format!("runners.overrides[{i}].{name}");

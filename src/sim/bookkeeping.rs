@@ -106,7 +106,7 @@ pub fn detect_checks(
         } else if drop > m.check_speed_drop && cong.braked >= m.check_braking_share * drop {
             cong.in_check = true;
             cong.checks += 1;
-            cong.by_section[p.section][1] += 1;
+            cong.by_section[p.section].checks += 1;
             checks.push((
                 h.0,
                 CongestionEvent {
@@ -118,14 +118,13 @@ pub fn detect_checks(
                     position: k.position,
                     distance: p.distance,
                     section: sections[p.section].name,
+                    severity: drop,
                 },
             ));
         }
     }
     checks.sort_by_key(|(heat, e)| (*heat, e.box_a));
     for (heat, event) in checks.drain(..) {
-        let log = &mut logs.0[heat];
-        log.checks += 1;
-        log.events.push(event);
+        logs.0[heat].push(event);
     }
 }

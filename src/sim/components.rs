@@ -140,6 +140,9 @@ pub struct RaceProgress {
     pub finish_time: Option<f64>,
     /// Highest speed so far, m/s.
     pub top_speed: f64,
+    /// Length of the path actually run until the finish, m (the sum of
+    /// each tick's step).
+    pub path_length: f64,
     /// Largest |yaw rate| before finishing, rad/s.
     pub max_abs_yaw_rate: f64,
 }
@@ -204,16 +207,62 @@ pub struct StrideRng {
     pub phase: f64,
 }
 
-/// Congestion counters and the state of the check detector.
+/// Counts of each kind of congestion event, in one track section or a
+/// whole race.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct EventCounts {
+    /// Bumps (two bodies first touching).
+    pub bumps: u32,
+    /// Checks (a forced loss of speed, or a forced swerve).
+    pub checks: u32,
+    /// Crowding episodes (squeezed with less lateral room than the body needs).
+    pub crowds: u32,
+    /// Falls.
+    pub falls: u32,
+}
+
+impl EventCounts {
+    /// Adds one event of `kind`.
+    pub fn add(&mut self, kind: EventKind) {
+        match kind {
+            EventKind::Bump => self.bumps += 1,
+            EventKind::Check => self.checks += 1,
+            EventKind::Crowd => self.crowds += 1,
+            EventKind::Fall => self.falls += 1,
+        }
+    }
+
+    /// The count of `kind`.
+    pub fn of(&self, kind: EventKind) -> u32 {
+        match kind {
+            EventKind::Bump => self.bumps,
+            EventKind::Check => self.checks,
+            EventKind::Crowd => self.crowds,
+            EventKind::Fall => self.falls,
+        }
+    }
+}
+
+/// Congestion counters and the state of the detectors.
 #[derive(Component, Debug, Clone, Default, serde::Serialize)]
 pub struct Congestion {
     /// Bumps this runner took part in.
     pub bumps: u32,
     /// Checks this runner suffered.
     pub checks: u32,
-    /// Bumps and checks by track section index (`[bumps, checks]`), one
-    /// entry per section of the track.
-    pub by_section: Vec<[u32; 2]>,
+    /// Crowding episodes this runner suffered.
+    pub crowds: u32,
+    /// Whether it fell.
+    pub fell: bool,
+    /// This runner's events by track section index, one entry per section
+    /// of the track.
+    pub by_section: Vec<EventCounts>,
+    /// Whether a crowding episode is in progress.
+    pub in_crowd: bool,
+    /// Time the runner last had the lateral room it needs, s (a crowding
+    /// episode ends after `check_window` of room).
+    #[serde(skip)]
+    pub roomy_since: f64,
     /// Recent (speed, avoidance braking) samples over the check window.
     #[serde(skip)]
     pub window: std::collections::VecDeque<(f64, f64)>,
@@ -297,11 +346,13 @@ pub struct CongestionEvent {
     pub tick: u64,
     /// Race time, s.
     pub time: f64,
-    /// `bump` or `check`.
+    /// `bump`, `check`, `crowd` or `fall`.
     pub kind: EventKind,
-    /// The runner (the one checked, or the lower box of a bump).
+    /// The runner (the lower box of a bump; the one checked, crowded or
+    /// fallen otherwise).
     pub box_a: usize,
-    /// The other runner of a bump.
+    /// The other runner of a bump; the nearest runner squeezing a crowded
+    /// one; none for a check or a fall.
     pub box_b: Option<usize>,
     /// Where, m.
     pub position: DVec2,
@@ -309,23 +360,36 @@ pub struct CongestionEvent {
     pub distance: f64,
     /// Track section name.
     pub section: &'static str,
+    /// How severe: a bump's relative normal speed (m/s), a check's speed
+    /// lost (m/s) or forced yaw rate (rad/s, a swerve), a crowd's lateral
+    /// room lacking (m), a fall's speed at the fall (m/s).
+    pub severity: f64,
 }
 
 /// Kind of congestion event.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum EventKind {
-    /// Two runners' bodies overlapped.
+    /// Two runners' bodies first touched.
     Bump,
-    /// A runner was forced to brake by the avoidance factor.
+    /// A runner was forced to lose speed, or to swerve, by another.
     Check,
+    /// A runner was squeezed with less lateral room than its body needs.
+    Crowd,
+    /// A runner fell.
+    Fall,
 }
 
 impl EventKind {
+    /// Every kind, in file order.
+    pub const ALL: [Self; 4] = [Self::Bump, Self::Check, Self::Crowd, Self::Fall];
+
     /// Name used in files.
     pub fn name(self) -> &'static str {
         match self {
             Self::Bump => "bump",
             Self::Check => "check",
+            Self::Crowd => "crowd",
+            Self::Fall => "fall",
         }
     }
 }
@@ -338,12 +402,18 @@ pub struct RaceLog {
     pub events: Vec<CongestionEvent>,
     /// Pairs `(box_a, box_b)` whose bodies overlap now.
     pub contacts: Vec<(usize, usize)>,
-    /// Bumps so far.
-    pub bumps: u32,
-    /// Checks so far.
-    pub checks: u32,
+    /// Events so far, by kind.
+    pub totals: EventCounts,
     /// Time the last runner finished, s.
     pub all_finished_at: Option<f64>,
+}
+
+impl RaceLog {
+    /// Logs `event` this tick and counts it in the race's totals.
+    pub fn push(&mut self, event: CongestionEvent) {
+        self.totals.add(event.kind);
+        self.events.push(event);
+    }
 }
 
 /// Every heat's [`RaceLog`], indexed by [`Heat`].

@@ -81,7 +81,7 @@ pub fn detect_contacts(
     for &(heat, a, b) in contacts.iter() {
         let log = &mut logs.0[heat];
         if !log.contacts.contains(&(a.box_number, b.box_number)) {
-            log.events.push(CongestionEvent {
+            log.push(CongestionEvent {
                 tick: clock.tick,
                 time: clock.time,
                 kind: EventKind::Bump,
@@ -90,8 +90,8 @@ pub fn detect_contacts(
                 position: 0.5 * (a.position + b.position),
                 distance: a.distance,
                 section: sections[a.section].name,
+                severity: 0.0,
             });
-            log.bumps += 1;
             bumped.extend([(heat, a.box_number), (heat, b.box_number)]);
         }
     }
@@ -108,7 +108,7 @@ pub fn detect_contacts(
         let new_bumps = bumped.iter().filter(|&&x| x == (h.0, b.0)).count() as u32;
         if new_bumps > 0 {
             cong.bumps += new_bumps;
-            cong.by_section[p.section][0] += new_bumps;
+            cong.by_section[p.section].bumps += new_bumps;
         }
     }
 }

@@ -1,6 +1,7 @@
 //! A race's results: places by finish time, top speeds, congestion counts.
 
-use super::components::{Character, Congestion, Heat, RaceClock, RaceProgress, Runner};
+use super::components::{Character, Congestion, EventCounts, Heat, RaceClock, RaceProgress, Runner};
+use crate::scenario::RunningStyle;
 use bevy_ecs::prelude::*;
 use serde::Serialize;
 
@@ -22,12 +23,21 @@ pub struct RunnerResult {
     pub bumps: u32,
     /// Checks it suffered.
     pub checks: u32,
+    /// Crowding episodes it suffered.
+    pub crowds: u32,
+    /// Whether it fell (then it has no place and no finish time).
+    pub fell: bool,
+    /// Length of the path it actually ran, m (to its finish; to where it
+    /// stopped if it fell or the race ended first).
+    pub path_length_m: f64,
+    /// Its running style.
+    pub style: RunningStyle,
     /// Largest |yaw rate| before finishing, rad/s.
     pub max_abs_yaw_rate: f64,
-    /// Bumps and checks by section, in the track's section order
-    /// (`[bumps, checks]`, one entry per section).
+    /// Its events by section, in the track's section order (one entry per
+    /// section).
     #[serde(skip)]
-    pub by_section: Vec<[u32; 2]>,
+    pub by_section: Vec<EventCounts>,
 }
 
 /// How a race went.
@@ -62,6 +72,10 @@ pub fn heat_outcome(world: &mut World, heat: usize) -> RaceOutcome {
                     top_speed_mps: p.top_speed,
                     bumps: cong.bumps,
                     checks: cong.checks,
+                    crowds: cong.crowds,
+                    fell: cong.fell,
+                    path_length_m: p.path_length,
+                    style: c.0.style,
                     max_abs_yaw_rate: p.max_abs_yaw_rate,
                     by_section: cong.by_section.clone(),
                 },

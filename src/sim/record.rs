@@ -70,6 +70,10 @@ pub struct RaceRow {
     pub bumps: u32,
     /// Checks so far.
     pub checks: u32,
+    /// Crowding episodes so far.
+    pub crowds: u32,
+    /// Falls so far.
+    pub falls: u32,
 }
 
 /// Everything recorders may read about one tick.
@@ -172,8 +176,10 @@ pub fn snapshot(world: &mut World) {
         leader_box: leader,
         centroid_mean_dist: snap.runners.iter().map(|r| r.position.distance(centroid)).sum::<f64>() / n,
         lure_mean_dist: lure_mean,
-        bumps: log.bumps,
-        checks: log.checks,
+        bumps: log.totals.bumps,
+        checks: log.totals.checks,
+        crowds: log.totals.crowds,
+        falls: log.totals.falls,
     };
     world.insert_resource(snap);
 }

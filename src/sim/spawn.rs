@@ -104,7 +104,7 @@ fn spawn_heat(
                 phase,
             },
             Congestion {
-                by_section: vec![[0, 0]; track.sections().len()],
+                by_section: vec![EventCounts::default(); track.sections().len()],
                 ..Default::default()
             },
             RailNeighbourhood::default(),
