@@ -404,6 +404,8 @@ pub struct RaceLog {
     pub contacts: Vec<(usize, usize)>,
     /// Events so far, by kind.
     pub totals: EventCounts,
+    /// Every event so far, in the order logged.
+    pub history: Vec<CongestionEvent>,
     /// Time the last runner finished, s.
     pub all_finished_at: Option<f64>,
 }
@@ -412,6 +414,7 @@ impl RaceLog {
     /// Logs `event` this tick and counts it in the race's totals.
     pub fn push(&mut self, event: CongestionEvent) {
         self.totals.add(event.kind);
+        self.history.push(event.clone());
         self.events.push(event);
     }
 }

@@ -1,6 +1,8 @@
 //! A race's results: places by finish time, top speeds, congestion counts.
 
-use super::components::{Character, Congestion, EventCounts, Heat, RaceClock, RaceProgress, Runner};
+use super::components::{
+    Character, Congestion, CongestionEvent, EventCounts, Heat, RaceClock, RaceLogs, RaceProgress, Runner,
+};
 use crate::scenario::RunningStyle;
 use bevy_ecs::prelude::*;
 use serde::Serialize;
@@ -53,6 +55,10 @@ pub struct RaceOutcome {
     pub runners: Vec<RunnerResult>,
     /// Whether every runner finished before the time limit.
     pub all_finished: bool,
+    /// Every congestion event of the race, in the order logged (tick, then
+    /// kind: bumps, checks, crowds, falls; box order within a kind).
+    #[serde(skip)]
+    pub events: Vec<CongestionEvent>,
 }
 
 /// The results of heat `heat` of `world` as they stand now.
@@ -99,5 +105,11 @@ pub fn heat_outcome(world: &mut World, heat: usize) -> RaceOutcome {
         winner_time_s: order.first().map(|o| o.0),
         runners: runners.into_iter().map(|r| r.0).collect(),
         all_finished,
+        events: world
+            .resource::<RaceLogs>()
+            .0
+            .get(heat)
+            .map(|l| l.history.clone())
+            .unwrap_or_default(),
     }
 }
