@@ -31,9 +31,9 @@ pub const SUMMARY_FILE: &str = "summary.json";
 pub const SCENARIO_FILE: &str = "scenario.toml";
 
 /// The fixed columns of `runners.csv` (m, s, m/s, rad, rad/s; `finished`
-/// 0 or 1), before the factor columns `<factor>_x,<factor>_y` (m/s), one
-/// pair per registered factor in summation order.
-pub const RUNNER_COLUMNS: [&str; 14] = [
+/// and `fell` 0 or 1), before the factor columns `<factor>_x,<factor>_y`
+/// (m/s), one pair per registered factor in summation order.
+pub const RUNNER_COLUMNS: [&str; 15] = [
     "tick",
     "t",
     "box",
@@ -48,6 +48,7 @@ pub const RUNNER_COLUMNS: [&str; 14] = [
     "rail_offset",
     "section",
     "finished",
+    "fell",
 ];
 /// The columns of `lure.csv` (m, s, m/s).
 pub const LURE_COLUMNS: [&str; 7] = ["tick", "t", "x", "y", "speed", "distance", "separation"];
@@ -156,7 +157,7 @@ impl Recorder for RaceFiles {
             for r in &s.runners {
                 write!(
                     w,
-                    "{tick},{t:.4},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
+                    "{tick},{t:.4},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}",
                     r.box_number,
                     r.position.x,
                     r.position.y,
@@ -168,7 +169,8 @@ impl Recorder for RaceFiles {
                     r.distance,
                     r.rail_offset,
                     r.section,
-                    u8::from(r.finished)
+                    u8::from(r.finished),
+                    u8::from(r.fallen)
                 )?;
                 for f in &r.factors {
                     write!(w, ",{:.6},{:.6}", f.x, f.y)?;

@@ -58,10 +58,10 @@ fn output_columns_ticks_and_summary() {
     let header = runners.lines().next().unwrap();
     assert_eq!(
         header,
-        "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished,\
+        "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished,fell,\
          stride_x,stride_y,lure_sight_x,lure_sight_y,steering_x,steering_y,avoidance_x,avoidance_y,\
          camber_x,camber_y,rail_avoidance_x,rail_avoidance_y,surface_x,surface_y,\
-         rail_offset_habit_x,rail_offset_habit_y,limits_x,limits_y,rails_x,rails_y"
+         rail_offset_habit_x,rail_offset_habit_y,limits_x,limits_y,contact_x,contact_y,rails_x,rails_y"
     );
     assert_eq!(
         read(&dir, "lure.csv").lines().next().unwrap(),
@@ -256,7 +256,7 @@ fn a_non_finite_factor_stops_the_race_and_is_named() {
             .lines()
             .next()
             .unwrap()
-            .ends_with(",rail_offset_habit_y,faulty_x,faulty_y,limits_x,limits_y,rails_x,rails_y")
+            .ends_with(",rail_offset_habit_y,faulty_x,faulty_y,limits_x,limits_y,contact_x,contact_y,rails_x,rails_y")
     );
     assert_eq!(runners.lines().count(), 1 + 8 * 200);
     std::fs::remove_dir_all(dir).unwrap();

@@ -123,6 +123,7 @@ impl Row for RunnerRecord {
             rail_offset,
             sec,
             finished,
+            fell,
         ] = columns.fixed;
         let factors = columns
             .factors
@@ -142,14 +143,20 @@ impl Row for RunnerRecord {
                 distance: c.number(distance)?,
                 rail_offset: c.number(rail_offset)?,
                 section: section(c, sec)?,
-                finished: match c.text(finished)? {
-                    "0" => false,
-                    "1" => true,
-                    other => return Err(c.error(finished, &format!("`{other}` is not 0 or 1"))),
-                },
+                finished: flag(c, finished)?,
+                fallen: flag(c, fell)?,
                 factors,
             },
         })
+    }
+}
+
+/// A 0/1 column.
+fn flag(c: &Cells, column: usize) -> Result<bool, SimError> {
+    match c.text(column)? {
+        "0" => Ok(false),
+        "1" => Ok(true),
+        other => Err(c.error(column, &format!("`{other}` is not 0 or 1"))),
     }
 }
 

@@ -192,6 +192,69 @@ model_constants! {
     /// is one check, not one per tick it crosses; half is recovered enough
     /// to tell one check from the next.
     check_recovery_share: f64 = 0.5, in Interval::open(0.0, 1.0, "");
+    /// A check: a runner forced (by its avoidance or a contact) to swerve
+    /// faster than this is checked, rad/s (the contact-model issue: real
+    /// dogs turn at or under ~0.4 rad/s except in interference).
+    check_swerve_rate: f64 = 0.6, in Interval::open_closed(0.0, 10.0, "rad/s");
+    /// A swerve check needs at least this speed, m/s: below it a heading
+    /// swings at the box exit without meaning a swerve (the yaw-rate band of
+    /// the contact-model issue ignores runners below 3 m/s too).
+    check_swerve_min_speed: f64 = 3.0, in Interval::closed(0.0, 30.0, "m/s");
+    /// Running styles: how far a middle runner's preferred line is outside
+    /// a railer's, m (about two body widths of the field's spacing).
+    style_middle_offset: f64 = 1.2, in Interval::closed(0.0, 5.0, "m");
+    /// Running styles: how far a wide runner's preferred line is outside a
+    /// railer's, m (about a third of the way across a 7 m track).
+    style_wide_offset: f64 = 2.4, in Interval::closed(0.0, 6.0, "m");
+    /// Perception: a runner chasing the lure reacts to where the others
+    /// were this long ago, s (a reaction time of a few tenths of a second,
+    /// MODEL.md).
+    perception_delay: f64 = 0.2, in Interval::closed(0.0, 1.0, "s");
+    /// Perception: the angle of the forward field of view in which a
+    /// runner sees the others, degrees (a greyhound's visual field is about
+    /// 270°; what is behind it is not seen).
+    field_of_view: f64 = 270.0, in Interval::open_closed(0.0, 360.0, "deg");
+    /// Grip: the friction coefficient of paw on track, dimensionless. The
+    /// total horizontal acceleration a runner's own legs can make is at
+    /// most `grip·g` (with the camber's down-slope part of gravity added):
+    /// μ·g ≈ 7.8 m/s², of which the turn on a 52 m bend at 19 m/s takes
+    /// ~7 m/s², so little is left for dodging there (MODEL.md).
+    grip: f64 = 0.8, in Interval::open_closed(0.0, 2.0, "");
+    /// Paw friction at top speed as a share of the stride acceleration
+    /// (v2's `C·v` with `C = drag_share · a_s / v_top`), dimensionless: the
+    /// thrust that holds top speed against it.
+    drag_share: f64 = 0.2, in Interval::open_closed(0.0, 1.0, "");
+    /// How sharply the stride thrust falls off as the speed nears the
+    /// sustainable speed (v1: `a_s − (a_s − C·v_eq)·(v/v_eq)^n`),
+    /// dimensionless exponent `n`: the thrust stays high until close to top
+    /// speed, as the paper's ≥ 3.9 m/s² over the first 5 s needs.
+    thrust_falloff: f64 = 2.0, in Interval::closed(1.0, 10.0, "");
+    /// Contact bodies: a runner's length nose to tail, m (a capsule along
+    /// its heading; MODEL.md: about 1 m).
+    body_length: f64 = 1.0, in Interval::open_closed(0.0, 3.0, "m");
+    /// Contact bodies: a runner's width, m (MODEL.md: 0.25-0.3 m).
+    body_width: f64 = 0.3, in Interval::open_closed(0.0, 1.0, "m");
+    /// Contacts: the coefficient of restitution of two bodies bumping,
+    /// dimensionless (soft bodies: most of the approach speed is absorbed).
+    contact_restitution: f64 = 0.2, in Interval::closed(0.0, 1.0, "");
+    /// Contacts: forward speed a runner loses per m/s of normal speed change
+    /// in a bump (a bump breaks the stride), dimensionless.
+    contact_speed_loss: f64 = 0.5, in Interval::closed(0.0, 5.0, "");
+    /// Contacts: how long a bump takes to exchange its momentum, s (a
+    /// shoulder or hip bump is brief but not instantaneous, MODEL.md): each
+    /// tick a pair in contact exchanges `dt / contact_time` of the impulse
+    /// that would resolve its approach, and undoes as much of its overlap.
+    contact_time: f64 = 0.1, in Interval::open_closed(0.0, 1.0, "s");
+    /// Falls: the bump severity (relative normal speed, m/s) at which a
+    /// bump brings a runner down with probability `1 − 1/e`; the
+    /// probability is `1 − exp(−(s/scale)²)`, rising with severity.
+    fall_bump_scale: f64 = 3.0, in Interval::open_closed(0.0, 100.0, "m/s");
+    /// Falls: the speed lost in a check on a bend (m/s) at which it brings
+    /// the runner down with probability `1 − 1/e` (same shape as bumps).
+    fall_check_scale: f64 = 6.0, in Interval::open_closed(0.0, 100.0, "m/s");
+    /// Falls: a bump brings a runner down only at this speed or more, and a
+    /// check only on a bend at this speed or more, m/s.
+    fall_min_speed: f64 = 12.0, in Interval::closed(0.0, 30.0, "m/s");
 }
 
 /// Checks that relate two `[model]` constants (each one's own range is in

@@ -7,7 +7,7 @@
 //!   distance.
 //! - **Check**: a runner whose speed fell by more than
 //!   `check_speed_drop` within the last `check_window` while its own
-//!   braking (the [`Braking`] its avoidance published) did at least
+//!   braking (the [`Forced`] its avoidance published) did at least
 //!   `check_braking_share` of that drop. Counted once per episode: the
 //!   runner must recover to within `check_recovery_share` of the threshold
 //!   of its recent speed before another check can count.
@@ -15,9 +15,10 @@
 //! Each heat keeps its own log.
 
 use super::components::{
-    BoxNumber, Braking, Congestion, CongestionEvent, EventKind, Heat, Kinematics, RaceClock, RaceLogs, RaceParams,
-    RaceProgress, Runner, Running, TrackEntity, TrackGeometry,
+    BoxNumber, Congestion, CongestionEvent, EventKind, FallHazard, Fallen, Forced, Heat, Kinematics, RaceClock,
+    RaceLogs, RaceParams, RaceProgress, Runner, Running, TrackEntity, TrackGeometry,
 };
+use crate::track::SectionKind;
 use bevy_ecs::prelude::*;
 
 /// Clears the per-tick event lists and advances the clock.
@@ -29,22 +30,27 @@ pub fn begin_tick(mut clock: ResMut<RaceClock>, mut logs: ResMut<RaceLogs>) {
     }
 }
 
-/// Updates sections, top speeds and finish times.
+/// Updates sections, top speeds and finish times. A fallen runner does
+/// not finish; a heat is done when every runner has finished or fallen.
 pub fn sections_and_finishes(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<(&Heat, &Kinematics, &mut RaceProgress), With<Runner>>,
+    mut runners: Query<(&Heat, &Kinematics, Has<Fallen>, &mut RaceProgress), With<Runner>>,
     mut finished: Local<Vec<Option<bool>>>,
 ) {
     let track = &track.track;
     // Per heat: `None` without runners (a heat already taken out), else
-    // whether all of its runners have finished.
+    // whether all of its runners have finished or fallen.
     finished.clear();
     finished.resize(logs.0.len(), None);
-    for (heat, k, mut p) in &mut runners {
+    for (heat, k, fallen, mut p) in &mut runners {
         p.section = track.section_index_at(p.s);
+        let all = finished[heat.0].get_or_insert(true);
+        if fallen {
+            continue;
+        }
         p.top_speed = p.top_speed.max(k.speed);
         if p.finish_time.is_none() {
             p.max_abs_yaw_rate = p.max_abs_yaw_rate.max(k.yaw_rate.abs());
@@ -58,7 +64,6 @@ pub fn sections_and_finishes(
             };
             p.finish_time = Some(clock.time - clock.dt + frac.clamp(0.0, 1.0) * clock.dt);
         }
-        let all = finished[heat.0].get_or_insert(true);
         *all &= p.finish_time.is_some();
     }
     for (log, all) in logs.0.iter_mut().zip(finished.iter()) {
@@ -68,14 +73,28 @@ pub fn sections_and_finishes(
     }
 }
 
-/// Detects checks: sustained speed drops the runner's own braking caused.
+/// Detects checks: sustained speed drops forced on the runner (its braking
+/// for others and its contacts), and swerves forced faster than
+/// `check_swerve_rate`. A braking check on a bend at speed adds to the
+/// runner's fall hazard.
 #[allow(clippy::type_complexity)]
 pub fn detect_checks(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<(&Heat, &BoxNumber, &Kinematics, &RaceProgress, &Braking, &mut Congestion), With<Running>>,
+    mut runners: Query<
+        (
+            &Heat,
+            &BoxNumber,
+            &Kinematics,
+            &RaceProgress,
+            &Forced,
+            &mut Congestion,
+            &mut FallHazard,
+        ),
+        With<Running>,
+    >,
     mut checks: Local<Vec<(usize, CongestionEvent)>>,
 ) {
     let sections = track.track.sections();
@@ -84,27 +103,8 @@ pub fn detect_checks(
     let recovered = m.check_recovery_share * m.check_speed_drop;
     // One runner at a time, then sorted into heat and box order.
     checks.clear();
-    for (h, b, k, p, braking, mut cong) in &mut runners {
-        cong.window.push_back((k.speed, braking.0));
-        cong.braked += braking.0;
-        if cong.window.len() > window
-            && let Some((_, old)) = cong.window.pop_front()
-        {
-            cong.braked -= old;
-        }
-        // A check needs the runner's braking to reach its share of the
-        // threshold within the window; most ticks stop here.
-        if !cong.in_check && cong.braked < m.check_braking_share * m.check_speed_drop {
-            continue;
-        }
-        let peak = cong.window.iter().map(|w| w.0).fold(0.0, f64::max);
-        let drop = peak - k.speed;
-        if cong.in_check {
-            if drop < recovered {
-                cong.in_check = false;
-            }
-        } else if drop > m.check_speed_drop && cong.braked >= m.check_braking_share * drop {
-            cong.in_check = true;
+    for (h, b, k, p, forced, mut cong, mut hazard) in &mut runners {
+        let mut check = |severity: f64, cong: &mut Congestion| {
             cong.checks += 1;
             cong.by_section[p.section].checks += 1;
             checks.push((
@@ -118,9 +118,46 @@ pub fn detect_checks(
                     position: k.position,
                     distance: p.distance,
                     section: sections[p.section].name,
-                    severity: drop,
+                    severity,
                 },
             ));
+        };
+        // A swerve: the runner turns faster than the limit, and what others
+        // forced on it turned it that way.
+        let swerving = k.yaw_rate.abs() > m.check_swerve_rate
+            && forced.swerve * k.yaw_rate > 0.0
+            && k.speed >= m.check_swerve_min_speed;
+        if cong.in_swerve {
+            cong.in_swerve = k.yaw_rate.abs() >= m.check_recovery_share * m.check_swerve_rate;
+        } else if swerving {
+            cong.in_swerve = true;
+            check(k.yaw_rate.abs(), &mut cong);
+        }
+        cong.window.push_back((k.speed, forced.braking));
+        cong.braked += forced.braking;
+        if cong.window.len() > window
+            && let Some((_, old)) = cong.window.pop_front()
+        {
+            cong.braked -= old;
+        }
+        // A check needs the forced braking to reach its share of the
+        // threshold within the window; most ticks stop here.
+        if !cong.in_check && cong.braked < m.check_braking_share * m.check_speed_drop {
+            continue;
+        }
+        let peak = cong.window.iter().map(|w| w.0).fold(0.0, f64::max);
+        let drop = peak - k.speed;
+        if cong.in_check {
+            if drop < recovered {
+                cong.in_check = false;
+            }
+        } else if drop > m.check_speed_drop && cong.braked >= m.check_braking_share * drop {
+            cong.in_check = true;
+            check(drop, &mut cong);
+            let bend = sections[p.section].kind == SectionKind::Bend;
+            if bend && peak >= m.fall_min_speed {
+                hazard.add(1.0 - (-(drop / m.fall_check_scale).powi(2)).exp());
+            }
         }
     }
     checks.sort_by_key(|(heat, e)| (*heat, e.box_a));

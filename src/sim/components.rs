@@ -89,11 +89,13 @@ pub struct Kinematics {
 #[derive(Component, Debug, Clone, Copy, Default)]
 pub struct Running;
 
-/// Where this tick's Euler step landed on the track, before the solid rails
-/// and the progress bookkeeping use it (written by
+/// Where this tick's Euler step landed on the track, before the contacts,
+/// the solid rails and the progress bookkeeping use it (written by
 /// [`euler_step`](super::integrate::euler_step)).
 #[derive(Component, Debug, Clone, Copy, Default)]
 pub struct Landing {
+    /// Position before the step, m (for the path length).
+    pub from: DVec2,
     /// Track coordinates of the new position, m.
     pub coord: crate::track::TrackCoord,
     /// Unit tangent of the running line there.
@@ -114,12 +116,55 @@ pub struct TickStart {
     pub max_turn: f64,
 }
 
-/// How much a runner's own avoidance slowed it this tick, m/s (the part of
-/// the avoidance factor against its heading, ≥ 0). Published by the
-/// avoidance factor for the check detector, so bookkeeping does not read a
-/// factor's internals.
+/// What others forced on a runner this tick: the speed it lost (m/s, ≥ 0)
+/// and the yaw rate it was turned at (rad/s, signed, positive to the left),
+/// by its own avoidance of them (published by the avoidance factor) and by
+/// contacts (added by the contact response). The check detector reads it,
+/// so bookkeeping does not read a factor's internals.
 #[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
-pub struct Braking(pub f64);
+pub struct Forced {
+    /// Speed lost to braking for others and to contacts this tick, m/s.
+    pub braking: f64,
+    /// Yaw rate forced by avoidance and contacts this tick, rad/s.
+    pub swerve: f64,
+}
+
+/// Marks a runner that has fallen: it slides to a stop, does not finish and
+/// stays on the track as an obstacle (it loses its [`Running`] marker, so
+/// no factor acts on it).
+#[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct Fallen {
+    /// Race time of the fall, s.
+    pub time: f64,
+}
+
+/// A runner's own random stream for falls: one uniform draw per tick in
+/// which an event could bring it down (seeded from the scenario seed and its
+/// box number).
+#[derive(Component, Debug)]
+pub struct FallRng(pub ChaCha8Rng);
+
+/// The chance a runner comes through this tick's events on its feet: the
+/// product of `1 − p` over the events that could bring it down (reset each
+/// tick by `sim::falls`).
+#[derive(Component, Debug, Clone, Copy, serde::Serialize)]
+pub struct FallHazard {
+    /// Probability of staying up, in [0, 1].
+    pub survive: f64,
+}
+
+impl Default for FallHazard {
+    fn default() -> Self {
+        Self { survive: 1.0 }
+    }
+}
+
+impl FallHazard {
+    /// Adds an event that brings the runner down with probability `p`.
+    pub fn add(&mut self, p: f64) {
+        self.survive *= 1.0 - p.clamp(0.0, 1.0);
+    }
+}
 
 /// Where a runner is on the track and how far it has run.
 #[derive(Component, Debug, Clone, Copy, Default, serde::Serialize)]
@@ -173,6 +218,8 @@ pub struct Senses {
     pub friction: f64,
     /// Outward unit normal of the track at the runner (toward the fence).
     pub outward: DVec2,
+    /// Rail offset of the runner's preferred line (its running style), m.
+    pub preferred_line: f64,
     /// Runners within the avoidance radius, by box number.
     pub neighbours: Vec<Neighbour>,
 }
@@ -259,8 +306,9 @@ pub struct Congestion {
     pub by_section: Vec<EventCounts>,
     /// Whether a crowding episode is in progress.
     pub in_crowd: bool,
-    /// Time the runner last had the lateral room it needs, s (a crowding
-    /// episode ends after `check_window` of room).
+    /// Since when a crowded runner has had the lateral room it needs, s
+    /// (NaN while it has not; the episode ends after `check_window` of
+    /// room).
     #[serde(skip)]
     pub roomy_since: f64,
     /// Recent (speed, avoidance braking) samples over the check window.
@@ -268,6 +316,8 @@ pub struct Congestion {
     pub window: std::collections::VecDeque<(f64, f64)>,
     /// Whether a check is in progress (not counted again until it clears).
     pub in_check: bool,
+    /// Whether a forced swerve (a check) is in progress.
+    pub in_swerve: bool,
     /// Sum of the avoidance braking over the window, m/s.
     pub braked: f64,
 }

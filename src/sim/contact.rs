@@ -1,117 +1,74 @@
-//! Contacts between runners: which bodies overlap now, and the **bump**
-//! events (two runners' bodies first overlap).
+//! Contacts between runners: bodies that touch exchange momentum, and the
+//! **bump** events.
 //!
-//! A body is a circle of the runner's body radius; the overlap test is
-//! parry's circle-circle contact. A contact is counted once, at its first
-//! tick; the pair must separate before it can bump again. Each heat's pairs
-//! in contact are published in its [`RaceLog`] (`contacts`, `box_a < box_b`),
-//! which is what the congestion detectors and a contact response read.
-//! Pairs are only ever formed within a heat.
+//! A body is a capsule along the runner's heading, `model.body_length` nose
+//! to tail and `model.body_width` wide (MODEL.md: side-by-side runners can
+//! be centimetres apart, nose-to-tail ones a length apart; one circle would
+//! overstate the lateral spacing). After the Euler step, [`resolve_contacts`]
+//! tests the pairs of each heat with parry's capsule contact. Two bodies
+//! that overlap and approach along the contact normal `n̂` exchange the
+//! impulse of a collision with restitution `e` (`model.contact_restitution`):
+//!
+//! `J = −(1 + e)·v_n / (1/m_a + 1/m_b)`, `Δv_a = −J/m_a·n̂`, `Δv_b = +J/m_b·n̂`,
+//!
+//! with `v_n = (v_b − v_a)·n̂ < 0` the relative normal speed, spread over
+//! the contact's duration `model.contact_time` (each tick of contact
+//! exchanges `dt / contact_time` of it, and undoes as much of the overlap:
+//! bodies in a bump give a little, and a heading turns over the bump, not
+//! in one tick); each then
+//! loses `model.contact_speed_loss` times its `|Δv|` of forward speed (a
+//! bump breaks the stride), its heading turns with its new velocity (a
+//! bump may turn a runner faster than any limit), and the bodies are pushed
+//! apart, shared by inverse mass. What that changed is the
+//! `contact` column ([`ContactChange`]); the speed lost and the turn are
+//! added to the runner's [`Forced`] (checks).
+//!
+//! Each heat's pairs within half a body width of touching are published in
+//! [`Touching`]; [`log_bumps`] logs a **bump** (severity: `|v_n|`, m/s) when
+//! a pair first overlaps, and the pair must come apart by more than that
+//! half width before it can bump again. A bump adds to both runners' fall
+//! hazard (see `sim::falls`). Pairs are only ever formed within a heat.
 
 use super::components::{
-    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Heat, Kinematics, RaceClock, RaceLogs, RaceProgress,
-    Runner, TrackEntity, TrackGeometry,
+    BoxNumber, Character, Congestion, CongestionEvent, EventKind, FallHazard, Forced, Heat, Kinematics, Landing,
+    RaceClock, RaceLogs, RaceParams, RaceProgress, TrackEntity, TrackGeometry,
 };
-use super::field::ByHeat;
+use super::factor::velocity_factor;
+use super::field::{ByHeat, heat_slot};
+use super::integrate::Moving;
+use crate::angle::signed_angle;
+use crate::sim::tolerance::DIRECTION_MIN_SPEED;
 use bevy_ecs::prelude::*;
-use glam::DVec2;
+use glam::{DVec2, Vec2};
 use parry2d::math::Pose;
-use parry2d::query::details::contact_ball_ball;
-use parry2d::shape::Ball;
+use parry2d::shape::Capsule;
 
-/// Whether two bodies overlap now: parry circle-circle test on the centres'
-/// offset `offset` (m) with radii `ra`, `rb` (m).
-pub fn bodies_overlap(offset: DVec2, ra: f64, rb: f64) -> bool {
-    let pose = Pose::translation(offset.x as f32, offset.y as f32);
-    contact_ball_ball(&pose, &Ball::new(ra as f32), &Ball::new(rb as f32), 0.0).is_some_and(|c| c.dist < 0.0)
+velocity_factor!(
+    /// What contacts with other runners changed of the velocity this tick,
+    /// m/s (zero unless the body touched another). Not a factor: recorded
+    /// after the limits.
+    ContactChange,
+    "contact"
+);
+
+/// One pair of a heat near or in contact this tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Touch {
+    /// Lower box of the pair.
+    pub a: usize,
+    /// Higher box.
+    pub b: usize,
+    /// Distance between the bodies, m (negative: overlapping by that much).
+    pub gap: f64,
+    /// Relative normal speed of approach before the impulse, m/s (≥ 0).
+    pub severity: f64,
+    /// Midpoint of the two centres, m.
+    pub position: DVec2,
 }
 
-/// Finds the pairs in contact, logs each new contact as a bump and counts
-/// it for both runners (in total and in the section each is in).
-#[allow(clippy::type_complexity)]
-pub fn detect_contacts(
-    clock: Res<RaceClock>,
-    track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut logs: ResMut<RaceLogs>,
-    mut runners: Query<
-        (
-            &Heat,
-            &BoxNumber,
-            &Character,
-            &Kinematics,
-            &RaceProgress,
-            &mut Congestion,
-        ),
-        With<Runner>,
-    >,
-    mut scratch: Local<ContactScratch>,
-) {
-    let sections = track.track.sections();
-    let ContactScratch {
-        field,
-        contacts,
-        bumped,
-    } = &mut *scratch;
-    field.rebuild(
-        runners.iter().map(|(h, b, c, k, p, _)| Body {
-            heat: h.0,
-            box_number: b.0,
-            position: k.position,
-            radius: c.0.body_radius,
-            distance: p.distance,
-            section: p.section,
-        }),
-        |f| (f.heat, f.box_number),
-    );
-    // Pairs of one heat in contact now, in box order. Pairs farther apart
-    // than their radii are cut before the parry test.
-    contacts.clear();
-    for group in field.heats() {
-        for (i, a) in group.iter().enumerate() {
-            for b in &group[i + 1..] {
-                let offset = b.position - a.position;
-                let reach = a.radius + b.radius;
-                if offset.length_squared() < reach * reach && bodies_overlap(offset, a.radius, b.radius) {
-                    contacts.push((a.heat, *a, *b));
-                }
-            }
-        }
-    }
-    bumped.clear();
-    for &(heat, a, b) in contacts.iter() {
-        let log = &mut logs.0[heat];
-        if !log.contacts.contains(&(a.box_number, b.box_number)) {
-            log.push(CongestionEvent {
-                tick: clock.tick,
-                time: clock.time,
-                kind: EventKind::Bump,
-                box_a: a.box_number,
-                box_b: Some(b.box_number),
-                position: 0.5 * (a.position + b.position),
-                distance: a.distance,
-                section: sections[a.section].name,
-                severity: 0.0,
-            });
-            bumped.extend([(heat, a.box_number), (heat, b.box_number)]);
-        }
-    }
-    for log in &mut logs.0 {
-        log.contacts.clear();
-    }
-    for &(heat, a, b) in contacts.iter() {
-        logs.0[heat].contacts.push((a.box_number, b.box_number));
-    }
-    if bumped.is_empty() {
-        return;
-    }
-    for (h, b, _, _, p, mut cong) in &mut runners {
-        let new_bumps = bumped.iter().filter(|&&x| x == (h.0, b.0)).count() as u32;
-        if new_bumps > 0 {
-            cong.bumps += new_bumps;
-            cong.by_section[p.section].bumps += new_bumps;
-        }
-    }
-}
+/// Each heat's pairs near or in contact this tick, indexed by heat.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct Touching(pub Vec<Vec<Touch>>);
 
 /// One runner's body as the contact test sees it.
 #[derive(Debug, Clone, Copy)]
@@ -120,19 +77,228 @@ struct Body {
     box_number: usize,
     /// m.
     position: DVec2,
-    /// Body radius, m.
-    radius: f64,
-    /// Distance run, m.
-    distance: f64,
-    section: usize,
+    /// m/s.
+    velocity: DVec2,
+    /// Unit heading.
+    direction: DVec2,
+    /// kg.
+    mass: f64,
 }
 
-/// Buffers [`detect_contacts`] reuses from tick to tick.
+/// The capsule of a body of length `length` and width `width` (m) along
+/// `direction`, centred at `centre` relative to the pair's origin.
+fn capsule(centre: DVec2, direction: DVec2, length: f64, width: f64) -> Capsule {
+    let half = direction * (0.5 * (length - width)).max(0.0);
+    let a = (centre - half).as_vec2();
+    let b = (centre + half).as_vec2();
+    Capsule::new(Vec2::new(a.x, a.y), Vec2::new(b.x, b.y), (0.5 * width) as f32)
+}
+
+/// Finds the pairs in contact after the Euler step and resolves them.
+#[allow(clippy::type_complexity)]
+pub fn resolve_contacts(
+    params: Res<RaceParams>,
+    clock: Res<RaceClock>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut touching: ResMut<Touching>,
+    mut runners: Query<
+        (
+            &Heat,
+            &BoxNumber,
+            &Character,
+            &mut Kinematics,
+            &mut Landing,
+            &mut ContactChange,
+            &mut Forced,
+        ),
+        Moving,
+    >,
+    mut scratch: Local<ContactScratch>,
+) {
+    let m = &params.model;
+    let ContactScratch { field, pushes } = &mut *scratch;
+    for list in &mut touching.0 {
+        list.clear();
+    }
+    field.rebuild(
+        runners.iter().map(|(h, b, c, k, ..)| Body {
+            heat: h.0,
+            box_number: b.0,
+            position: k.position,
+            velocity: k.velocity,
+            direction: k.direction,
+            mass: c.0.mass,
+        }),
+        |f| (f.heat, f.box_number),
+    );
+    let prediction = 0.5 * m.body_width;
+    let reach = m.body_length + m.body_width + prediction;
+    pushes.clear();
+    for group in field.heats() {
+        for (i, a) in group.iter().enumerate() {
+            for b in &group[i + 1..] {
+                let offset = b.position - a.position;
+                if offset.length_squared() > reach * reach {
+                    continue;
+                }
+                let ca = capsule(DVec2::ZERO, a.direction, m.body_length, m.body_width);
+                let cb = capsule(offset, b.direction, m.body_length, m.body_width);
+                let origin = Pose::translation(0.0, 0.0);
+                let Ok(Some(contact)) =
+                    parry2d::query::contact(&origin, &ca, &origin, &cb, prediction as f32)
+                else {
+                    continue;
+                };
+                let gap = f64::from(contact.dist);
+                let n = DVec2::new(f64::from(contact.normal1.x), f64::from(contact.normal1.y));
+                let v_n = (b.velocity - a.velocity).dot(n);
+                let list = heat_slot(&mut touching.0, a.heat, Vec::new());
+                list.push(Touch {
+                    a: a.box_number,
+                    b: b.box_number,
+                    gap,
+                    severity: if gap < 0.0 { (-v_n).max(0.0) } else { 0.0 },
+                    position: a.position + 0.5 * offset,
+                });
+                if gap >= 0.0 {
+                    continue;
+                }
+                let (wa, wb) = (1.0 / a.mass, 1.0 / b.mass);
+                // A share of the impulse that resolves the approach, and of
+                // the overlap, each tick of the contact's duration.
+                let share = (clock.dt / m.contact_time).min(1.0);
+                let j = if v_n < 0.0 {
+                    -(1.0 + m.contact_restitution) * v_n / (wa + wb) * share
+                } else {
+                    0.0
+                };
+                // The overlap is undone along the normal, shared by inverse mass.
+                let depth = -gap * share;
+                pushes.push(((a.heat, a.box_number), -n * (j * wa), -n * (depth * wa / (wa + wb))));
+                pushes.push(((b.heat, b.box_number), n * (j * wb), n * (depth * wb / (wa + wb))));
+            }
+        }
+    }
+    let line = track.track.line();
+    for (h, b, _, mut k, mut landing, mut change, mut forced) in &mut runners {
+        let mine = pushes.iter().filter(|p| p.0 == (h.0, b.0));
+        let (dv, dp) = mine.fold((DVec2::ZERO, DVec2::ZERO), |acc, p| (acc.0 + p.1, acc.1 + p.2));
+        if dv == DVec2::ZERO && dp == DVec2::ZERO {
+            change.0 = DVec2::ZERO;
+            continue;
+        }
+        let before = k.velocity;
+        let mut velocity = before + dv;
+        velocity -= k.direction * (m.contact_speed_loss * dv.length()).min(velocity.dot(k.direction).max(0.0));
+        let speed = velocity.length();
+        if speed > DIRECTION_MIN_SPEED {
+            let direction = velocity / speed;
+            let turn = signed_angle(k.direction, direction);
+            k.heading += turn;
+            k.direction = direction;
+            k.yaw_rate += turn / clock.dt;
+            forced.swerve += turn / clock.dt;
+        }
+        forced.braking += (k.speed - speed).max(0.0);
+        k.speed = speed;
+        k.velocity = k.direction * speed;
+        change.0 = k.velocity - before;
+        if dp != DVec2::ZERO {
+            k.position += dp;
+            if let Some((coord, track_direction)) = line.project_near(k.position, landing.coord.s) {
+                landing.coord = coord;
+                landing.track_direction = track_direction;
+            }
+        }
+    }
+}
+
+/// Logs a bump for each pair that first overlaps this tick (in heat and
+/// box order, at the lower box's place) and keeps each heat's pairs in
+/// contact (within half a body width) in its log; a bump counts for both
+/// runners and adds to their fall hazard.
+#[allow(clippy::type_complexity)]
+pub fn log_bumps(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    touching: Res<Touching>,
+    mut logs: ResMut<RaceLogs>,
+    mut runners: Query<(&Heat, &BoxNumber, &Kinematics, &RaceProgress, &mut Congestion, &mut FallHazard)>,
+    mut scratch: Local<BumpScratch>,
+) {
+    let sections = track.track.sections();
+    let BumpScratch { bumped, places } = &mut *scratch;
+    bumped.clear();
+    for (heat, log) in logs.0.iter().enumerate() {
+        let touches = touching.0.get(heat).map_or(&[][..], Vec::as_slice);
+        bumped.extend(
+            touches
+                .iter()
+                .filter(|t| t.gap < 0.0 && !log.contacts.contains(&(t.a, t.b)))
+                .map(|t| (heat, *t)),
+        );
+    }
+    // A pair stays in contact while it overlaps, or stays near (within half
+    // a body width) after it has overlapped.
+    for (heat, log) in logs.0.iter_mut().enumerate() {
+        let touches = touching.0.get(heat).map_or(&[][..], Vec::as_slice);
+        let before = std::mem::take(&mut log.contacts);
+        log.contacts.extend(
+            touches
+                .iter()
+                .filter(|t| t.gap < 0.0 || before.contains(&(t.a, t.b)))
+                .map(|t| (t.a, t.b)),
+        );
+    }
+    if bumped.is_empty() {
+        return;
+    }
+    places.clear();
+    places.extend(runners.iter().map(|(h, b, _, p, ..)| ((h.0, b.0), (p.distance, p.section))));
+    for &(heat, t) in bumped.iter() {
+        let Some(&(_, (distance, section))) = places.iter().find(|x| x.0 == (heat, t.a)) else {
+            continue;
+        };
+        logs.0[heat].push(CongestionEvent {
+            tick: clock.tick,
+            time: clock.time,
+            kind: EventKind::Bump,
+            box_a: t.a,
+            box_b: Some(t.b),
+            position: t.position,
+            distance,
+            section: sections[section].name,
+            severity: t.severity,
+        });
+    }
+    let (scale, fall_speed) = (params.model.fall_bump_scale, params.model.fall_min_speed);
+    for (h, b, k, p, mut cong, mut hazard) in &mut runners {
+        let mine = bumped.iter().filter(|(heat, t)| *heat == h.0 && (t.a == b.0 || t.b == b.0));
+        for (_, t) in mine {
+            cong.bumps += 1;
+            cong.by_section[p.section].bumps += 1;
+            // A bump can bring a runner down only at speed.
+            if k.speed >= fall_speed {
+                hazard.add(1.0 - (-(t.severity / scale).powi(2)).exp());
+            }
+        }
+    }
+}
+
+/// Buffers [`log_bumps`] reuses from tick to tick.
+#[derive(Debug, Default)]
+pub struct BumpScratch {
+    /// `(heat, pair)` of the pairs that first overlap this tick.
+    bumped: Vec<(usize, Touch)>,
+    /// `((heat, box), (distance m, section))` of every runner.
+    places: Vec<((usize, usize), (f64, usize))>,
+}
+
+/// Buffers [`resolve_contacts`] reuses from tick to tick.
 #[derive(Debug, Default)]
 pub struct ContactScratch {
     field: ByHeat<Body>,
-    /// `(heat, a, b)` of the pairs in contact now.
-    contacts: Vec<(usize, Body, Body)>,
-    /// `(heat, box)` of the runners in a new bump this tick.
-    bumped: Vec<(usize, usize)>,
+    /// `((heat, box), Δv m/s, Δp m)` for each runner in each contact.
+    pushes: Vec<((usize, usize), DVec2, DVec2)>,
 }

@@ -12,7 +12,7 @@
 //! [`WatchRow`]s, read from the components themselves.
 
 use super::components::{
-    BoxNumber, Braking, Character, Congestion, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Running,
+    BoxNumber, Forced, Character, Congestion, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Running,
     Senses, TrackEntity, TrackGeometry, VelocitySum,
 };
 use super::factor::FactorRegistry;
@@ -55,7 +55,7 @@ impl InspectRegistry {
         r.register_builtin::<Kinematics>("kinematics");
         r.register_builtin::<RaceProgress>("progress");
         r.register_builtin::<Senses>("senses");
-        r.register_builtin::<Braking>("braking");
+        r.register_builtin::<Forced>("forced");
         r.register_builtin::<Congestion>("congestion");
         r.register_builtin::<LureState>("lure");
         r

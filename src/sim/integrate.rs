@@ -5,31 +5,42 @@
 //! box: it gets the [`Running`] marker, so this tick's factors and
 //! integrator act on it.
 //!
-//! 1. [`apply_limits`]: the summed velocity `V` (paper eq. 1) is limited:
-//!    heading change to `±max_yaw_rate·min(1, v/turn_speed)·dt` rad (no
-//!    pivoting at a standstill), speed to `[min_speed, speed_cap_ratio·v_top]`
-//!    m/s. What the limits changed is [`LimitsChange`] (m/s);
+//! 1. [`apply_limits`]: the summed velocity `V` (paper eq. 1) is limited.
+//!    **Grip** first: what the runner's own legs do this tick, the
+//!    acceleration `a = (V − v)/dt`, stays inside the friction circle of the
+//!    surface under it, `|a − g_s| ≤ μ·g·cos θ` (`μ` = `model.grip`, `θ` the
+//!    bank angle, `g_s = g·cos θ·N_h` the down-slope part of gravity in the
+//!    horizontal plane, `N_h` the surface normal's horizontal part): turning,
+//!    braking, swerving and pushing share one budget, so a runner on a bend
+//!    at speed has little left to dodge with and one entering a bend too
+//!    fast is carried wide. Then the heading change is limited to
+//!    `±max_yaw_rate·min(1, v/turn_speed)·dt` rad (no pivoting at a
+//!    standstill) and the speed to `[min_speed, speed_cap_ratio·v_top]` m/s.
+//!    What the limits changed is [`LimitsChange`] (m/s). A [`Fallen`]
+//!    runner instead slides to a stop at `μ·g` ([`slide_fallen`]);
 //! 2. [`euler_step`]: explicit Euler (paper eq. 19), `p += v·dt`, and where
 //!    that lands on the track ([`Landing`]);
-//! 3. [`solid_rails`]: a runner whose body would cross the inside rail or
+//! 3. contacts (`sim::contact`): bodies that touch exchange momentum;
+//! 4. [`solid_rails`]: a runner whose body would cross the inside rail or
 //!    the fence is put back against it and loses the velocity component
 //!    into it, turning along the rail within the same hard limit; what that
 //!    changed is [`RailsChange`] (m/s);
-//! 4. [`track_progress_step`]: the running-line coordinates and the
-//!    distance run.
+//! 5. [`track_progress_step`]: the running-line coordinates, the distance
+//!    run and the length of the path run.
 //!
 //! So for every running runner and tick, the velocity after the tick is
-//! exactly `v + Σ factors + limits + rails` (up to rounding): the columns of
-//! `runners.csv` add up to the change of velocity.
+//! exactly `v + Σ factors + limits + contact + rails` (up to rounding): the
+//! columns of `runners.csv` add up to the change of velocity.
 //!
 //! A non-finite velocity, or a step off the track, stops the race: the
 //! fault is stored in [`RuntimeFault`] with the tick and the runner, and the
 //! driver names the factor that produced it.
 
 use super::components::{
-    Character, Heat, Kinematics, Landing, RaceClock, RaceParams, RaceProgress, Runner, Running, TickStart, TrackEntity,
-    TrackGeometry, VelocitySum,
+    Character, Fallen, Heat, Kinematics, Landing, RaceClock, RaceParams, RaceProgress, Runner, Running, Senses,
+    TickStart, TrackEntity, TrackGeometry, VelocitySum,
 };
+use super::factors::G;
 use super::factor::velocity_factor;
 use super::tolerance::{DIRECTION_MIN_SPEED, TIME_EPSILON};
 use crate::angle::{signed_angle, turn};
@@ -54,10 +65,13 @@ velocity_factor!(
 /// The ordered steps of the integrator, chained in `sim::tick_schedule`.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum IntegrateSystems {
-    /// Turn-rate and speed limits on the summed velocity.
+    /// Grip, turn-rate and speed limits on the summed velocity (and the
+    /// fallen runners' slide).
     Limits,
     /// Explicit Euler and the landing point on the track.
     Step,
+    /// Bodies in contact exchange momentum (`sim::contact`).
+    Contact,
     /// The inside rail and the fence are solid.
     Rails,
     /// Running-line coordinates and distance run.
@@ -104,7 +118,10 @@ impl RuntimeFault {
 }
 
 /// A runner still in its box.
-type InBox = (With<Runner>, Without<Running>);
+type InBox = (With<Runner>, Without<Running>, Without<Fallen>);
+
+/// A runner that moves this tick: running, or fallen and sliding.
+pub type Moving = Or<(With<Running>, With<Fallen>)>;
 
 /// Starts the runners whose reaction time has passed by the start of this
 /// tick: the boxes open at t = 0 and a runner leaves `reaction_time` later,
@@ -135,6 +152,7 @@ pub fn apply_limits(
             &Heat,
             &Character,
             &VelocitySum,
+            &Senses,
             &mut Kinematics,
             &mut TickStart,
             &mut LimitsChange,
@@ -143,12 +161,13 @@ pub fn apply_limits(
     >,
 ) {
     let m = &params.model;
-    for (heat, Character(c), sum, mut k, mut start, mut change) in &mut runners {
-        let v = sum.0;
-        if !v.is_finite() {
-            fault.report(clock.tick, heat.0, c.box_number, format!("velocity sum {v}"));
+    for (heat, Character(c), sum, senses, mut k, mut start, mut change) in &mut runners {
+        let wanted = sum.0;
+        if !wanted.is_finite() {
+            fault.report(clock.tick, heat.0, c.box_number, format!("velocity sum {wanted}"));
             continue;
         }
+        let v = within_grip(k.velocity, wanted, senses.surface_normal, m.grip, clock.dt);
         let max_turn = m.max_yaw_rate * (k.speed / m.turn_speed).min(1.0) * clock.dt;
         *start = TickStart {
             heading: k.heading,
@@ -163,12 +182,50 @@ pub fn apply_limits(
         };
         let speed = raw.clamp(params.min_speed, m.speed_cap_ratio * c.top_speed);
         let velocity = direction * speed;
-        change.0 = velocity - v;
+        change.0 = velocity - wanted;
         k.yaw_rate = (heading - k.heading) / clock.dt;
         k.heading = heading;
         k.direction = direction;
         k.speed = speed;
         k.velocity = velocity;
+    }
+}
+
+/// The velocity the legs can reach toward `wanted` from `v` (m/s) in one
+/// tick of `dt` s on a surface of unit normal `normal`: the acceleration
+/// kept inside the friction circle `|a − g_s| ≤ μ·g·cos θ` centred on the
+/// down-slope part of gravity `g_s`.
+fn within_grip(v: DVec2, wanted: DVec2, normal: glam::DVec3, mu: f64, dt: f64) -> DVec2 {
+    let cos = normal.z;
+    let slope = DVec2::new(normal.x, normal.y) * (G * cos);
+    let a = (wanted - v) / dt;
+    let limit = mu * G * cos;
+    let own = a - slope;
+    if own.length_squared() <= limit * limit {
+        wanted
+    } else {
+        v + (slope + own * (limit / own.length())) * dt
+    }
+}
+
+/// A fallen runner slides to a stop: its speed falls at `μ·g` (the grip of
+/// a body on the surface) along its heading.
+pub fn slide_fallen(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    mut runners: Query<(&mut Kinematics, &mut TickStart), With<Fallen>>,
+) {
+    let loss = params.model.grip * G * clock.dt;
+    for (mut k, mut start) in &mut runners {
+        // A sliding body turns along a rail it meets without a limit.
+        *start = TickStart {
+            heading: k.heading,
+            direction: k.direction,
+            max_turn: std::f64::consts::PI,
+        };
+        k.speed = (k.speed - loss).max(0.0);
+        k.velocity = k.direction * k.speed;
+        k.yaw_rate = 0.0;
     }
 }
 
@@ -178,7 +235,7 @@ pub fn euler_step(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut fault: ResMut<RuntimeFault>,
-    mut runners: Query<(&Heat, &Character, &RaceProgress, &mut Kinematics, &mut Landing), With<Running>>,
+    mut runners: Query<(&Heat, &Character, &RaceProgress, &mut Kinematics, &mut Landing), Moving>,
 ) {
     let line = track.track.line();
     for (heat, Character(c), progress, mut k, mut landing) in &mut runners {
@@ -192,8 +249,12 @@ pub fn euler_step(
             );
             continue;
         };
+        *landing = Landing {
+            from: k.position,
+            coord,
+            track_direction,
+        };
         k.position = position;
-        *landing = Landing { coord, track_direction };
     }
 }
 
@@ -203,7 +264,7 @@ pub fn euler_step(
 pub fn solid_rails(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut runners: Query<(&Character, &TickStart, &mut Kinematics, &mut Landing, &mut RailsChange), With<Running>>,
+    mut runners: Query<(&Character, &TickStart, &mut Kinematics, &mut Landing, &mut RailsChange), Moving>,
 ) {
     let line = track.track.line();
     let width = track.track.width();
@@ -238,14 +299,18 @@ pub fn solid_rails(
     }
 }
 
-/// Commits the landing point: running-line `s`, rail offset and the
-/// distance run (the change of `s`, unwrapped across the lap).
+/// Commits the landing point: running-line `s`, rail offset, the
+/// distance run (the change of `s`, unwrapped across the lap) and, until the
+/// finish, the length of the path actually run.
 pub fn track_progress_step(
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut runners: Query<(&Landing, &mut RaceProgress), With<Running>>,
+    mut runners: Query<(&Kinematics, &Landing, &mut RaceProgress), Moving>,
 ) {
     let line = track.track.line();
-    for (landing, mut progress) in &mut runners {
+    for (k, landing, mut progress) in &mut runners {
+        if progress.finish_time.is_none() {
+            progress.path_length += k.position.distance(landing.from);
+        }
         let ds = line.unwrap_ds(landing.coord.s - progress.s);
         progress.s = landing.coord.s;
         progress.track_direction = landing.track_direction;

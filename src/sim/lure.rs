@@ -25,6 +25,7 @@
 //! leader's, so as the leader tires the separation steps up and the lure
 //! slows: the inverse lure-speed/separation relation of paper 4.3.3, and
 //! the late rise of the separation of the paper's simulated races (Fig. 9).
+//! A fallen runner is not the leader.
 //! Unreachable rows (an earlier row of the same side with a threshold at
 //! or below theirs, like the paper's last row) are kept but never match and
 //! do not count for `X_ref`.
@@ -37,7 +38,7 @@
 //! the boxes open: they open (t = 0) as the lure passes them.
 
 use super::components::{
-    Heat, Lure, LureDrive, LurePhase, LureState, RaceClock, RaceProgress, Runner, TrackEntity, TrackGeometry,
+    Fallen, Heat, Lure, LureDrive, LurePhase, LureState, RaceClock, RaceProgress, Runner, TrackEntity, TrackGeometry,
 };
 use super::field::heat_slot;
 use crate::scenario::{LureGap, LureRule};
@@ -91,7 +92,7 @@ pub fn commanded_speed(rules: &[LureRule], a: f64, b: f64, pace: f64, reference:
 pub fn drive_lure(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    runners: Query<(&Heat, &RaceProgress), With<Runner>>,
+    runners: Query<(&Heat, &RaceProgress), (With<Runner>, Without<Fallen>)>,
     mut lures: Query<(&Heat, &LureDrive, &mut LureState), With<Lure>>,
     mut leaders: Local<Vec<f64>>,
 ) {

@@ -30,8 +30,10 @@
 pub mod bookkeeping;
 pub mod components;
 pub mod contact;
+pub mod crowding;
 pub mod factor;
 pub mod factors;
+pub mod falls;
 mod field;
 pub mod heats;
 pub mod inspect;
@@ -53,9 +55,13 @@ pub use record::{Recorder, TickSnapshot};
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, SingleThreadedExecutor, SystemSet};
 use bookkeeping::{begin_tick, detect_checks, sections_and_finishes};
-use contact::detect_contacts;
+use contact::{log_bumps, resolve_contacts};
+use crowding::detect_crowding;
+use falls::falls;
 use factors::sum_built_ins;
-use integrate::{IntegrateSystems, apply_limits, euler_step, solid_rails, start_runners, track_progress_step};
+use integrate::{
+    IntegrateSystems, apply_limits, euler_step, slide_fallen, solid_rails, start_runners, track_progress_step,
+};
 use lure::drive_lure;
 use sense::sense;
 
@@ -100,11 +106,9 @@ pub struct AccumulateSlot(pub usize);
 fn tick_schedule() -> Schedule {
     let mut schedule = Schedule::default();
     schedule.set_executor(SingleThreadedExecutor::new());
-    // The only built-in system that queues commands (`start_runners`) is
-    // followed by an automatic sync point, so the end-of-tick pass over
-    // every system's command buffer is skipped until a user adds systems of
-    // their own (`add_factor`, `add_systems`).
-    schedule.set_apply_final_deferred(false);
+    // `falls`, the last built-in system, queues commands (a fallen runner's
+    // markers): they are applied at the end of the tick.
+    schedule.set_apply_final_deferred(true);
     schedule.set_build_settings(ScheduleBuildSettings {
         ambiguity_detection: LogLevel::Error,
         ..Default::default()
@@ -130,6 +134,7 @@ fn tick_schedule() -> Schedule {
         (
             IntegrateSystems::Limits,
             IntegrateSystems::Step,
+            IntegrateSystems::Contact,
             IntegrateSystems::Rails,
             IntegrateSystems::Progress,
         )
@@ -140,12 +145,13 @@ fn tick_schedule() -> Schedule {
         (begin_tick, start_runners).chain().in_set(RaceSystems::Clock),
         sense.in_set(RaceSystems::Sense),
         sum_built_ins.in_set(ReduceSystems::Sum),
-        apply_limits.in_set(IntegrateSystems::Limits),
+        (apply_limits, slide_fallen).chain().in_set(IntegrateSystems::Limits),
         euler_step.in_set(IntegrateSystems::Step),
+        resolve_contacts.in_set(IntegrateSystems::Contact),
         solid_rails.in_set(IntegrateSystems::Rails),
         track_progress_step.in_set(IntegrateSystems::Progress),
         drive_lure.in_set(RaceSystems::Lure),
-        (sections_and_finishes, detect_contacts, detect_checks)
+        (sections_and_finishes, log_bumps, detect_checks, detect_crowding, falls)
             .chain()
             .in_set(RaceSystems::Bookkeeping),
     ));

@@ -4,6 +4,7 @@
 //! inspection, the heats' bookkeeping).
 
 use super::components::*;
+use super::contact::ContactChange;
 use super::factor::{FactorRegistry, VelocityFactor, accumulate};
 use super::factors::register_built_ins;
 use super::heats::Heats;
@@ -60,6 +61,7 @@ impl Race {
         let mut registry = race.world.resource_mut::<FactorRegistry>();
         registry
             .register_correction::<LimitsChange>()
+            .and_then(|()| registry.register_correction::<ContactChange>())
             .and_then(|()| registry.register_correction::<RailsChange>())
             .expect("the corrections' names are not factor names");
         race

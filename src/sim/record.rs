@@ -8,7 +8,7 @@
 //! the snapshot, so they cannot change the simulation.
 
 use super::components::{
-    BoxNumber, CongestionEvent, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceLogs, RaceProgress, Runner,
+    BoxNumber, CongestionEvent, Fallen, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceLogs, RaceProgress, Runner,
     TrackEntity, TrackGeometry,
 };
 use super::factor::FactorRegistry;
@@ -38,6 +38,8 @@ pub struct RunnerRow {
     pub section: &'static str,
     /// Whether it has finished.
     pub finished: bool,
+    /// Whether it has fallen (it then leaves the race-level figures).
+    pub fallen: bool,
     /// Every recorded column's change of velocity this tick, m/s, in
     /// registry order: the factors, then the integrator's corrections.
     pub factors: Vec<DVec2>,
@@ -134,6 +136,7 @@ pub fn snapshot(world: &mut World) {
         row.rail_offset = p.rail_offset;
         row.section = sections.get(p.section).map_or("", |s| s.name);
         row.finished = p.finish_time.is_some();
+        row.fallen = entity.contains::<Fallen>();
         row.factors.clear();
         row.factors
             .extend(registry.columns().map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)));
@@ -153,28 +156,24 @@ pub fn snapshot(world: &mut World) {
     let none = RaceLog::default();
     let log = world.resource::<RaceLogs>().0.first().unwrap_or(&none);
     snap.events.clone_from(&log.events);
-    let leader = snap
-        .runners
-        .iter()
+    // A fallen runner leaves the leader, the pack and the lure figures.
+    let standing = || snap.runners.iter().filter(|r| !r.fallen);
+    let leader = standing()
         .fold(None::<&RunnerRow>, |best, r| match best {
             Some(b) if b.distance >= r.distance => Some(b),
             _ => Some(r),
         })
         .map_or(0, |r| r.box_number);
-    // The pack is the whole field at every tick, as in the paper's
-    // Figs. 10-11: a runner leaving its box or finishing does not make the
-    // figure jump.
-    let n = snap.runners.len().max(1) as f64;
-    let centroid = snap.runners.iter().map(|r| r.position).sum::<DVec2>() / n;
-    let lure_mean = snap
-        .runners
-        .iter()
-        .map(|r| r.position.distance(lure.position))
-        .sum::<f64>()
-        / snap.runners.len().max(1) as f64;
+    // The pack is the whole (standing) field at every tick, as in the
+    // paper's Figs. 10-11: a runner leaving its box or finishing does not
+    // make the figure jump.
+    let n = standing().count().max(1) as f64;
+    let centroid = standing().map(|r| r.position).sum::<DVec2>() / n;
+    let lure_mean = standing().map(|r| r.position.distance(lure.position)).sum::<f64>() / n;
+    let centroid_mean_dist = standing().map(|r| r.position.distance(centroid)).sum::<f64>() / n;
     snap.race = RaceRow {
         leader_box: leader,
-        centroid_mean_dist: snap.runners.iter().map(|r| r.position.distance(centroid)).sum::<f64>() / n,
+        centroid_mean_dist,
         lure_mean_dist: lure_mean,
         bumps: log.totals.bumps,
         checks: log.totals.checks,

@@ -14,14 +14,30 @@
 //! `lane_change·L` m. Pursuing a point that lies on the track ahead makes the
 //! path bend with the track (a pure-pursuit follower); the lane-change cap
 //! makes runners from wide boxes drift toward the rail over the run to the
-//! first bend instead of diving across the field.
+//! first bend instead of diving across the field. The lateral target is the
+//! runner's **preferred line**, set by its running style: a railer aims for
+//! the rail line (the lure path, kept `rail_line_clearance` off the rail), a
+//! middle runner `style_middle_offset` outside it and a wide runner
+//! `style_wide_offset` outside it, so a wide runner holds its line into the
+//! bend instead of diving to the rail.
+//!
+//! The neighbours. A runner chasing the lure looks at the lure, not at the
+//! others: it reacts to what it saw `perception_delay` ago, and only within
+//! its forward field of view (`field_of_view`, degrees). Its neighbours are
+//! the others as they were then *relative to it* (offset and relative
+//! velocity at that time; the relative velocity is added to its own
+//! velocity now), those within the avoidance radius and inside the field of
+//! view of its heading then. The field's states of the last
+//! `perception_delay / dt` ticks are kept in a ring; at the start, before
+//! that much history exists, the oldest kept state is used.
 //!
 //! A runner senses only its own heat: its neighbours and its lure.
 
 use super::components::{
-    Character, Heat, Kinematics, Lure, LureState, Neighbour, RaceParams, RaceProgress, Runner, Senses, TrackEntity,
-    TrackGeometry,
+    Character, Heat, Kinematics, Lure, LureState, Neighbour, RaceClock, RaceParams, RaceProgress, Runner, Senses,
+    TrackEntity, TrackGeometry,
 };
+use crate::scenario::{ModelSpec, RunningStyle};
 use super::field::{ByHeat, heat_slot};
 use crate::angle::signed_angle;
 use bevy_ecs::prelude::*;
@@ -32,6 +48,7 @@ use crate::track::TrackCoord;
 /// Writes [`Senses`] for every runner.
 #[allow(clippy::type_complexity)]
 pub fn sense(
+    clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     lures: Query<(&Heat, &LureState), With<Lure>>,
@@ -42,21 +59,35 @@ pub fn sense(
     let geometry = *track;
     let track = &geometry.track;
     let layout = &geometry.layout;
-    let SenseScratch { field, lure_of } = &mut *scratch;
+    let SenseScratch {
+        history,
+        filled,
+        lure_of,
+    } = &mut *scratch;
     lure_of.clear();
     for (heat, lure) in &lures {
         *heat_slot(lure_of, heat.0, None) = Some(*lure);
     }
-    field.rebuild(
+    // The ring holds the field of this tick and of the `delay` ticks before.
+    let delay = (m.perception_delay / clock.dt).round() as usize;
+    if history.len() != delay + 1 {
+        history.resize_with(delay + 1, ByHeat::default);
+    }
+    let now = clock.tick as usize % history.len();
+    history[now].rebuild(
         runners.iter().map(|(h, k, c, _, _)| FieldEntry {
             heat: h.0,
             box_number: c.0.box_number,
             position: k.position,
             velocity: k.velocity,
+            direction: k.direction,
             radius: c.0.body_radius,
         }),
         |f| (f.heat, f.box_number),
     );
+    *filled = (*filled + 1).min(history.len());
+    let seen = &history[(now + history.len() - (*filled - 1)) % history.len()];
+    let half_view_cos = (0.5 * m.field_of_view).to_radians().cos();
     for (heat, k, Character(c), progress, senses) in &mut runners {
         // One change mark for the whole write.
         let senses = senses.into_inner();
@@ -93,7 +124,8 @@ pub fn sense(
         } else {
             look
         };
-        let rail_line = layout.lure_offset.max(c.body_radius + m.rail_line_clearance);
+        let rail_line = preferred_line(layout.lure_offset, c.body_radius, c.style, m);
+        senses.preferred_line = rail_line;
         let lane = (rail_line - progress.rail_offset).clamp(-m.lane_change * look, m.lane_change * look);
         let sight = track.to_world(TrackCoord {
             s: progress.s + look,
@@ -105,18 +137,38 @@ pub fn sense(
         senses.sight_direction = to_sight.normalize_or(k.direction);
 
         senses.neighbours.clear();
+        let then = seen.heat(heat.0);
+        let Some(me) = then.iter().find(|f| f.box_number == c.box_number) else {
+            continue;
+        };
         let r2 = m.avoidance_radius * m.avoidance_radius;
-        for f in field.heat(heat.0) {
-            let offset = f.position - k.position;
-            if f.box_number != c.box_number && offset.length_squared() <= r2 {
+        for f in then {
+            let offset = f.position - me.position;
+            let d2 = offset.length_squared();
+            // In view: within half the field of view of the heading then.
+            let in_view = offset.dot(me.direction) >= half_view_cos * d2.sqrt();
+            if f.box_number != c.box_number && d2 <= r2 && in_view {
                 senses.neighbours.push(Neighbour {
                     box_number: f.box_number,
                     offset,
-                    velocity: f.velocity,
+                    velocity: f.velocity - me.velocity + k.velocity,
                     radius: f.radius,
                 });
             }
         }
+    }
+}
+
+/// The rail offset (m) of the line a runner of `style` prefers: the rail
+/// line (the lure path `lure_offset`, but at least `rail_line_clearance`
+/// between body and rail) for a railer, and that plus the style's offset for
+/// middle and wide runners.
+pub fn preferred_line(lure_offset: f64, body_radius: f64, style: RunningStyle, m: &ModelSpec) -> f64 {
+    let rail = lure_offset.max(body_radius + m.rail_line_clearance);
+    rail + match style {
+        RunningStyle::Railer => 0.0,
+        RunningStyle::Middle => m.style_middle_offset,
+        RunningStyle::Wide => m.style_wide_offset,
     }
 }
 
@@ -129,6 +181,8 @@ struct FieldEntry {
     position: DVec2,
     /// m/s.
     velocity: DVec2,
+    /// Unit heading.
+    direction: DVec2,
     /// Body radius, m.
     radius: f64,
 }
@@ -136,8 +190,11 @@ struct FieldEntry {
 /// Buffers [`sense`] reuses from tick to tick.
 #[derive(Debug, Default)]
 pub struct SenseScratch {
-    /// Every runner, by heat in box order.
-    field: ByHeat<FieldEntry>,
+    /// Every runner, by heat in box order, at this tick and the ticks of
+    /// the perception delay before it (a ring indexed by tick).
+    history: Vec<ByHeat<FieldEntry>>,
+    /// How many slots of the ring hold a field.
+    filled: usize,
     /// Each heat's lure, by heat.
     lure_of: Vec<Option<LureState>>,
 }

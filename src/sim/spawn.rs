@@ -7,6 +7,8 @@ use super::components::*;
 use super::factor::FactorRegistry;
 use super::factors::RailNeighbourhood;
 use super::inspect::InspectRegistry;
+use super::contact::{ContactChange, Touching};
+use super::falls::FALL_STREAM;
 use super::integrate::{LimitsChange, RailsChange, RuntimeFault};
 use super::lure;
 use super::record::{SnapshotEveryTick, TickSnapshot};
@@ -46,6 +48,7 @@ pub(super) fn heats_world(scenario: &Scenario, track: Arc<Track>, seeds: &[u64])
     });
     world.insert_resource(RaceLogs(vec![RaceLog::default(); seeds.len()]));
     world.insert_resource(RuntimeFault::default());
+    world.insert_resource(Touching::default());
     world.insert_resource(FactorRegistry::default());
     world.insert_resource(InspectRegistry::with_builtins());
     world.insert_resource(TickSnapshot::default());
@@ -81,6 +84,9 @@ fn spawn_heat(
         rng.set_stream(STRIDE_STREAM);
         rng.set_word_pos(u128::from(c.box_number as u64) << 32);
         let phase = Uniform::new(0.0, 1.0).expect("valid range").sample(&mut rng);
+        let mut fall_rng = ChaCha8Rng::seed_from_u64(scenario.simulation.seed);
+        fall_rng.set_stream(FALL_STREAM);
+        fall_rng.set_word_pos(u128::from(c.box_number as u64) << 32);
         world.spawn((
             (Runner, heat, BoxNumber(c.box_number), Character(c)),
             Kinematics {
@@ -111,9 +117,12 @@ fn spawn_heat(
             (
                 TickStart::default(),
                 Landing::default(),
-                Braking::default(),
+                Forced::default(),
                 LimitsChange::default(),
+                ContactChange::default(),
                 RailsChange::default(),
+                FallHazard::default(),
+                FallRng(fall_rng),
             ),
         ));
     }

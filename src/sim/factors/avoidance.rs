@@ -23,16 +23,22 @@
 //! the drift), so later passes test only the rest. A neighbour that cannot
 //! intrude adds an exact zero, so the screening does not change the sum.
 //!
-//! The part of the contribution against the heading is the runner's own
-//! braking: it is published as [`Braking`] (m/s this tick), which the race
-//! bookkeeping turns into **checks** when it is sustained.
+//! What avoidance forces on the runner is published as [`Forced`]: the
+//! part of the contribution against the heading (braking, m/s this tick)
+//! and the yaw rate its sideways part turns the runner at (rad/s), which
+//! the race bookkeeping turns into **checks**.
+//!
+//! The neighbours are what the runner *perceived*: where they were
+//! relative to it a perception delay ago, within its field of view (see
+//! `sim::sense`), so the clearance is computed from a stale picture and a
+//! runner cannot always get out of the way in time.
 //!
 //! [`ModelSpec::avoidance_radius`]: crate::scenario::ModelSpec::avoidance_radius
 //! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
 
-use crate::sim::components::{Braking, Character, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
+use crate::sim::components::{Forced, Character, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
-use crate::sim::tolerance::{OFFSET2_MIN, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
+use crate::sim::tolerance::{DIRECTION_MIN_SPEED, OFFSET2_MIN, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 use parry2d::math::Pose;
@@ -49,7 +55,7 @@ velocity_factor!(
 pub fn avoidance(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor, &mut Braking), With<Running>>,
+    mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor, &mut Forced), With<Running>>,
     mut screens: Local<Vec<Screen>>,
 ) {
     let m = &params.model;
@@ -60,10 +66,10 @@ pub fn avoidance(
         let dir = dir - outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
         dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
     };
-    for (k, Character(c), senses, mut f, mut braking) in &mut runners {
+    for (k, Character(c), senses, mut f, mut forced) in &mut runners {
         if senses.neighbours.is_empty() {
             f.0 = DVec2::ZERO;
-            braking.0 = 0.0;
+            *forced = Forced::default();
             continue;
         }
         let h = k.direction;
@@ -117,7 +123,14 @@ pub fn avoidance(
             }
         }
         f.0 = (clearance - own).clamp_length_max(m.avoidance_max_accel * clock.dt);
-        braking.0 = (-f.0.dot(h)).max(0.0);
+        *forced = Forced {
+            braking: (-f.0.dot(h)).max(0.0),
+            swerve: if k.speed > DIRECTION_MIN_SPEED {
+                f.0.dot(h.perp()) / (k.speed * clock.dt)
+            } else {
+                0.0
+            },
+        };
     }
 }
 

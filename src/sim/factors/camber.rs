@@ -29,7 +29,8 @@ pub fn camber(
     params: Res<RaceParams>,
     mut runners: Query<(&Kinematics, &Character, &Senses, &mut CamberFactor), With<Running>>,
 ) {
-    let gain = params.model.camber_gain;
+    let m = &params.model;
+    let gain = m.camber_gain;
     for (k, Character(c), senses, mut f) in &mut runners {
         if senses.surface_triangle.is_none() {
             f.0 = DVec2::ZERO;
@@ -37,7 +38,7 @@ pub fn camber(
         }
         let n = senses.surface_normal;
         // cos θ is the unit normal's vertical part.
-        let normal_force = G * n.z + drag_constant(c) * k.speed;
+        let normal_force = G * n.z + drag_constant(c, m) * k.speed;
         f.0 = DVec2::new(n.x, n.y) * (gain * normal_force * clock.dt);
     }
 }

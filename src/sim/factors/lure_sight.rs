@@ -52,7 +52,7 @@ pub fn lure_sight(
         let centrifugal = outward * (m.centrifugal_gain * k.speed * k.yaw_rate.abs() * dt);
         // sin θ is the length of the unit normal's horizontal part.
         let sin_bank = senses.surface_normal.truncate().length();
-        let drag = senses.friction * drag_constant(c) * k.speed + m.bank_friction_gain * G * sin_bank;
+        let drag = senses.friction * drag_constant(c, m) * k.speed + m.bank_friction_gain * G * sin_bank;
         f.0 = sight + centrifugal - h * (drag * dt);
     }
 }

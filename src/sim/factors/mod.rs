@@ -83,11 +83,9 @@ pub fn wanted_turn_rate(k: &Kinematics, senses: &Senses, m: &ModelSpec) -> f64 {
 pub const G: f64 = 9.806_65;
 
 /// The speed-proportional paw-friction constant of paper eq. 7 per unit
-/// mass, 1/s: `C/m = a_s / v_top`, chosen so the stride acceleration `a_s`
-/// (v1) and the friction drag `C·v` (v2) balance exactly at the runner's
-/// top speed. This makes the approach to top speed first-order with time
-/// constant `v_top / a_s` ≈ 1.55 s (19.4 / 12.5), which reproduces the
-/// paper's ~5 s acceleration phase and ≥ 3.9 m/s² average over it.
-pub fn drag_constant(c: &RunnerCharacter) -> f64 {
-    c.stride_acceleration / c.top_speed
+/// mass, 1/s: `C/m = drag_share · a_s / v_top`, so that the friction drag
+/// at top speed is `drag_share` of the stride acceleration (the thrust that
+/// holds top speed; see `stride`).
+pub fn drag_constant(c: &RunnerCharacter, m: &ModelSpec) -> f64 {
+    m.drag_share * c.stride_acceleration / c.top_speed
 }

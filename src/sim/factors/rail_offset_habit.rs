@@ -11,10 +11,16 @@
 //! `v8 = k_o·max(0, r + h·0.5·d/5 − n)·n̂_out·dt` (m/s), `n` the runner's
 //! rail offset, `d` its distance to the lure.
 //!
+//! A middle or wide runner (its running style) also keeps out to its
+//! preferred line (`Senses::preferred_line`): its wanted offset is at least
+//! that line, so it does not dive to the rail. A railer's wanted offset is
+//! eq. 16's alone.
+//!
 //! [`ModelSpec::rail_offset_min`]: crate::scenario::ModelSpec::rail_offset_min
 //! [`ModelSpec::rail_offset_scale`]: crate::scenario::ModelSpec::rail_offset_scale
 
 use crate::sim::components::{Character, RaceClock, RaceParams, RaceProgress, Running, Senses};
+use crate::scenario::RunningStyle;
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 
@@ -45,6 +51,10 @@ pub fn rail_offset_habit(
             m.rail_offset_min,
             m.rail_offset_scale,
         );
+        let wanted = match c.style {
+            RunningStyle::Railer => wanted,
+            RunningStyle::Middle | RunningStyle::Wide => wanted.max(senses.preferred_line),
+        };
         let short = (wanted - progress.rail_offset).max(0.0);
         f.0 = senses.outward * (m.rail_offset_gain * short * clock.dt);
     }

@@ -1,18 +1,29 @@
 //! v1, stride: the forward push of the gallop, with fatigue.
 //!
-//! Paper eqs. 2-4: `ΣF = m·a_s`, `v = v0 + a_s·dt`. The stride thrust is
-//! `a_s·v_eq(t)/v_top` along the heading, where the sustainable speed
+//! Paper eqs. 2-4: `ΣF = m·a_s`, `v = v0 + a_s·dt`. The sustainable speed
 //! `v_eq(t) = v_top − f·max(0, t − t_leave − t_onset)` falls at the
-//! calibrated fatigue rate `f` ([`ModelSpec::fatigue_rate`]). Against the v2
-//! drag `C·v` (with `C = a_s/v_top`, see [`super::drag_constant`]) the
-//! speed settles on `v_eq`, so after top speed it falls at `f` (paper 4.1.2:
-//! ~0.13 m/s²). Like every factor it is a change of velocity: the reducer
-//! starts from the current velocity.
+//! calibrated fatigue rate `f` ([`ModelSpec::fatigue_rate`]). The thrust
+//! stays near the stride acceleration `a_s` until the speed nears `v_eq`,
+//! then falls to what holds `v_eq` against v2's paw friction `C·v` (`C`
+//! from [`super::drag_constant`]):
 //!
-//! `Δv1 = ĥ·a_s·(v_eq/v_top)·dt` (m/s).
+//! `T(v) = a_s − (a_s − C·v_eq)·(v/v_eq)^n`, `n` = [`ModelSpec::thrust_falloff`],
+//!
+//! so the speed settles on `v_eq` exactly and after top speed falls at `f`
+//! (paper 4.1.2: ~0.13 m/s²). Why not the paper's first-order approach
+//! (thrust `a_s·v_eq/v_top` against a drag that balances it at `v_top`): it
+//! gives only ~3.7 m/s² over the first 5 s, below the paper's stated
+//! minimum of 3.9 m/s² (MODEL.md says so); a thrust that stays high until
+//! close to top speed reaches it. At the start the grip limit (`sim::integrate`)
+//! caps what the legs can do. Like every factor this is a change of velocity:
+//! the reducer starts from the current velocity.
+//!
+//! `Δv1 = ĥ·T(v)·dt` (m/s).
 //!
 //! [`ModelSpec::fatigue_rate`]: crate::scenario::ModelSpec::fatigue_rate
+//! [`ModelSpec::thrust_falloff`]: crate::scenario::ModelSpec::thrust_falloff
 
+use super::drag_constant;
 use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Running};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
@@ -23,7 +34,7 @@ velocity_factor!(
     "stride"
 );
 
-/// Writes [`StrideFactor`] for every runner.
+/// Writes [`StrideFactor`] for every running runner.
 pub fn stride(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
@@ -32,8 +43,12 @@ pub fn stride(
     let m = &params.model;
     for (k, Character(c), mut f) in &mut runners {
         let running = (clock.time - k.start_time - m.fatigue_onset).max(0.0);
-        let v_eq = (c.top_speed - m.fatigue_rate * running).max(0.0);
-        let thrust = c.stride_acceleration * v_eq / c.top_speed;
+        // Kept above zero: a runner worn down to nothing still has a scale.
+        let v_eq = (c.top_speed - m.fatigue_rate * running).max(1.0);
+        let hold = drag_constant(c, m) * v_eq;
+        let u = k.speed / v_eq;
+        let falloff = if m.thrust_falloff == 2.0 { u * u } else { u.powf(m.thrust_falloff) };
+        let thrust = c.stride_acceleration - (c.stride_acceleration - hold) * falloff;
         f.0 = k.direction * (thrust * clock.dt);
     }
 }

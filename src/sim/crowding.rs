@@ -1,0 +1,150 @@
+//! Crowding: a runner squeezed, between the rail and another runner or
+//! between two runners, with less lateral room than its body needs.
+//!
+//! The room a runner needs across the track is its body circle's diameter,
+//! `2·body_radius` (the space the scenario gives a galloping body, which the
+//! rails keep clear too). For each running runner, the others level with it
+//! (their distances run within `model.body_length`, nose to tail) bound its
+//! room: the nearest inside it (or the inside rail, `n = 0`) from the left,
+//! the nearest outside it (or the fence) from the right, each taking its
+//! own body circle. With `room = (n_out − r_out) − (n_in + r_in)`, the
+//! runner is **crowded** when `room < 2·r`; the event's severity is the
+//! room lacking, `2·r − room` (m), and `box_b` the nearer of the runners
+//! squeezing it. One event per episode: the episode ends once the runner
+//! has had its room for `model.check_window`.
+
+use super::components::{
+    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Heat, RaceClock, RaceLogs, RaceParams, RaceProgress,
+    Runner, Running, TrackEntity, TrackGeometry,
+};
+use super::field::ByHeat;
+use bevy_ecs::prelude::*;
+
+/// One runner as the crowding test sees it.
+#[derive(Debug, Clone, Copy)]
+struct Lane {
+    heat: usize,
+    box_number: usize,
+    /// Rail offset, m.
+    n: f64,
+    /// Distance run, m.
+    distance: f64,
+    /// Body radius, m.
+    radius: f64,
+}
+
+/// Finds the crowded runners and logs each new crowding episode.
+#[allow(clippy::type_complexity)]
+pub fn detect_crowding(
+    clock: Res<RaceClock>,
+    params: Res<RaceParams>,
+    track: Single<&TrackGeometry, With<TrackEntity>>,
+    mut logs: ResMut<RaceLogs>,
+    mut runners: Query<
+        (
+            &Heat,
+            &BoxNumber,
+            &Character,
+            &RaceProgress,
+            Has<Running>,
+            &mut Congestion,
+        ),
+        With<Runner>,
+    >,
+    mut scratch: Local<CrowdScratch>,
+) {
+    let m = &params.model;
+    let width = track.track.width();
+    let sections = track.track.sections();
+    let CrowdScratch { field, crowds } = &mut *scratch;
+    field.rebuild(
+        runners.iter().map(|(h, b, c, p, ..)| Lane {
+            heat: h.0,
+            box_number: b.0,
+            n: p.rail_offset,
+            distance: p.distance,
+            radius: c.0.body_radius,
+        }),
+        |l| (l.heat, l.box_number),
+    );
+    crowds.clear();
+    for (h, b, c, p, running, mut cong) in &mut runners {
+        if !running || p.finish_time.is_some() {
+            continue;
+        }
+        // The edges of the room: (edge, the runner making it).
+        let mut inside = (0.0_f64, None);
+        let mut outside = (width, None);
+        for o in field.heat(h.0) {
+            if o.box_number == b.0 || (o.distance - p.distance).abs() >= m.body_length {
+                continue;
+            }
+            if o.n <= p.rail_offset {
+                let edge = o.n + o.radius;
+                if edge > inside.0 {
+                    inside = (edge, Some(o.box_number));
+                }
+            } else {
+                let edge = o.n - o.radius;
+                if edge < outside.0 {
+                    outside = (edge, Some(o.box_number));
+                }
+            }
+        }
+        let room = outside.0 - inside.0;
+        let needed = 2.0 * c.0.body_radius;
+        if room >= needed {
+            // An episode ends after a whole window with room.
+            if cong.in_crowd {
+                if cong.roomy_since.is_nan() {
+                    cong.roomy_since = clock.time;
+                } else if clock.time - cong.roomy_since >= m.check_window {
+                    cong.in_crowd = false;
+                }
+            }
+            continue;
+        }
+        cong.roomy_since = f64::NAN;
+        if cong.in_crowd || (inside.1.is_none() && outside.1.is_none()) {
+            continue;
+        }
+        cong.in_crowd = true;
+        cong.crowds += 1;
+        cong.by_section[p.section].crowds += 1;
+        // The nearer squeezing runner (the rail and fence are not runners).
+        let gap_in = p.rail_offset - inside.0;
+        let gap_out = outside.0 - p.rail_offset;
+        let box_b = match (inside.1, outside.1) {
+            (Some(i), Some(o)) => Some(if gap_in <= gap_out { i } else { o }),
+            (i, o) => i.or(o),
+        };
+        crowds.push((
+            h.0,
+            CongestionEvent {
+                tick: clock.tick,
+                time: clock.time,
+                kind: EventKind::Crowd,
+                box_a: b.0,
+                box_b,
+                position: track.track.to_world(crate::track::TrackCoord {
+                    s: p.s,
+                    n: p.rail_offset,
+                }),
+                distance: p.distance,
+                section: sections[p.section].name,
+                severity: needed - room,
+            },
+        ));
+    }
+    crowds.sort_by_key(|(heat, e)| (*heat, e.box_a));
+    for (heat, event) in crowds.drain(..) {
+        logs.0[heat].push(event);
+    }
+}
+
+/// Buffers [`detect_crowding`] reuses from tick to tick.
+#[derive(Debug, Default)]
+pub struct CrowdScratch {
+    field: ByHeat<Lane>,
+    crowds: Vec<(usize, CongestionEvent)>,
+}
