@@ -13,11 +13,26 @@ use crate::track::Track;
 use serde::Serialize;
 use std::sync::Arc;
 
+/// What a compared metric measures, which sets its unit (and its panel of
+/// `compare.png`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MetricKind {
+    /// A box's share of wins (0..1).
+    WinShare,
+    /// A time, s.
+    Time,
+    /// Events per race (a count).
+    Events,
+}
+
 /// One compared metric.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CompareRow {
     /// Metric name.
     pub metric: String,
+    /// What it measures.
+    pub kind: MetricKind,
     /// Mean under A.
     pub a: f64,
     /// Mean under B.
@@ -26,8 +41,22 @@ pub struct CompareRow {
     pub difference: Estimate,
 }
 
+/// The event metrics after the win shares and the winning time, in the
+/// order [`metrics`] computes them: the race's totals of each kind, then
+/// those in the first bend.
+const EVENT_METRICS: [&str; 8] = [
+    "bumps per race",
+    "checks per race",
+    "crowds per race",
+    "falls per race",
+    "first-bend bumps per race",
+    "first-bend checks per race",
+    "first-bend crowds per race",
+    "first-bend falls per race",
+];
+
 /// Per-race metrics, in a fixed order: win (0/1) per box, winning time,
-/// bumps, checks, first-bend bumps, first-bend checks.
+/// then [`EVENT_METRICS`] (a bump once per pair of runners).
 fn metrics(o: &RaceOutcome, runners: usize, first_bend: Option<usize>) -> Vec<f64> {
     let mut m: Vec<f64> = (1..=runners)
         .map(|b| {
@@ -37,11 +66,22 @@ fn metrics(o: &RaceOutcome, runners: usize, first_bend: Option<usize>) -> Vec<f6
         })
         .collect();
     m.push(o.winner_time_s.unwrap_or(f64::NAN));
-    m.push(f64::from(o.runners.iter().map(|r| r.bumps).sum::<u32>() / 2));
-    m.push(f64::from(o.runners.iter().map(|r| r.checks).sum::<u32>()));
+    // Events are per runner: a bump is in both runners' counts.
+    let per_race = |k: EventKind, n: u32| if k == EventKind::Bump { n / 2 } else { n };
+    let total = |k: EventKind| {
+        o.runners
+            .iter()
+            .map(|r| match k {
+                EventKind::Bump => r.bumps,
+                EventKind::Check => r.checks,
+                EventKind::Crowd => r.crowds,
+                EventKind::Fall => u32::from(r.fell),
+            })
+            .sum::<u32>()
+    };
     let fb = |k: EventKind| first_bend.map_or(0, |i| o.runners.iter().map(|r| r.by_section[i].of(k)).sum::<u32>());
-    m.push(f64::from(fb(EventKind::Bump) / 2));
-    m.push(f64::from(fb(EventKind::Check)));
+    m.extend(EventKind::ALL.map(|k| f64::from(per_race(k, total(k)))));
+    m.extend(EventKind::ALL.map(|k| f64::from(per_race(k, fb(k)))));
     m
 }
 
@@ -74,17 +114,11 @@ pub fn compare(
         .map_err(|e| SimError::Runtime(format!("cannot start {threads} threads: {e}")))?;
     let (track_a, track_b) = (Arc::new(Track::new(&a.track)), Arc::new(Track::new(&b.track)));
     let runners = a.runners.count;
-    let mut names: Vec<String> = (1..=runners).map(|b| format!("win share box {b}")).collect();
-    names.extend(
-        [
-            "winning time (s)",
-            "bumps per race",
-            "checks per race",
-            "first-bend bumps per race",
-            "first-bend checks per race",
-        ]
-        .map(String::from),
-    );
+    let mut names: Vec<(String, MetricKind)> = (1..=runners)
+        .map(|b| (format!("win share box {b}"), MetricKind::WinShare))
+        .collect();
+    names.push(("winning time (s)".into(), MetricKind::Time));
+    names.extend(EVENT_METRICS.map(|m| (m.to_string(), MetricKind::Events)));
     // Per metric: A's values, B's values, and the paired differences (each
     // over the races where it is finite).
     let mut sums = vec![[RunningMean::default(); 3]; names.len()];
@@ -109,8 +143,9 @@ pub fn compare(
     Ok(names
         .into_iter()
         .zip(sums)
-        .map(|(metric, [xa, xb, diff])| CompareRow {
+        .map(|((metric, kind), [xa, xb, diff])| CompareRow {
             metric,
+            kind,
             a: xa.estimate().value,
             b: xb.estimate().value,
             difference: diff.estimate(),

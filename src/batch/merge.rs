@@ -4,15 +4,18 @@
 //! Everything is read and checked before anything is written: the folders
 //! must hold the same scenario (`scenario.toml`, byte for byte), no seed
 //! may appear twice (the same shard given twice, or overlapping runs), and
-//! every row must parse. A merge that covers less than a whole batch (a
+//! every row must parse: each field of `results.csv`, `sections.csv` and
+//! `events.csv` is checked against its column's type, an error naming the
+//! file, line, column and field. A merge that covers less than a whole batch (a
 //! shard missing, or a shard stopped by Ctrl-C) is written but marked
 //! `complete: false`, and [`Merged::missing`] says what is missing.
 
+use super::rows::{EVENTS_FIELDS, Field, RESULTS_FIELDS, SECTIONS_FIELDS};
 use super::summary::{Accumulator, BatchSummary};
-use super::{RESULTS_HEADER, SCENARIO_FILE, SECTIONS_HEADER};
+use super::{EVENTS_HEADER, RESULTS_HEADER, SCENARIO_FILE, SECTIONS_HEADER};
 use crate::error::{InputError, SimError};
 use crate::output::OutputDir;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 /// What a merge wrote.
@@ -33,6 +36,8 @@ struct Folder {
     results: Vec<(u64, u64, String)>,
     /// `(seed, section name, line)`.
     sections: Vec<(u64, String, String)>,
+    /// `(seed, line)`, in the folder's order (each race's in the order logged).
+    events: Vec<(u64, String)>,
 }
 
 fn read(dir: &Path, name: &str) -> Result<String, SimError> {
@@ -46,44 +51,68 @@ fn read(dir: &Path, name: &str) -> Result<String, SimError> {
     })
 }
 
-/// Rows of a CSV file after its header, split into fields; a header other
-/// than `header` or a row with another number of fields is an error naming
-/// the file and line.
-fn rows<'a>(dir: &Path, name: &str, text: &'a str, header: &str) -> Result<Vec<(usize, Vec<&'a str>)>, SimError> {
+/// Rows of a CSV file after its header, split into fields, each checked
+/// against its column's type (`fields`, in header order); a header other
+/// than `header`, a row with another number of fields or a field that does
+/// not parse is an error naming the file, line and column (1-based, in
+/// characters) and the column's name.
+fn rows<'a>(
+    dir: &Path,
+    name: &str,
+    text: &'a str,
+    header: &str,
+    fields: &[Field],
+) -> Result<Vec<(usize, Vec<&'a str>)>, SimError> {
     let file = dir.join(name).display().to_string();
     let mut lines = text.lines();
     if lines.next() != Some(header) {
         return Err(InputError::field(file, "header", "is not a batch file's header", header).into());
     }
-    let width = header.split(',').count();
+    let names: Vec<&str> = header.split(',').collect();
+    let width = names.len();
     lines
         .enumerate()
         .map(|(i, line)| {
-            let fields: Vec<&str> = line.split(',').collect();
-            if fields.len() == width {
-                Ok((i + 2, fields))
-            } else {
-                Err(
-                    InputError::file(file.clone(), format!("{} fields, not {width}", fields.len()))
+            let fields_here: Vec<&str> = line.split(',').collect();
+            if fields_here.len() != width {
+                return Err(
+                    InputError::file(file.clone(), format!("{} fields, not {width}", fields_here.len()))
                         .at(i + 2, 1)
                         .into(),
-                )
+                );
             }
+            let mut column = 1;
+            for ((text, field), name) in fields_here.iter().zip(fields).zip(&names) {
+                if let Err(allowed) = field.check(text) {
+                    return Err(
+                        InputError::field(file.clone(), *name, format!("`{text}` does not parse"), allowed)
+                            .at(i + 2, column)
+                            .into(),
+                    );
+                }
+                column += text.chars().count() + 1;
+            }
+            Ok((i + 2, fields_here))
         })
         .collect()
 }
 
-fn number(dir: &Path, name: &str, line: usize, field: &str, text: &str) -> Result<u64, SimError> {
-    text.parse().map_err(|_| {
-        InputError::field(
-            dir.join(name).display().to_string(),
-            field,
-            format!("`{text}` is not a whole number"),
-            "0..=18446744073709551615",
-        )
-        .at(line, 1)
-        .into()
-    })
+/// A field [`rows`] checked to be a whole number.
+fn whole(text: &str) -> u64 {
+    text.parse().unwrap_or_default()
+}
+
+/// An error naming `name`:`line` of `dir`: a row of a race the folder's
+/// `results.csv` does not have.
+fn stray(dir: &Path, name: &str, line: usize, seed: u64) -> SimError {
+    InputError::field(
+        dir.join(name).display().to_string(),
+        "seed",
+        format!("seed {seed} has no rows in results.csv"),
+        "the seeds of the folder's results.csv",
+    )
+    .at(line, 1)
+    .into()
 }
 
 fn load(dir: &Path) -> Result<Folder, SimError> {
@@ -92,22 +121,34 @@ fn load(dir: &Path) -> Result<Folder, SimError> {
     let scenario = read(dir, SCENARIO_FILE)?;
     let text = read(dir, "results.csv")?;
     let mut results = Vec::new();
-    for (line, f) in rows(dir, "results.csv", &text, RESULTS_HEADER)? {
-        let seed = number(dir, "results.csv", line, "seed", f[0])?;
-        let b = number(dir, "results.csv", line, "box", f[1])?;
-        results.push((seed, b, format!("{}\n", f.join(","))));
+    for (_, f) in rows(dir, "results.csv", &text, RESULTS_HEADER, &RESULTS_FIELDS)? {
+        results.push((whole(f[0]), whole(f[1]), format!("{}\n", f.join(","))));
     }
+    let seeds: BTreeSet<u64> = results.iter().map(|r| r.0).collect();
     let text = read(dir, "sections.csv")?;
     let mut sections = Vec::new();
-    for (line, f) in rows(dir, "sections.csv", &text, SECTIONS_HEADER)? {
-        let seed = number(dir, "sections.csv", line, "seed", f[0])?;
+    for (line, f) in rows(dir, "sections.csv", &text, SECTIONS_HEADER, &SECTIONS_FIELDS)? {
+        let seed = whole(f[0]);
+        if !seeds.contains(&seed) {
+            return Err(stray(dir, "sections.csv", line, seed));
+        }
         sections.push((seed, f[1].to_string(), format!("{}\n", f.join(","))));
+    }
+    let text = read(dir, "events.csv")?;
+    let mut events = Vec::new();
+    for (line, f) in rows(dir, "events.csv", &text, EVENTS_HEADER, &EVENTS_FIELDS)? {
+        let seed = whole(f[0]);
+        if !seeds.contains(&seed) {
+            return Err(stray(dir, "events.csv", line, seed));
+        }
+        events.push((seed, format!("{}\n", f.join(","))));
     }
     Ok(Folder {
         summary,
         scenario,
         results,
         sections,
+        events,
     })
 }
 
@@ -198,6 +239,9 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
         .map(|(seed, name, line)| (*seed, names.iter().position(|n| n == name).unwrap_or(0), line.as_str()))
         .collect();
     sections.sort_by_key(|r| (r.0, r.1));
+    // A stable sort: each race's events keep the order it logged them.
+    let mut events: Vec<&(u64, String)> = folders.iter().flat_map(|f| &f.events).collect();
+    events.sort_by_key(|e| e.0);
     let runners = folders
         .iter()
         .map(|f| f.summary["boxes"].as_array().map_or(0, Vec::len))
@@ -212,6 +256,9 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
     for (_, _, line) in &sections {
         acc.add_sections(line);
     }
+    for (_, line) in &events {
+        acc.add_events(line);
+    }
     let scenario_name = first.summary["scenario"].as_str().unwrap_or_default();
     let first_seed = results.first().map_or(0, |r| r.0);
     let summary = acc.summary(scenario_name, first_seed, None, missing.is_empty());
@@ -224,6 +271,10 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
         sections
             .iter()
             .try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))
+    })?;
+    out.write_with("events.csv", |w| {
+        writeln!(w, "{EVENTS_HEADER}")?;
+        events.iter().try_for_each(|(_, line)| w.write_all(line.as_bytes()))
     })?;
     out.write_with(SCENARIO_FILE, |w| w.write_all(first.scenario.as_bytes()))?;
     summary.write(out)?;

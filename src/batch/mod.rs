@@ -11,13 +11,19 @@
 
 mod compare;
 mod merge;
+mod quantile;
+mod rows;
 mod stats;
 mod summary;
 
-pub use compare::{CompareRow, compare};
+pub use compare::{CompareRow, MetricKind, compare};
 pub use merge::{Merged, merge};
+pub use quantile::{Histogram, order_statistic_ranks};
+pub use rows::{EVENTS_HEADER, RESULTS_HEADER, SECTIONS_HEADER};
 pub use stats::{Estimate, RunningMean, Z95, count_rate, count_rate_ci, garwood, mean_ci, wilson};
-pub use summary::{Accumulator, BatchSummary};
+pub use summary::{
+    Accumulator, BatchSummary, BoxShare, BoxSummary, Interference, SectionSummary, SeveritySummary, StyleShare,
+};
 
 use crate::error::{InputError, SimError};
 use crate::output::{AtomicFile, OutputDir};
@@ -29,11 +35,6 @@ use std::io::Write;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Header of `results.csv`.
-pub const RESULTS_HEADER: &str =
-    "seed,box,place,finish_time_s,top_speed_mps,bumps,checks,max_abs_yaw_rate,first_bend_bumps,first_bend_checks";
-/// Header of `sections.csv`.
-pub const SECTIONS_HEADER: &str = "seed,section,bumps,checks";
 /// The batch's scenario as run (before any seed is applied), which
 /// [`merge`] requires to be the same in every folder.
 pub const SCENARIO_FILE: &str = "scenario.toml";
@@ -101,38 +102,6 @@ pub fn parse_shard(text: &str) -> Result<(u64, u64), SimError> {
     Ok((i, k))
 }
 
-use crate::sim::components::EventCounts;
-
-fn race_rows(seed: u64, o: &RaceOutcome, sections: &[&'static str]) -> (String, String) {
-    let mut results = String::new();
-    for r in &o.runners {
-        let first_bend = sections
-            .iter()
-            .position(|s| *s == crate::track::FIRST_BEND)
-            .map_or(EventCounts::default(), |i| r.by_section[i]);
-        results.push_str(&format!(
-            "{seed},{},{},{},{:.6},{},{},{:.6},{},{}\n",
-            r.box_number,
-            r.place.map_or(String::new(), |p| p.to_string()),
-            r.finish_time_s.map_or(String::new(), |t| format!("{t:.6}")),
-            r.top_speed_mps,
-            r.bumps,
-            r.checks,
-            r.max_abs_yaw_rate,
-            first_bend.bumps,
-            first_bend.checks
-        ));
-    }
-    let mut by_section = String::new();
-    for (i, name) in sections.iter().enumerate() {
-        // A bump involves two runners and is counted once for the race.
-        let bumps: u32 = o.runners.iter().map(|r| r.by_section[i].bumps).sum::<u32>() / 2;
-        let checks: u32 = o.runners.iter().map(|r| r.by_section[i].checks).sum();
-        by_section.push_str(&format!("{seed},{name},{bumps},{checks}\n"));
-    }
-    (results, by_section)
-}
-
 /// What a batch did.
 #[derive(Debug, Clone)]
 pub struct BatchRun {
@@ -145,7 +114,8 @@ pub struct BatchRun {
 }
 
 /// Runs the races of `seeds` on `threads` threads into `out`
-/// (`results.csv`, `sections.csv`, `summary.json`). `stop` is checked
+/// (`results.csv`, `sections.csv`, `events.csv`, `scenario.toml`,
+/// `summary.json`). `stop` is checked
 /// between chunks (Ctrl-C); `progress` is told the races done.
 pub fn run_batch(
     scenario: &Scenario,
@@ -164,9 +134,11 @@ pub fn run_batch(
     let sections: Vec<&'static str> = track.sections().iter().map(|s| s.name).collect();
     let mut results = out.create("results.csv")?;
     let mut by_section = out.create("sections.csv")?;
+    let mut events = out.create("events.csv")?;
     let io = |f: &AtomicFile, e: std::io::Error| SimError::io(f.path(), e);
     writeln!(results.writer(), "{RESULTS_HEADER}").map_err(|e| io(&results, e))?;
     writeln!(by_section.writer(), "{SECTIONS_HEADER}").map_err(|e| io(&by_section, e))?;
+    writeln!(events.writer(), "{EVENTS_HEADER}").map_err(|e| io(&events, e))?;
     let mut acc = Accumulator::new(scenario.runners.count, &sections);
     // Seeds are drawn a chunk at a time: nothing is kept per race.
     let mut pending = seeds.iter();
@@ -184,21 +156,23 @@ pub fn run_batch(
             interrupted = true;
             break;
         }
-        let rows = race_seeds(scenario, &track, &chunk, &pool, |seed, o| race_rows(seed, o, &sections))?;
-        for (r, s) in rows {
-            results.writer().write_all(r.as_bytes()).map_err(|e| io(&results, e))?;
-            by_section
-                .writer()
-                .write_all(s.as_bytes())
-                .map_err(|e| io(&by_section, e))?;
+        let rows = race_seeds(scenario, &track, &chunk, &pool, |seed, o| {
+            rows::race_rows(seed, o, &sections)
+        })?;
+        for [r, s, e] in rows {
+            for (file, text) in [(&mut results, &r), (&mut by_section, &s), (&mut events, &e)] {
+                file.writer().write_all(text.as_bytes()).map_err(|err| io(file, err))?;
+            }
             acc.add_results(&r);
             acc.add_sections(&s);
+            acc.add_events(&e);
             done += 1;
         }
         progress(done);
     }
     results.commit()?;
     by_section.commit()?;
+    events.commit()?;
     write_batch_scenario(out, scenario)?;
     let summary = acc.summary(&scenario.name, seeds.first, seeds.shard, !interrupted);
     summary.write(out)?;

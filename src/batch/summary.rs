@@ -1,11 +1,28 @@
 //! `summary.json` of a batch, accumulated row by row from the rows as
 //! written (so a merge of shards reproduces it exactly), in running sums:
-//! its memory does not grow with the number of races.
+//! its memory does not grow with the number of races (the bump severities
+//! go into a fixed histogram, [`Histogram`]).
 
+use super::quantile::Histogram;
 use super::stats::{Estimate, RunningMean, count_rate, wilson};
 use crate::error::SimError;
 use crate::output::OutputDir;
+use crate::scenario::RunningStyle;
 use serde::Serialize;
+
+/// Hits out of trials, for a share.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Tally {
+    hits: u64,
+    n: u64,
+}
+
+impl Tally {
+    fn add(&mut self, hit: bool) {
+        self.hits += u64::from(hit);
+        self.n += 1;
+    }
+}
 
 /// Running sums over the races.
 #[derive(Debug, Clone)]
@@ -16,8 +33,15 @@ pub struct Accumulator {
     /// Seed of the last winning time taken (a dead heat counts once).
     last_winner_seed: Option<u64>,
     sections: Vec<String>,
-    by_section: Vec<(RunningMean, RunningMean)>,
+    /// Per section: bumps, checks, crowds, falls per race.
+    by_section: Vec<[RunningMean; 4]>,
     races: u64,
+    /// Runners interfered with: all, per box, per style (in
+    /// [`RunningStyle::ALL`] order).
+    interfered: Tally,
+    interfered_by_box: Vec<Tally>,
+    interfered_by_style: [Tally; 3],
+    bump_severities: Histogram,
 }
 
 /// Per box: win share and mean place.
@@ -32,15 +56,67 @@ pub struct BoxSummary {
     pub mean_place: Estimate,
 }
 
-/// Per section: bumps and checks per race.
+/// Per section: events of each kind per race.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SectionSummary {
     /// Section name.
     pub section: String,
-    /// Bumps per race (count interval, [`super::count_rate_ci`]).
+    /// Bumps per race, once per pair (count interval, [`super::count_rate_ci`]).
     pub bumps_per_race: Estimate,
-    /// Checks per race (count interval, [`super::count_rate_ci`]).
+    /// Checks per race (count interval).
     pub checks_per_race: Estimate,
+    /// Crowding episodes per race (count interval).
+    pub crowds_per_race: Estimate,
+    /// Falls per race (count interval).
+    pub falls_per_race: Estimate,
+}
+
+/// The share of one box's runners interfered with.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoxShare {
+    /// Box number.
+    #[serde(rename = "box")]
+    pub box_number: usize,
+    /// Share of its runners (Wilson 95 % interval).
+    pub share: Estimate,
+}
+
+/// The share of one running style's runners interfered with.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StyleShare {
+    /// `railer`, `middle` or `wide`.
+    pub style: String,
+    /// Runners of this style in the batch.
+    pub runners: u64,
+    /// Share of them (Wilson 95 % interval; NaN, written `null`, for none).
+    pub share: Estimate,
+}
+
+/// Runners interfered with: at least one bump, check or crowd, or a fall.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Interference {
+    /// Share of all runners (Wilson 95 % interval).
+    pub share: Estimate,
+    /// Per box, in box order.
+    pub by_box: Vec<BoxShare>,
+    /// Per running style: railer, middle, wide.
+    pub by_style: Vec<StyleShare>,
+}
+
+/// Quartiles of the bumps' severity (relative normal speed, m/s), each
+/// with its distribution-free 95 % interval between two order statistics
+/// (`null` ends where too few bumps bound it); from a histogram, within
+/// 0.05 % of the order statistics ([`Histogram`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeveritySummary {
+    /// Bumps in the batch (once per pair).
+    pub bumps: u64,
+    /// Lower quartile, m/s.
+    pub q1: Estimate,
+    /// Median, m/s.
+    pub median: Estimate,
+    /// Upper quartile, m/s.
+    pub q3: Estimate,
 }
 
 /// The batch summary.
@@ -62,6 +138,10 @@ pub struct BatchSummary {
     pub winning_time_s: Estimate,
     /// Per section, in track order.
     pub sections: Vec<SectionSummary>,
+    /// Runners interfered with.
+    pub interfered: Interference,
+    /// Bump severity, m/s.
+    pub bump_severity_mps: SeveritySummary,
 }
 
 impl Accumulator {
@@ -73,8 +153,12 @@ impl Accumulator {
             winning_times: RunningMean::default(),
             last_winner_seed: None,
             sections: sections.iter().map(|s| s.as_ref().to_string()).collect(),
-            by_section: vec![(RunningMean::default(), RunningMean::default()); sections.len()],
+            by_section: vec![[RunningMean::default(); 4]; sections.len()],
             races: 0,
+            interfered: Tally::default(),
+            interfered_by_box: vec![Tally::default(); runners],
+            interfered_by_style: [Tally::default(); 3],
+            bump_severities: Histogram::default(),
         }
     }
 
@@ -82,7 +166,7 @@ impl Accumulator {
     pub fn add_results(&mut self, rows: &str) {
         for line in rows.lines() {
             let f: Vec<&str> = line.split(',').collect();
-            if f.len() < 4 {
+            if f.len() < 15 {
                 continue;
             }
             let (seed, b): (u64, usize) = (f[0].parse().unwrap_or(0), f[1].parse().unwrap_or(0));
@@ -101,6 +185,13 @@ impl Accumulator {
                     }
                 }
             }
+            let count = |i: usize| f[i].parse::<u64>().unwrap_or(0);
+            let hit = count(5) + count(6) + count(10) > 0 || f[11] == "true";
+            self.interfered.add(hit);
+            self.interfered_by_box[b - 1].add(hit);
+            if let Some(s) = RunningStyle::ALL.iter().position(|s| s.name() == f[14]) {
+                self.interfered_by_style[s].add(hit);
+            }
         }
     }
 
@@ -108,12 +199,13 @@ impl Accumulator {
     pub fn add_sections(&mut self, rows: &str) {
         for line in rows.lines() {
             let f: Vec<&str> = line.split(',').collect();
-            if f.len() < 4 {
+            if f.len() < 6 {
                 continue;
             }
             if let Some(i) = self.sections.iter().position(|s| *s == f[1]) {
-                self.by_section[i].0.add(f[2].parse().unwrap_or(0.0));
-                self.by_section[i].1.add(f[3].parse().unwrap_or(0.0));
+                for (sum, text) in self.by_section[i].iter_mut().zip(&f[2..6]) {
+                    sum.add(text.parse().unwrap_or(0.0));
+                }
                 if i == 0 {
                     self.races += 1;
                 }
@@ -121,8 +213,23 @@ impl Accumulator {
         }
     }
 
+    /// Adds `events.csv` rows: the bumps' severities.
+    pub fn add_events(&mut self, rows: &str) {
+        for line in rows.lines() {
+            let f: Vec<&str> = line.split(',').collect();
+            if f.len() >= 8
+                && f[3] == "bump"
+                && let Ok(severity) = f[7].parse::<f64>()
+            {
+                self.bump_severities.add(severity);
+            }
+        }
+    }
+
     /// The summary so far.
     pub fn summary(&self, scenario: &str, first_seed: u64, shard: Option<(u64, u64)>, complete: bool) -> BatchSummary {
+        let share = |t: &Tally| wilson(t.hits, t.n);
+        let h = &self.bump_severities;
         BatchSummary {
             scenario: scenario.to_string(),
             races: self.races,
@@ -141,12 +248,41 @@ impl Accumulator {
                 .sections
                 .iter()
                 .zip(&self.by_section)
-                .map(|(name, (b, c))| SectionSummary {
+                .map(|(name, [b, c, cr, f])| SectionSummary {
                     section: name.clone(),
                     bumps_per_race: count_rate(b),
                     checks_per_race: count_rate(c),
+                    crowds_per_race: count_rate(cr),
+                    falls_per_race: count_rate(f),
                 })
                 .collect(),
+            interfered: Interference {
+                share: share(&self.interfered),
+                by_box: self
+                    .interfered_by_box
+                    .iter()
+                    .enumerate()
+                    .map(|(i, t)| BoxShare {
+                        box_number: i + 1,
+                        share: share(t),
+                    })
+                    .collect(),
+                by_style: RunningStyle::ALL
+                    .iter()
+                    .zip(&self.interfered_by_style)
+                    .map(|(s, t)| StyleShare {
+                        style: s.name().to_string(),
+                        runners: t.n,
+                        share: share(t),
+                    })
+                    .collect(),
+            },
+            bump_severity_mps: SeveritySummary {
+                bumps: h.count(),
+                q1: h.quantile(0.25),
+                median: h.quantile(0.5),
+                q3: h.quantile(0.75),
+            },
         }
     }
 }

@@ -28,7 +28,7 @@ pub struct BatchArgs {
     /// Run only the I-th of K interleaved slices of the seeds (1 <= I <= K).
     #[arg(long, value_name = "I/K")]
     shard: Option<String>,
-    /// Output folder for results.csv, sections.csv, summary.json.
+    /// Output folder for results.csv, sections.csv, events.csv, scenario.toml, summary.json.
     #[arg(long, value_name = "DIR", default_value = "batch-out")]
     out: PathBuf,
     /// Write into a non-empty output folder.
@@ -123,6 +123,13 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
             b.mean_place.hi
         );
     }
+    let i = &run.summary.interfered.share;
+    outln!(
+        "runners interfered with (bump, check, crowd or fall): {:.3} [{:.3}, {:.3}]",
+        i.value,
+        i.lo,
+        i.hi
+    );
     outln!("files -> {}", out.path().display());
     Ok(())
 }

@@ -4,7 +4,7 @@
 use crate::figures::{pearson, slope};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::text_anchor::Pos;
 
 /// A drawing area of the bitmap backend.
 pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
@@ -132,37 +132,5 @@ pub fn scatter(area: &Area, title: &str, x_label: &str, y_label: &str, pts: &[(f
         .label(format!("fit: y = {a:.2} + {b:.3} x"))
         .legend(legend_line(RED));
     draw_legend(&mut chart, 16)?;
-    Ok(())
-}
-
-/// Horizontal bars of `rows` (label, value, lo, hi) with interval whiskers.
-pub fn interval_bars(area: &Area, title: &str, rows: &[(String, f64, f64, f64)]) -> DrawResult {
-    let lo = rows.iter().map(|r| r.2.min(r.1)).fold(0.0_f64, f64::min);
-    let hi = rows.iter().map(|r| r.3.max(r.1)).fold(0.0_f64, f64::max);
-    let pad = 0.1 * (hi - lo).max(1e-3);
-    let n = rows.len().max(1);
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 24))
-        .margin(20)
-        .x_label_area_size(50)
-        .y_label_area_size(260)
-        .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..n as f64)?;
-    // The mesh would put its y labels at round numbers, between rows and
-    // only every other one: each row's name is drawn level with its bar.
-    chart
-        .configure_mesh()
-        .y_labels(0)
-        .disable_y_mesh()
-        .x_desc("B - A (95 % interval)")
-        .label_style(("sans-serif", 14))
-        .draw()?;
-    chart.draw_series(LineSeries::new([(0.0, 0.0), (0.0, n as f64)], BLACK.stroke_width(1)))?;
-    for (i, r) in rows.iter().enumerate() {
-        let y = i as f64 + 0.5;
-        chart.draw_series([Rectangle::new([(0.0, y - 0.3), (r.1, y + 0.3)], BLUE.mix(0.6).filled())])?;
-        chart.draw_series(LineSeries::new([(r.2, y), (r.3, y)], BLACK.stroke_width(2)))?;
-        let (x, y) = chart.backend_coord(&(lo - pad, y));
-        draw_name(area, &r.0, (x - 10, y), Pos::new(HPos::Right, VPos::Center))?;
-    }
     Ok(())
 }

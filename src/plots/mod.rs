@@ -5,14 +5,15 @@
 //! are listed in one table (`charts::PLOTS`), one function each.
 
 mod charts;
+mod compare;
 mod congestion;
 mod kinds;
 
 pub use charts::{PLOT_FILES, PLOT_SIZE, write_plots};
+pub use compare::write_compare_plot;
 
 use crate::error::SimError;
 use crate::output::OutputDir;
-use std::path::Path;
 
 use plotters::style::{FontStyle, register_font};
 use std::sync::Once;
@@ -36,15 +37,8 @@ fn write_png(
     name: &str,
     draw: impl FnOnce(&kinds::Area) -> kinds::DrawResult,
 ) -> Result<(), SimError> {
-    use plotters::prelude::*;
     let fail = |e: &dyn std::fmt::Display| SimError::Runtime(format!("plot {name}: {e}"));
-    let mut buf = vec![0u8; (PLOT_SIZE.0 * PLOT_SIZE.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, PLOT_SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(&e))?;
-        draw(&root).map_err(|e| fail(&e))?;
-        root.present().map_err(|e| fail(&e))?;
-    }
+    let buf = render(draw).map_err(|e| fail(&e))?;
     let mut file = out.create(name)?;
     let encoder = image::codecs::png::PngEncoder::new(file.writer());
     image::ImageEncoder::write_image(encoder, &buf, PLOT_SIZE.0, PLOT_SIZE.1, image::ExtendedColorType::Rgb8)
@@ -52,14 +46,16 @@ fn write_png(
     file.commit()
 }
 
-/// Writes `dir/compare.png`: each metric's paired difference B − A with its
-/// 95 % interval, one bar per metric.
-pub fn write_compare_plot(dir: &Path, title: &str, rows: &[crate::batch::CompareRow]) -> Result<(), SimError> {
-    ensure_font();
-    let bars: Vec<(String, f64, f64, f64)> = rows
-        .iter()
-        .map(|r| (r.metric.clone(), r.difference.value, r.difference.lo, r.difference.hi))
-        .collect();
-    let out = OutputDir::prepare(dir, true)?;
-    write_png(&out, "compare.png", |root| kinds::interval_bars(root, title, &bars))
+/// Draws one plot of [`PLOT_SIZE`] on white with `draw`: its RGB pixels,
+/// row by row.
+fn render(draw: impl FnOnce(&kinds::Area) -> kinds::DrawResult) -> Result<Vec<u8>, Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let mut buf = vec![0u8; (PLOT_SIZE.0 * PLOT_SIZE.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, PLOT_SIZE).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(&root)?;
+        root.present()?;
+    }
+    Ok(buf)
 }
