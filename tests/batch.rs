@@ -1,17 +1,43 @@
 //! `batch`, `merge` and `compare`: results independent of the thread count,
-//! shards that merge into the single-machine run, a comparison of a scenario
-//! with itself, the example design pairs, and bad input.
+//! shards that merge into the single-machine run (every file, and the
+//! summary's contact fields checked against the rows, `contact.rs`), merge
+//! refusals naming file, line, column and field, a comparison of a scenario
+//! with itself, the example design pairs, bad input, and Ctrl-C (`ctrl_c.rs`).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
 use common::{DEFAULT, bin, scratch};
+#[path = "batch/contact.rs"]
+mod contact;
+#[cfg(unix)]
+#[path = "batch/ctrl_c.rs"]
+mod ctrl_c;
+use contact::check_contact_summary;
 
 /// A short race (100 m) so debug-build tests stay quick.
 fn short_scenario(dir: &Path) -> PathBuf {
     let file = dir.join("short.toml");
     std::fs::write(&file, DEFAULT.replacen("distance = 525.0 ", "distance = 100.0 ", 1)).unwrap();
+    file
+}
+
+/// The short race with the crowded start of `scenario::crowded_start`
+/// (boxes 0.72 m apart, angled 20° at the rail, weak avoidance), so its
+/// races bump.
+fn crowded_short_scenario(dir: &Path) -> PathBuf {
+    let file = dir.join("crowded.toml");
+    let mut text = DEFAULT.replacen("distance = 525.0 ", "distance = 100.0 ", 1);
+    for (from, to) in [
+        ("\nspacing = 0.75 ", "\nspacing = 0.72 "),
+        ("\nangle = 3.0 ", "\nangle = 20.0 "),
+        ("\navoidance_gain = 4.0 ", "\navoidance_gain = 0.2 "),
+    ] {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    std::fs::write(&file, text).unwrap();
     file
 }
 
@@ -27,7 +53,7 @@ fn read(p: &Path) -> String {
 #[test]
 fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
     let dir = scratch("threads");
-    let sc = short_scenario(&dir);
+    let sc = crowded_short_scenario(&dir);
     let batch = |out: &str, extra: &[&str]| {
         ok(bin()
             .args(["batch", "--races", "10", "--seed", "40", "--scenario"])
@@ -40,7 +66,7 @@ fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
     };
     batch("t1", &["--threads", "1"]);
     batch("t2", &["--threads", "2"]);
-    for f in ["results.csv", "sections.csv", "summary.json"] {
+    for f in ["results.csv", "sections.csv", "events.csv", "summary.json"] {
         assert_eq!(
             read(&dir.join("t1").join(f)),
             read(&dir.join("t2").join(f)),
@@ -50,9 +76,14 @@ fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
     let results = read(&dir.join("t1/results.csv"));
     assert_eq!(results.lines().count(), 1 + 10 * 8);
     assert!(results.starts_with(
-        "seed,box,place,finish_time_s,top_speed_mps,bumps,checks,max_abs_yaw_rate,first_bend_bumps,first_bend_checks\n40,1,"
+        "seed,box,place,finish_time_s,top_speed_mps,bumps,checks,max_abs_yaw_rate,first_bend_bumps,first_bend_checks,\
+         crowds,fell,path_length_m,first_bend_crowds,style\n40,1,"
     ));
-    assert_eq!(read(&dir.join("t1/sections.csv")).lines().count(), 1 + 10 * 4);
+    let sections = read(&dir.join("t1/sections.csv"));
+    assert!(sections.starts_with("seed,section,bumps,checks,crowds,falls\n40,home_straight,"));
+    assert_eq!(sections.lines().count(), 1 + 10 * 4);
+    let events = read(&dir.join("t1/events.csv"));
+    assert!(events.starts_with("seed,tick,t,kind,box_a,box_b,section,severity\n40,"));
     let summary: serde_json::Value = serde_json::from_str(&read(&dir.join("t1/summary.json"))).unwrap();
     assert_eq!(summary["races"], 10);
     assert_eq!(summary["complete"], true);
@@ -63,6 +94,7 @@ fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
         .map(|b| b["win_share"]["value"].as_f64().unwrap())
         .sum();
     assert!((shares - 1.0).abs() < 1e-12, "win shares sum to 1");
+    check_contact_summary(&summary, &results, &sections, &events);
     // Two interleaved shards, merged, equal the single run byte for byte.
     batch("s1", &["--shard", "1/2"]);
     batch("s2", &["--shard", "2/2"]);
@@ -75,7 +107,13 @@ fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
         .arg(dir.join("merged"))
         .output()
         .unwrap());
-    for f in ["results.csv", "sections.csv", "summary.json", "scenario.toml"] {
+    for f in [
+        "results.csv",
+        "sections.csv",
+        "events.csv",
+        "summary.json",
+        "scenario.toml",
+    ] {
         assert_eq!(
             read(&dir.join("t1").join(f)),
             read(&dir.join("merged").join(f)),
@@ -131,7 +169,7 @@ fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() 
     );
     // A malformed row names its file and line.
     std::fs::create_dir_all(dir.join("broken")).unwrap();
-    for f in ["summary.json", "scenario.toml", "sections.csv"] {
+    for f in ["summary.json", "scenario.toml", "sections.csv", "events.csv"] {
         std::fs::copy(dir.join("s2").join(f), dir.join("broken").join(f)).unwrap();
     }
     let rows = read(&dir.join("s2/results.csv"));
@@ -139,6 +177,44 @@ fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() 
     std::fs::write(dir.join("broken/results.csv"), cut).unwrap();
     let err = refused(merge(&["s1", "broken"], "broken-out"));
     assert!(err.contains("broken/results.csv") && err.contains(":4:"), "{err}");
+    // A field that does not parse names its line, column and field: the
+    // second row's `fell` (column 12) says `maybe`.
+    let mut lines: Vec<String> = rows.lines().map(str::to_string).collect();
+    let mut f: Vec<&str> = lines[2].split(',').collect();
+    let column = 1 + f[..11].iter().map(|x| x.len() + 1).sum::<usize>();
+    f[11] = "maybe";
+    lines[2] = f.join(",");
+    std::fs::write(dir.join("broken/results.csv"), lines.join("\n") + "\n").unwrap();
+    let err = refused(merge(&["s1", "broken"], "broken-out"));
+    assert!(
+        err.contains(&format!("broken/results.csv:3:{column}:")) && err.contains("field `fell`"),
+        "{err}"
+    );
+    // An event row of a race the folder does not have, and one whose
+    // severity does not parse.
+    std::fs::copy(dir.join("s2/results.csv"), dir.join("broken/results.csv")).unwrap();
+    let events = read(&dir.join("s2/events.csv"));
+    let header = events.lines().next().unwrap();
+    std::fs::write(
+        dir.join("broken/events.csv"),
+        format!("{header}\n7,1,0.0100,check,2,,home_straight,0.500000\n"),
+    )
+    .unwrap();
+    let err = refused(merge(&["s1", "broken"], "broken-out"));
+    assert!(
+        err.contains("broken/events.csv:2:1:") && err.contains("seed 7 has no rows"),
+        "{err}"
+    );
+    std::fs::write(
+        dir.join("broken/events.csv"),
+        format!("{header}\n10,1,0.0100,check,2,,home_straight,fast\n"),
+    )
+    .unwrap();
+    let err = refused(merge(&["s1", "broken"], "broken-out"));
+    assert!(
+        err.contains("broken/events.csv:2:36:") && err.contains("field `severity`"),
+        "{err}"
+    );
     // Two of three shards: merged, but not claimed to be the whole batch.
     let partial = ok(merge(&["s2", "s1"], "partial"));
     let said = String::from_utf8_lossy(&partial.stdout);
@@ -166,7 +242,27 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
         .unwrap());
     let json: serde_json::Value = serde_json::from_str(&read(&dir.join("self/compare.json"))).unwrap();
     let rows = json["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 8 + 5);
+    assert_eq!(rows.len(), 8 + 9);
+    let names: Vec<&str> = rows.iter().map(|r| r["metric"].as_str().unwrap()).collect();
+    assert_eq!(
+        names[8..],
+        [
+            "winning time (s)",
+            "bumps per race",
+            "checks per race",
+            "crowds per race",
+            "falls per race",
+            "first-bend bumps per race",
+            "first-bend checks per race",
+            "first-bend crowds per race",
+            "first-bend falls per race",
+        ]
+    );
+    let kinds: Vec<&str> = rows.iter().map(|r| r["kind"].as_str().unwrap()).collect();
+    assert_eq!(
+        (kinds[0], kinds[7], kinds[8], kinds[9], kinds[16]),
+        ("win_share", "win_share", "time", "events", "events")
+    );
     for r in rows {
         let d = &r["difference"];
         assert_eq!(d["value"].as_f64().unwrap(), 0.0, "{}", r["metric"]);
@@ -176,11 +272,12 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
     let png = image::open(dir.join("self/compare.png")).unwrap().to_rgb8();
     assert_eq!((png.width(), png.height()), (1200, 800));
     // Every metric is named beside its row: the label column (left of the
-    // plot, between the title and the x axis) holds one line of text per row.
-    let inked = |y: u32| (20..275).any(|x| png.get_pixel(x, y).0.iter().all(|&c| c < 128));
+    // panels' bars and their axes' numbers; the captions are centred) holds
+    // one line of text per row.
+    let inked = |y: u32| (20..255).any(|x| png.get_pixel(x, y).0.iter().all(|&c| c < 128));
     // A line starts at inked pixel rows after at least 6 blank ones (an
-    // i's dot is closer to its stem than that, rows are ~50 px apart).
-    let lines = (60..725).filter(|&y| inked(y) && (y - 6..y).all(|u| !inked(u))).count();
+    // i's dot is closer to its stem than that, rows are ~29 px apart).
+    let lines = (6..800).filter(|&y| inked(y) && (y - 6..y).all(|u| !inked(u))).count();
     assert_eq!(lines, rows.len(), "text lines in the label column");
     // The shipped design pairs are valid scenarios that differ where they say.
     for (a, b, field) in [
@@ -283,71 +380,4 @@ fn bad_batch_input_is_exit_code_2() {
         assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
     }
     std::fs::remove_dir_all(dir).unwrap();
-}
-
-/// Ctrl-C: the races finished so far are written, `summary.json` says how
-/// many and that the run is incomplete, and the files equal an
-/// uninterrupted run of that many races.
-#[cfg(unix)]
-#[test]
-fn ctrl_c_stops_cleanly_with_the_finished_races_written() {
-    use std::time::{Duration, Instant};
-    let dir = scratch("ctrl-c");
-    let sc = short_scenario(&dir);
-    let out = dir.join("stopped");
-    let mut child = bin()
-        .args(["batch", "--races", "100000", "--threads", "1", "--scenario"])
-        .arg(&sc)
-        .arg("--out")
-        .arg(&out)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The handler is installed before the results file is opened under its
-    // temporary name; wait for that file, then for the first chunk to start.
-    let started = Instant::now();
-    while !out.join(".results.csv.tmp").exists() {
-        assert!(started.elapsed() < Duration::from_secs(60), "batch did not start");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    std::thread::sleep(Duration::from_millis(500));
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let deadline = Instant::now() + Duration::from_secs(120);
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        assert!(Instant::now() < deadline, "batch did not stop after Ctrl-C");
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    let output = child.wait_with_output().unwrap();
-    assert!(status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    assert!(String::from_utf8_lossy(&output.stdout).contains("stopped early"));
-    let summary: serde_json::Value = serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
-    assert_eq!(summary["complete"], false);
-    let races = summary["races"].as_u64().unwrap();
-    assert!(races > 0 && races < 100_000, "{races} races");
-    let rows = read(&out.join("results.csv"));
-    assert_eq!(rows.lines().count() as u64, 1 + 8 * races, "8 runner rows per race");
-    assert!(!out.join(".results.csv.tmp").exists(), "no temporary file left");
-
-    // The same number of races run to completion gives the same files.
-    let full = dir.join("full");
-    ok(bin()
-        .args(["batch", "--races", &races.to_string(), "--threads", "1", "--scenario"])
-        .arg(&sc)
-        .arg("--out")
-        .arg(&full)
-        .output()
-        .unwrap());
-    assert_eq!(rows, read(&full.join("results.csv")));
-    assert_eq!(read(&out.join("sections.csv")), read(&full.join("sections.csv")));
-    let mut whole: serde_json::Value = serde_json::from_str(&read(&full.join("summary.json"))).unwrap();
-    whole["complete"] = serde_json::Value::Bool(false);
-    assert_eq!(summary, whole);
 }
