@@ -233,6 +233,8 @@ pub struct Neighbour {
     pub offset: DVec2,
     /// Its velocity, m/s.
     pub velocity: DVec2,
+    /// Its unit heading.
+    pub direction: DVec2,
     /// Its body radius, m.
     pub radius: f64,
 }

@@ -27,6 +27,7 @@
 //! A world holds one race, or several heats of one scenario for a batch
 //! (`heats`); the same schedule runs both.
 
+pub mod body;
 pub mod bookkeeping;
 pub mod components;
 pub mod contact;

@@ -152,6 +152,7 @@ pub fn sense(
                     box_number: f.box_number,
                     offset,
                     velocity: f.velocity - me.velocity + k.velocity,
+                    direction: f.direction,
                     radius: f.radius,
                 });
             }

@@ -3,9 +3,10 @@
 //!
 //! For each neighbour within [`ModelSpec::avoidance_radius`] that is not
 //! wholly behind, the relative motion is extrapolated to the time of closest
-//! approach within the horizon `T`; the two bodies (circles of the body
-//! radii plus half the margin each) are tested there with parry's
-//! circle-circle contact. An intrusion of depth `δ` adds
+//! approach within the horizon `T`; the two bodies (capsules along the
+//! headings, `body_length` by `body_width`, see `sim::body`) are tested
+//! there: an intrusion `δ` is how far the gap between them falls short of
+//! the margin. An intrusion of depth `δ` adds
 //! `k·δ·(1 − t*/2T)` m/s toward the conflict to the avoidance vector `a`.
 //! A conflict ahead (forward part `f = û·ĥ > 0` of its direction `û`) is
 //! passed on the outside, as greyhounds do with the rail occupied: its
@@ -36,14 +37,12 @@
 //! [`ModelSpec::avoidance_radius`]: crate::scenario::ModelSpec::avoidance_radius
 //! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
 
-use crate::sim::components::{Forced, Character, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
+use crate::sim::components::{Forced, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
-use crate::sim::tolerance::{DIRECTION_MIN_SPEED, OFFSET2_MIN, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
+use crate::sim::tolerance::{DIRECTION_MIN_SPEED, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
 use bevy_ecs::prelude::*;
 use glam::DVec2;
-use parry2d::math::Pose;
-use parry2d::query::details::contact_ball_ball;
-use parry2d::shape::Ball;
+use crate::sim::body::{half_spine, spine_gap};
 
 velocity_factor!(
     /// v4: collision-avoidance correction, m/s.
@@ -55,18 +54,25 @@ velocity_factor!(
 pub fn avoidance(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &Senses, &mut AvoidanceFactor, &mut Forced), With<Running>>,
+    mut runners: Query<(&Kinematics, &Senses, &mut AvoidanceFactor, &mut Forced), With<Running>>,
     mut screens: Local<Vec<Screen>>,
 ) {
     let m = &params.model;
     let tolerance2 = m.avoidance_tolerance * m.avoidance_tolerance;
+    let shape = Shape {
+        length: m.body_length,
+        width: m.body_width,
+        half_spine: half_spine(m.body_length, m.body_width),
+        margin: m.avoidance_margin,
+        horizon: m.avoidance_horizon,
+    };
     let contribution = |(dir, depth, t): (DVec2, f64, f64), h: DVec2, outward: DVec2| {
         // A conflict ahead is passed on the outside: the avoidance vector
         // leans toward the rail, so the clearance vector leans away from it.
         let dir = dir - outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
         dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
     };
-    for (k, Character(c), senses, mut f, mut forced) in &mut runners {
+    for (k, senses, mut f, mut forced) in &mut runners {
         if senses.neighbours.is_empty() {
             f.0 = DVec2::ZERO;
             *forced = Forced::default();
@@ -75,9 +81,7 @@ pub fn avoidance(
         let h = k.direction;
         let own = h * k.speed;
         let mut clearance = own;
-        let intrusion_at = |nb: &Neighbour, clearance: DVec2| {
-            intrusion(nb, clearance, h, c.body_radius, m.avoidance_margin, m.avoidance_horizon)
-        };
+        let intrusion_at = |nb: &Neighbour, clearance: DVec2| intrusion(nb, clearance, h, &shape);
         for pass in 0..m.avoidance_iterations {
             // Neighbours that add nothing add exact zeros, so skipping them
             // leaves the sum bit for bit as it was.
@@ -147,45 +151,43 @@ pub enum Screen {
     Test,
 }
 
-/// Predicted intrusion of neighbour `nb` on a runner moving at `velocity`:
-/// unit direction toward the conflict, depth (m) and time of closest
-/// approach (s), zero depth when the bodies stay clear; or why it cannot
-/// intrude at all.
-fn intrusion(
-    nb: &Neighbour,
-    velocity: DVec2,
-    heading: DVec2,
-    radius: f64,
-    margin: f64,
-    horizon: f64,
-) -> Result<(DVec2, f64, f64), Screen> {
-    if nb.offset.dot(heading) < -(radius + nb.radius) {
+/// Predicted intrusion of neighbour `nb` on a runner moving at `velocity`
+/// along unit heading `heading`, both bodies capsules of `shape`: unit
+/// direction toward the conflict, depth (m) by which the gap between the
+/// bodies falls short of the margin, and the time of closest approach (s);
+/// zero depth when they stay clear; or why it cannot intrude at all.
+fn intrusion(nb: &Neighbour, velocity: DVec2, heading: DVec2, shape: &Shape) -> Result<(DVec2, f64, f64), Screen> {
+    if nb.offset.dot(heading) < -shape.length {
         return Err(Screen::Behind);
     }
     let rel_v = nb.velocity - velocity;
-    let reach = radius + nb.radius + margin + rel_v.length() * horizon;
+    let reach = shape.length + shape.width + shape.margin + rel_v.length() * shape.horizon;
     if nb.offset.length_squared() > reach * reach {
         return Err(Screen::OutOfReach(reach));
     }
     let speed2 = rel_v.length_squared();
     let t = if speed2 > RELATIVE_SPEED2_MIN {
-        (-nb.offset.dot(rel_v) / speed2).clamp(0.0, horizon)
+        (-nb.offset.dot(rel_v) / speed2).clamp(0.0, shape.horizon)
     } else {
         0.0
     };
     let at = nb.offset + rel_v * t;
-    let pose = Pose::translation(at.x as f32, at.y as f32);
-    let a = Ball::new((radius + 0.5 * margin) as f32);
-    let b = Ball::new((nb.radius + 0.5 * margin) as f32);
-    Ok(match contact_ball_ball(&pose, &a, &b, 0.0) {
-        Some(contact) if contact.dist < 0.0 => {
-            let dir = if at.length_squared() > OFFSET2_MIN {
-                at.normalize()
-            } else {
-                heading
-            };
-            (dir, f64::from(-contact.dist), t)
-        }
-        _ => (DVec2::ZERO, 0.0, 0.0),
-    })
+    let (spines, dir) = spine_gap(at, heading, nb.direction, shape.half_spine, heading);
+    let depth = shape.margin - (spines - shape.width);
+    Ok(if depth > 0.0 { (dir, depth, t) } else { (DVec2::ZERO, 0.0, 0.0) })
+}
+
+/// The bodies and the prediction the avoidance test uses.
+#[derive(Debug, Clone, Copy)]
+struct Shape {
+    /// Body length nose to tail, m.
+    length: f64,
+    /// Body width, m.
+    width: f64,
+    /// Half the spine segment, m.
+    half_spine: f64,
+    /// Clearance kept between the bodies, m.
+    margin: f64,
+    /// Prediction horizon, s.
+    horizon: f64,
 }
