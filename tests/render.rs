@@ -194,3 +194,41 @@ fn no_adapter_and_bad_flags_are_input_errors() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_replay_from_files_marks_every_kind_where_and_while_it_happened() {
+    let dir = scratch("kinds");
+    let times = common::race_with_every_kind(&dir);
+    let o = bin()
+        .arg("render")
+        .arg(&dir)
+        .args(["--fps", "10", "--size", "320x180"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let frames = frames_in(&dir);
+    // The crowd's brackets (purple, a colour no rug has) from the frame of
+    // the crowd at 1.8 s until they have faded, 1.5 s later.
+    let crowd = greyhound_sim::render::event_colour(greyhound_sim::sim::components::EventKind::Crowd);
+    let purple = |k: usize| {
+        let (_, _, px) = png(&frames[k]);
+        px.chunks(4)
+            .filter(|p| p[..3].iter().zip(crowd).all(|(a, b)| a.abs_diff(b) < 60))
+            .count()
+    };
+    let at = (times[1] * 10.0).round() as usize;
+    assert_eq!(purple(at - 1), 0, "nothing before the crowd");
+    assert!(
+        purple(at) > 10 && purple(at + 5) > 10,
+        "{} {}",
+        purple(at),
+        purple(at + 5)
+    );
+    assert_eq!(
+        purple(at + 16),
+        0,
+        "gone after {} s",
+        greyhound_sim::render::MARK_SECONDS
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -4,12 +4,14 @@
 //! a bounded channel so memory stays flat however long the race.
 
 use super::camera::{Camera, CameraKind};
+use super::marks::{EventMark, MARK_SECONDS};
 use super::mesh::Mesh;
 use super::renderer::FrameRenderer;
 use super::scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
 use crate::error::{InputError, SimError};
 use crate::output::{AtomicFile, OutputDir};
 use crate::scenario::Scenario;
+use crate::sim::components::{CongestionEvent, EventKind};
 use crate::track::{RaceLayout, Track};
 use glam::DVec2;
 use std::collections::VecDeque;
@@ -119,7 +121,10 @@ pub struct Replay {
     previous: Option<(f64, Vec<RunnerPose>, DVec2)>,
     next_frame: u64,
     trails: Vec<VecDeque<(f64, DVec2)>>,
-    bumps: Vec<(DVec2, f64)>,
+    /// Events still marked: kind, position (m), time (s).
+    events: Vec<(EventKind, DVec2, f64)>,
+    /// Whether each runner has fallen (box order).
+    fallen: Vec<bool>,
     mesh: Mesh,
     encoder: Encoder,
     video_path: Option<(PathBuf, PathBuf)>,
@@ -207,7 +212,8 @@ impl Replay {
             previous: None,
             next_frame: 0,
             trails: Vec::new(),
-            bumps: Vec::new(),
+            events: Vec::new(),
+            fallen: Vec::new(),
             mesh: Mesh::default(),
             encoder: Encoder {
                 tx: Some(tx),
@@ -220,17 +226,26 @@ impl Replay {
     }
 
     /// Feeds the race state at `time` (s): runners in box order, the lure,
-    /// and bumps that began this tick. Renders every frame whose time falls
-    /// after the previous tick and at or before this one.
+    /// and the congestion events of this tick (every kind is marked; a
+    /// fall also greys its runner from then on). Renders every frame whose
+    /// time falls after the previous tick and at or before this one.
     pub fn push_tick(
         &mut self,
         time: f64,
         runners: Vec<RunnerPose>,
         lure: DVec2,
-        new_bumps: &[DVec2],
+        new_events: &[CongestionEvent],
     ) -> Result<(), SimError> {
-        for &p in new_bumps {
-            self.bumps.push((p, time));
+        if self.fallen.len() < runners.len() {
+            self.fallen.resize(runners.len(), false);
+        }
+        for e in new_events {
+            self.events.push((e.kind, e.position, time));
+            if e.kind == EventKind::Fall
+                && let Some(fallen) = self.fallen.get_mut(e.box_a.wrapping_sub(1))
+            {
+                *fallen = true;
+            }
         }
         let fps = f64::from(self.options.fps);
         let (t0, before, lure0) = match self.previous.take() {
@@ -275,7 +290,7 @@ impl Replay {
                 trail.pop_front();
             }
         }
-        self.bumps.retain(|(_, t)| time - t <= 1.0);
+        self.events.retain(|(.., t)| time - t <= MARK_SECONDS);
         let centroid = runners.iter().map(|r| r.position).sum::<DVec2>() / runners.len().max(1) as f64;
         let view = self.camera.view(centroid, 1.0 / f64::from(self.options.fps));
         let state = FrameState {
@@ -287,7 +302,19 @@ impl Replay {
                 .iter()
                 .map(|t| t.iter().map(|(_, p)| *p).collect())
                 .collect(),
-            bumps: self.bumps.iter().map(|(p, t)| (*p, (time - t).max(0.0))).collect(),
+            fallen: self.fallen.clone(),
+            // A tick's events reach the frames interpolated up to it (less
+            // than a tick early): they show there as new (age 0), and a
+            // fallen runner greys on the same frame as its fall's mark.
+            marks: self
+                .events
+                .iter()
+                .map(|&(kind, position, t)| EventMark {
+                    kind,
+                    position,
+                    age: (time - t).max(0.0),
+                })
+                .collect(),
         };
         self.mesh.clear();
         frame_mesh(&mut self.mesh, &state, &self.layout, &self.rugs, &view);

@@ -1,14 +1,17 @@
 //! A fixed race state for the golden-image test: the default track, eight
-//! runners at fixed places on the first bend with trails, the lure and one
-//! bump marker, seen by the overview camera. Used by `tests/render.rs` and
+//! runners at fixed places on the first bend with trails (box 6 fallen),
+//! the lure and one mark of each congestion kind, seen by the overview
+//! camera. Used by `tests/render.rs` and
 //! regenerated only by `cargo xtask golden`.
 
 use super::camera::{Camera, CameraKind};
+use super::marks::EventMark;
 use super::mesh::Mesh;
 use super::renderer::FrameRenderer;
 use super::scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
 use crate::error::SimError;
 use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+use crate::sim::components::EventKind;
 use crate::track::{RaceLayout, Track, TrackCoord};
 use glam::DVec2;
 
@@ -49,7 +52,22 @@ pub fn golden_frame() -> Result<Vec<u8>, SimError> {
     let state = FrameState {
         time: 6.5,
         lure: line.to_world(TrackCoord { s: 132.0, n: -0.3 }),
-        bumps: vec![(runners[2].position, 0.2)],
+        fallen: (1..=8).map(|b| b == 6).collect(),
+        // Each kind at its runner, of different ages (the newest, the
+        // check, is named in the heads-up text).
+        marks: [
+            (EventKind::Bump, 2, 0.2),
+            (EventKind::Check, 3, 0.1),
+            (EventKind::Crowd, 7, 0.6),
+            (EventKind::Fall, 5, 0.9),
+        ]
+        .into_iter()
+        .map(|(kind, i, age)| EventMark {
+            kind,
+            position: runners[i].position,
+            age,
+        })
+        .collect(),
         runners,
         trails,
     };

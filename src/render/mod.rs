@@ -12,6 +12,7 @@ mod font;
 mod frames;
 mod golden;
 mod gpu;
+mod marks;
 mod mesh;
 mod renderer;
 mod replay_files;
@@ -21,13 +22,13 @@ pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, View};
 pub use frames::{FFMPEG_PACKAGE, RenderOptions, Replay, have_ffmpeg};
 pub use golden::{GOLDEN_SIZE, golden_frame};
 pub use gpu::{ADAPTER_PACKAGES, Gpu, gpu};
+pub use marks::{EventMark, MARK_SECONDS, event_colour};
 pub use mesh::{Mesh, Vertex};
 pub use renderer::{FrameRenderer, padded_row_bytes, unpad_rows};
 pub use replay_files::replay_folder;
 pub use scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
 
 use crate::error::SimError;
-use crate::sim::components::EventKind;
 use crate::sim::{Recorder, TickSnapshot};
 
 /// A recorder that renders the race while it is simulated.
@@ -69,13 +70,7 @@ impl Recorder for FrameRecorder {
     }
 
     fn record(&mut self, s: &TickSnapshot) -> Result<(), SimError> {
-        let bumps: Vec<_> = s
-            .events
-            .iter()
-            .filter(|e| e.kind == EventKind::Bump)
-            .map(|e| e.position)
-            .collect();
-        self.replay.push_tick(s.time, poses_of(s), s.lure.position, &bumps)
+        self.replay.push_tick(s.time, poses_of(s), s.lure.position, &s.events)
     }
 
     fn finish(&mut self) -> Result<(), SimError> {

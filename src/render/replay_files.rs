@@ -8,21 +8,19 @@ use super::scene::RunnerPose;
 use crate::error::SimError;
 use crate::output::OutputDir;
 use crate::race_folder::{LureRecord, Rows, RunnerRecord, read_scenario};
-use crate::sim::components::{CongestionEvent, EventKind};
-use glam::DVec2;
+use crate::sim::components::CongestionEvent;
 use std::collections::HashMap;
 use std::path::Path;
 
-/// The bumps of `events.csv` by tick (events are few: read them all).
-fn bumps_by_tick(dir: &Path) -> Result<HashMap<u64, Vec<DVec2>>, SimError> {
-    let mut bumps: HashMap<u64, Vec<DVec2>> = HashMap::new();
+/// The events of `events.csv` (every kind) by tick, in file order within
+/// a tick (events are few: read them all).
+fn events_by_tick(dir: &Path) -> Result<HashMap<u64, Vec<CongestionEvent>>, SimError> {
+    let mut events: HashMap<u64, Vec<CongestionEvent>> = HashMap::new();
     for event in Rows::<CongestionEvent>::open(dir)? {
         let event = event?;
-        if event.kind == EventKind::Bump {
-            bumps.entry(event.tick).or_default().push(event.position);
-        }
+        events.entry(event.tick).or_default().push(event);
     }
-    Ok(bumps)
+    Ok(events)
 }
 
 fn pose(row: &RunnerRecord) -> RunnerPose {
@@ -42,7 +40,7 @@ pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError
     let count = scenario.runners.count;
     let mut runners = Rows::<RunnerRecord>::open(dir)?;
     let mut lure = Rows::<LureRecord>::open(dir)?;
-    let mut bumps = bumps_by_tick(dir)?;
+    let mut events = events_by_tick(dir)?;
     let expected = scenario.simulation.time_limit;
     let out = OutputDir::prepare(dir, true)?;
     let mut replay = Replay::new(&out, &scenario, options, expected)?;
@@ -75,8 +73,8 @@ pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError
                     break row.position;
                 }
             };
-            let new_bumps = bumps.remove(&tick).unwrap_or_default();
-            replay.push_tick(time, poses.clone(), lure_pos, &new_bumps)?;
+            let new_events = events.remove(&tick).unwrap_or_default();
+            replay.push_tick(time, poses.clone(), lure_pos, &new_events)?;
         }
         Ok(())
     })();

@@ -1,10 +1,12 @@
 //! What a frame shows, as triangles: the static track (surface shaded by
 //! camber, rail, fence, finish post, 50 m marks) built once, and per frame
 //! the boxes (until they open), the lure, the runners with their rugs,
-//! numbers and trails, bump markers and the heads-up text.
+//! numbers and trails (a fallen runner greyed), the congestion marks
+//! ([`super::marks`]) and the heads-up text.
 
 use super::camera::View;
 use super::font::{GLYPH, draw_text, text_cells};
+use super::marks::{EventMark, draw_mark};
 use super::mesh::{Mesh, Rgba, rgb};
 use crate::scenario::{RenderSpec, RugPattern, parse_colour};
 use crate::track::{RaceLayout, RailKind, Track, TrackCoord};
@@ -38,8 +40,11 @@ pub struct FrameState {
     pub lure: DVec2,
     /// Recent positions of each runner, oldest first (box order), m.
     pub trails: Vec<Vec<DVec2>>,
-    /// Bumps to mark: position (m) and age (s).
-    pub bumps: Vec<(DVec2, f64)>,
+    /// Whether each runner has fallen, box order (drawn greyed from its
+    /// fall on; missing entries: not fallen).
+    pub fallen: Vec<bool>,
+    /// Congestion events to mark (every kind), oldest first.
+    pub marks: Vec<EventMark>,
 }
 
 /// Track-side colours.
@@ -48,7 +53,6 @@ const RAIL: [u8; 3] = [0xf2, 0xf2, 0xf2];
 const FENCE: [u8; 3] = [0x9e, 0x9e, 0x9e];
 const MARK: [u8; 3] = [0xff, 0xff, 0xff];
 const LURE: [u8; 3] = [0xff, 0xeb, 0x3b];
-const BUMP: [u8; 3] = [0xff, 0x17, 0x44];
 const HUD: [u8; 3] = [0xff, 0xff, 0xff];
 const HUD_BACK: [u8; 3] = [0x10, 0x10, 0x10];
 const BOX: [u8; 3] = [0x5d, 0x40, 0x37];
@@ -141,6 +145,18 @@ impl Rugs {
     }
 }
 
+/// `c` as a fallen runner's: mostly grey (its own lightness, a little of
+/// its hue left so the rug can still be told) and part transparent, so
+/// the field's runners stand out against it.
+fn greyed(c: Rgba) -> Rgba {
+    let l = 0.3 * c[0] + 0.59 * c[1] + 0.11 * c[2];
+    let g = |v: f32| 0.8 * (0.35 + 0.4 * l) + 0.2 * v;
+    [g(c[0]), g(c[1]), g(c[2]), 0.75 * c[3]]
+}
+
+/// The body's colour (brown).
+const DOG: Rgba = [0.45, 0.33, 0.25, 1.0];
+
 /// Body length and width of a drawn greyhound, m (about 1 m by 0.3 m).
 const BODY: (f64, f64) = (1.0, 0.34);
 
@@ -164,19 +180,20 @@ pub fn frame_mesh(m: &mut Mesh, state: &FrameState, layout: &RaceLayout, rugs: &
     }
     // The lure.
     m.ellipse(state.lure, DVec2::X, 0.35, 0.35, 12, rgb(LURE, 1.0));
-    // Runners: a body ellipse along the heading, rug on top, number.
-    for pose in &state.runners {
+    // Runners: a body ellipse along the heading, rug on top, number; a
+    // fallen runner all greyed (drawn first, under the field).
+    let fallen = |i: usize| state.fallen.get(i).copied().unwrap_or(false);
+    let order = (0..state.runners.len())
+        .filter(|&i| fallen(i))
+        .chain((0..state.runners.len()).filter(|&i| !fallen(i)));
+    for i in order {
+        let pose = &state.runners[i];
+        let tone = |c: Rgba| if fallen(i) { greyed(c) } else { c };
         let (colour, second, pattern, number) = rugs.of(pose.box_number);
+        let (colour, second, number) = (tone(colour), tone(second), tone(number));
         let dir = DVec2::from_angle(pose.heading);
         let across = dir.perp();
-        m.ellipse(
-            pose.position,
-            dir,
-            0.5 * BODY.0,
-            0.5 * BODY.1,
-            16,
-            [0.45, 0.33, 0.25, 1.0],
-        );
+        m.ellipse(pose.position, dir, 0.5 * BODY.0, 0.5 * BODY.1, 16, tone(DOG));
         let (hl, hw) = (0.3, 0.15);
         let c = pose.position - dir * 0.05;
         let corner = |u: f64, w: f64| c + dir * u + across * w;
@@ -218,17 +235,23 @@ pub fn frame_mesh(m: &mut Mesh, state: &FrameState, layout: &RaceLayout, rugs: &
         m.quad(back[0], back[1], back[2], back[3], colour);
         draw_text(m, &text, origin, cell, view.right(), view.up(), number);
     }
-    // Bump markers, fading over a second.
-    for &(p, age) in &state.bumps {
-        let a = (1.0 - age / 1.0).clamp(0.0, 1.0) as f32;
-        m.ring(p, 0.9 + 0.6 * age, 0.15, 24, rgb(BUMP, a));
+    // Congestion marks over the runners, so a mark is never hidden.
+    for mark in &state.marks {
+        draw_mark(m, mark, view);
     }
     hud(m, state, view);
 }
 
-/// The heads-up overlay: race time, the leader's box and speed.
+/// The heads-up overlay: race time, the leader's box and speed, and the
+/// kind of the newest event marked.
 fn hud(m: &mut Mesh, state: &FrameState, view: &View) {
-    let leader = state.runners.iter().fold(None::<&RunnerPose>, |best, r| match best {
+    // A fallen runner leads no one, however far it got.
+    let running = state
+        .runners
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !state.fallen.get(*i).copied().unwrap_or(false));
+    let leader = running.fold(None::<&RunnerPose>, |best, (_, r)| match best {
         Some(b) if b.distance >= r.distance => Some(b),
         _ => Some(r),
     });
@@ -236,8 +259,9 @@ fn hud(m: &mut Mesh, state: &FrameState, view: &View) {
     if let Some(l) = leader {
         text.push_str(&format!("   LEADER {}  {:4.1} M/S", l.box_number, l.speed));
     }
-    if !state.bumps.is_empty() {
-        text.push_str("   BUMP");
+    if let Some(newest) = state.marks.iter().min_by(|a, b| a.age.total_cmp(&b.age)) {
+        text.push_str("   ");
+        text.push_str(&newest.kind.name().to_uppercase());
     }
     let cell = view.text_cell(1.0);
     let origin = view.top_left() + view.right() * (4.0 * cell) - view.up() * (4.0 * cell);
@@ -252,4 +276,76 @@ fn hud(m: &mut Mesh, state: &FrameState, view: &View) {
         rgb(HUD_BACK, 0.7),
     );
     draw_text(m, &text, origin, cell, view.right(), view.up(), rgb(HUD, 1.0));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::marks::event_colour;
+    use super::super::mesh::Vertex;
+    use super::*;
+    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+    use crate::sim::components::EventKind;
+
+    /// The moving part of a frame of two runners side by side, box 2
+    /// `fallen`, with one mark of `kind` between them.
+    fn frame(fallen: bool, kind: EventKind) -> (Mesh, Rugs) {
+        let scenario = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).unwrap();
+        let track = Track::new(&scenario.track);
+        let layout = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
+        let pose = |box_number: usize, y: f64| RunnerPose {
+            box_number,
+            position: DVec2::new(0.0, y),
+            heading: 0.0,
+            speed: if box_number == 2 && fallen { 0.0 } else { 18.0 },
+            distance: 100.0 + y,
+        };
+        let state = FrameState {
+            time: 5.0,
+            runners: vec![pose(1, 0.0), pose(2, 3.0)],
+            lure: DVec2::new(20.0, 0.0),
+            trails: vec![Vec::new(), Vec::new()],
+            fallen: vec![false, fallen],
+            marks: vec![EventMark {
+                kind,
+                position: DVec2::new(0.0, 1.5),
+                age: 0.3,
+            }],
+        };
+        let rugs = Rugs::new(&scenario.render);
+        let view = View {
+            centre: DVec2::ZERO,
+            half_extent: DVec2::new(30.0, 17.0),
+            pixels: (640, 360),
+        };
+        let mut m = Mesh::default();
+        frame_mesh(&mut m, &state, &layout, &rugs, &view);
+        (m, rugs)
+    }
+
+    fn has(m: &Mesh, c: Rgba) -> bool {
+        m.vertices.iter().any(|v| v.colour == c)
+    }
+
+    #[test]
+    fn a_fallen_runner_is_greyed_and_its_mark_drawn() {
+        let (m, rugs) = frame(false, EventKind::Bump);
+        let (rug2, ..) = rugs.of(2);
+        assert!(has(&m, rug2) && has(&m, DOG), "a runner in its rug");
+        let (m, _) = frame(true, EventKind::Fall);
+        // Box 2's rug is gone, a grey one drawn in its place; box 1 keeps its own.
+        assert!(!has(&m, rug2) && has(&m, greyed(rug2)));
+        assert!(has(&m, rugs.of(1).0) && has(&m, DOG) && has(&m, greyed(DOG)));
+        let g = greyed(rug2);
+        assert!((g[0] - g[1]).abs() < 0.25 && (g[1] - g[2]).abs() < 0.25 && g[3] < 1.0);
+        // The fall's cross at the event, in its colour, faded a little at 0.3 s.
+        let cross = rgb(event_colour(EventKind::Fall), 1.0);
+        let at = |v: &Vertex| DVec2::new(f64::from(v.position[0]), f64::from(v.position[1]));
+        let marked: Vec<_> = m
+            .vertices
+            .iter()
+            .filter(|v| v.colour[..3] == cross[..3] && at(v).distance(DVec2::new(0.0, 1.5)) < 2.0)
+            .collect();
+        assert_eq!(marked.len(), 12, "two strokes");
+        assert!(marked.iter().all(|v| v.colour[3] > 0.9 && v.colour[3] < 1.0));
+    }
 }

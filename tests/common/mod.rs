@@ -57,3 +57,63 @@ pub fn winner_box(summary: &serde_json::Value) -> u64 {
         .as_u64()
         .unwrap()
 }
+
+/// Runs the crowded start into `dir` (its files, no plots) and adds by
+/// hand what the contact model does not yet make there: a check (box 2,
+/// 1.5 s), a crowd (box 4 squeezed by 5, 1.8 s), another crowd (box 7 by
+/// 8, 9 s) and a fall (box 6, 12 s, then without a place), each where its
+/// runner is at that tick, in `events.csv` and `summary.json`. Returns the
+/// added events' times, s.
+pub fn race_with_every_kind(dir: &std::path::Path) -> Vec<f64> {
+    use greyhound_sim::output::OutputDir;
+    use greyhound_sim::race_files::{run_with_files, write_scenario};
+    let s = crowded_start();
+    let out = OutputDir::prepare(dir, true).unwrap();
+    write_scenario(&out, &s).unwrap();
+    run_with_files(greyhound_sim::sim::Race::new(&s), &s, &out, s.outputs.record_every).unwrap();
+    let runners = std::fs::read_to_string(dir.join("runners.csv")).unwrap();
+    // kind, box, other box, tick, severity
+    let added = [
+        ("check", 2, "", 150, 1.2),
+        ("crowd", 4, "5", 180, 0.15),
+        ("crowd", 7, "8", 900, 0.08),
+        ("fall", 6, "", 1200, 17.5),
+    ];
+    let events_path = dir.join("events.csv");
+    let events = std::fs::read_to_string(&events_path).unwrap();
+    let mut lines: Vec<String> = events.lines().map(str::to_string).collect();
+    let header = lines.remove(0);
+    for (kind, b, other, tick, severity) in added {
+        // tick,t,box,x,y,...,distance(10),rail_offset,section(12)
+        let row: Vec<&str> = runners
+            .lines()
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .find(|f| f[0] == tick.to_string() && f[2] == b.to_string())
+            .expect("the runner's row at that tick");
+        lines.push(format!(
+            "{tick},{},{kind},{b},{other},{},{},{},{},{severity:.6}",
+            row[1], row[3], row[4], row[10], row[12]
+        ));
+    }
+    lines.sort_by_key(|l| l.split(',').next().unwrap().parse::<u64>().unwrap());
+    std::fs::write(&events_path, format!("{header}\n{}\n", lines.join("\n"))).unwrap();
+    let path = dir.join("summary.json");
+    let mut summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    summary["checks"] = (summary["checks"].as_u64().unwrap() + 1).into();
+    summary["crowds"] = (summary["crowds"].as_u64().unwrap() + 2).into();
+    summary["falls"] = 1.into();
+    for r in summary["runners"].as_array_mut().unwrap() {
+        match r["box"].as_u64().unwrap() {
+            2 => r["checks"] = (r["checks"].as_u64().unwrap() + 1).into(),
+            4 | 7 => r["crowds"] = (r["crowds"].as_u64().unwrap() + 1).into(),
+            6 => {
+                r["fell"] = true.into();
+                r["place"] = serde_json::Value::Null;
+                r["finish_time_s"] = serde_json::Value::Null;
+            }
+            _ => {}
+        }
+    }
+    std::fs::write(&path, serde_json::to_string_pretty(&summary).unwrap()).unwrap();
+    added.iter().map(|a| f64::from(a.3) / 100.0).collect()
+}
