@@ -1,18 +1,22 @@
 //! `report.html`: one self-contained page for a race (plots embedded as
-//! data URIs, no network): the result table, the summary figures, the
-//! validation rows for this race and the congestion events.
+//! data URIs, no network): the result table (each runner's style, its
+//! congestion counts and whether it fell), the summary figures, the
+//! validation rows for this race and the congestion events of every kind
+//! with their severity.
 
 use crate::error::SimError;
 use crate::figures::RaceFigures;
 use crate::output::OutputDir;
 use crate::plots::PLOT_FILES;
-use crate::race_files::EVENTS_FILE;
 use crate::race_folder::RaceFolder;
+use crate::render::event_colour;
+use crate::sim::components::{CongestionEvent, EventKind};
 use crate::validation::validate;
 use base64::Engine;
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// `s` safe in HTML text and attributes.
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -33,31 +37,14 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name} - race report</title>\
          <style>body{{font-family:sans-serif;margin:2em;max-width:1250px}}table{{border-collapse:collapse;margin:1em 0}}\
          td,th{{border:1px solid #999;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%;display:block;margin:1em 0}}\
-         .fail{{color:#b00;font-weight:bold}}</style></head><body>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
+         .fail{{color:#b00;font-weight:bold}}tr.fell td{{background:#eee;color:#555}}</style></head><body>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
         summary["seed"],
         summary["dt"],
         summary["race_distance_m"],
         summary["ticks"],
         summary["winner_time_s"].as_f64().unwrap_or(f64::NAN)
     );
-    h.push_str("<h2>Result</h2>\n<table><tr><th>place</th><th>box</th><th>time (s)</th><th>top speed (m/s)</th><th>bumps</th><th>checks</th></tr>\n");
-    let mut runners: Vec<&serde_json::Value> = summary["runners"]
-        .as_array()
-        .map(|a| a.iter().collect())
-        .unwrap_or_default();
-    runners.sort_by_key(|r| r["place"].as_u64().unwrap_or(u64::MAX));
-    for r in runners {
-        let _ = writeln!(
-            h,
-            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.2}</td><td>{}</td><td>{}</td></tr>",
-            r["place"].as_u64().map_or("-".into(), |p| p.to_string()),
-            r["box"],
-            r["finish_time_s"].as_f64().unwrap_or(f64::NAN),
-            r["top_speed_mps"].as_f64().unwrap_or(f64::NAN),
-            r["bumps"],
-            r["checks"]
-        );
-    }
+    result_table(&mut h, summary);
     h.push_str("</table>\n<h2>Published figures, this race</h2>\n<table><tr><th>figure</th><th>paper</th><th>this race</th><th>tolerance</th><th>result</th></tr>\n");
     for r in &rows {
         let tol = if r.tolerance.1.is_infinite() {
@@ -80,31 +67,8 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
             if r.pass { "pass" } else { "fail" }
         );
     }
-    h.push_str("</table>\n<h2>Congestion events</h2>\n");
-    // The events as written, cell for cell (the typed rows would have to
-    // be formatted again to show the same text).
-    let path = dir.join(EVENTS_FILE);
-    let events = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
-    let mut lines = events.lines();
-    let header = lines.next().unwrap_or_default();
-    let body: Vec<&str> = lines.collect();
-    if body.is_empty() {
-        h.push_str("<p>No bumps or checks.</p>\n");
-    } else {
-        h.push_str("<table><tr>");
-        for c in header.split(',') {
-            let _ = write!(h, "<th>{}</th>", escape(c));
-        }
-        h.push_str("</tr>\n");
-        for l in body {
-            h.push_str("<tr>");
-            for c in l.split(',') {
-                let _ = write!(h, "<td>{}</td>", escape(c));
-            }
-            h.push_str("</tr>\n");
-        }
-        h.push_str("</table>\n");
-    }
+    h.push_str("</table>\n");
+    events_table(&mut h, summary, &folder.events);
     h.push_str("<h2>Plots</h2>\n");
     for name in PLOT_FILES {
         let path = dir.join("plots").join(name);
@@ -127,4 +91,99 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
     h.push_str("</body></html>\n");
     let out = OutputDir::prepare(dir, true)?;
     out.write_with("report.html", |w| w.write_all(h.as_bytes()))
+}
+
+/// A number of `digits` decimals, or `-` where the summary has none (a
+/// fallen runner's finish time).
+fn cell(v: &serde_json::Value, digits: usize) -> String {
+    v.as_f64().map_or("-".into(), |x| format!("{x:.digits$}"))
+}
+
+/// The result table: runners by place (those without one, fallen or not
+/// finished, last), with style, time, top speed, path length and
+/// congestion counts; a fallen runner's row says so.
+fn result_table(h: &mut String, summary: &serde_json::Value) {
+    h.push_str(
+        "<h2>Result</h2>\n<table><tr><th>place</th><th>box</th><th>style</th><th>time (s)</th>\
+         <th>top speed (m/s)</th><th>path (m)</th><th>bumps</th><th>checks</th><th>crowds</th><th>fell</th></tr>\n",
+    );
+    let mut runners: Vec<&serde_json::Value> = summary["runners"]
+        .as_array()
+        .map(|a| a.iter().collect())
+        .unwrap_or_default();
+    runners.sort_by_key(|r| r["place"].as_u64().unwrap_or(u64::MAX));
+    for r in runners {
+        let fell = r["fell"].as_bool().unwrap_or(false);
+        let _ = writeln!(
+            h,
+            "<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            if fell { " class=\"fell\"" } else { "" },
+            r["place"].as_u64().map_or("-".into(), |p| p.to_string()),
+            r["box"],
+            escape(r["style"].as_str().unwrap_or("-")),
+            cell(&r["finish_time_s"], 3),
+            cell(&r["top_speed_mps"], 2),
+            cell(&r["path_length_m"], 1),
+            r["bumps"],
+            r["checks"],
+            r["crowds"],
+            if fell { "fell" } else { "" }
+        );
+    }
+    h.push_str("</table>\n");
+}
+
+/// What an event's severity measures, with its unit.
+fn severity_meaning(kind: EventKind) -> &'static str {
+    match kind {
+        EventKind::Bump => "relative normal speed (m/s)",
+        EventKind::Check => "speed lost (m/s) or forced yaw rate (rad/s)",
+        EventKind::Crowd => "lateral room lacking (m)",
+        EventKind::Fall => "speed at the fall (m/s)",
+    }
+}
+
+/// The congestion events: the race's totals by kind, then one row per
+/// event in time order, its kind in the colour of its mark in the plot
+/// and replay, with its severity.
+fn events_table(h: &mut String, summary: &serde_json::Value, events: &[CongestionEvent]) {
+    h.push_str("<h2>Congestion events</h2>\n");
+    let _ = writeln!(
+        h,
+        "<p>Bumps {}, checks {}, crowds {}, falls {}.</p>",
+        summary["bumps"], summary["checks"], summary["crowds"], summary["falls"]
+    );
+    if events.is_empty() {
+        h.push_str("<p>No congestion events.</p>\n");
+        return;
+    }
+    h.push_str(
+        "<table><tr><th>tick</th><th>t (s)</th><th>kind</th><th>box</th><th>other box</th><th>section</th>\
+         <th>distance (m)</th><th>x (m)</th><th>y (m)</th><th>severity</th></tr>\n",
+    );
+    for e in events {
+        let [r, g, b] = event_colour(e.kind);
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td>{:.2}</td><td style=\"color:#{r:02x}{g:02x}{b:02x};font-weight:bold\">{}</td>\
+             <td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.2}</td><td>{:.3}</td></tr>",
+            e.tick,
+            e.time,
+            e.kind.name(),
+            e.box_a,
+            e.box_b.map_or(String::new(), |b| b.to_string()),
+            e.section.replace('_', " "),
+            e.distance,
+            e.position.x,
+            e.position.y,
+            e.severity
+        );
+    }
+    h.push_str("</table>\n<p>Severity: ");
+    let meanings: Vec<String> = EventKind::ALL
+        .iter()
+        .map(|&k| format!("{}: {}", k.name(), severity_meaning(k)))
+        .collect();
+    h.push_str(&meanings.join("; "));
+    h.push_str(".</p>\n");
 }

@@ -104,3 +104,71 @@ fn the_report_opens_in_headless_chromium_with_every_image() {
     assert!(dom.contains("data-errors=\"0\""), "no script errors");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Pixels of `img` of exactly `colour` (bars are filled flat).
+fn pixels_of(img: &image::RgbImage, colour: [u8; 3]) -> usize {
+    img.pixels().filter(|p| p.0 == colour).count()
+}
+
+#[test]
+fn every_kind_is_plotted_and_reported_with_its_severity_and_the_fallen_runner() {
+    use greyhound_sim::render::event_colour;
+    use greyhound_sim::sim::components::EventKind;
+    let dir = scratch("kinds");
+    common::race_with_every_kind(&dir);
+    greyhound_sim::plots::write_plots(&dir, None).unwrap();
+    greyhound_sim::report::write_report(&dir).unwrap();
+    // congestion.png: each kind's bars in its own colour, well beyond
+    // its legend patch (192 px), even the kinds of one or two events.
+    let img = image::open(dir.join("plots/congestion.png")).unwrap().to_rgb8();
+    let area: Vec<usize> = EventKind::ALL
+        .iter()
+        .map(|&k| pixels_of(&img, event_colour(k)))
+        .collect();
+    assert!(area.iter().all(|&a| a > 1000), "pixels per kind {area:?}");
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    // Result table: style, crowds and the fallen runner (no place, last).
+    for head in [
+        "<th>style</th>",
+        "<th>crowds</th>",
+        "<th>fell</th>",
+        "<th>severity</th>",
+    ] {
+        assert!(html.contains(head), "{head}");
+    }
+    let result = &html[html.find("<h2>Result").unwrap()..html.find("<h2>Published").unwrap()];
+    let rows: Vec<&str> = result.lines().filter(|l| l.starts_with("<tr")).collect();
+    assert_eq!(rows.len(), 8);
+    assert!(
+        rows[7].starts_with("<tr class=\"fell\"><td>-</td><td>6</td>"),
+        "{}",
+        rows[7]
+    );
+    assert!(rows[7].contains("<td>fell</td>") && rows.iter().filter(|r| r.contains("fell")).count() == 1);
+    assert!(
+        rows.iter()
+            .all(|r| ["railer", "middle", "wide"].iter().any(|s| r.contains(s)))
+    );
+    // Events table: every kind, with its severity, and the totals.
+    let events = &html[html.find("<h2>Congestion events").unwrap()..html.find("<h2>Plots").unwrap()];
+    assert!(events.contains("checks 1, crowds 2, falls 1"), "{events}");
+    for (kind, severity) in [
+        ("check", "1.200"),
+        ("crowd", "0.150"),
+        ("crowd", "0.080"),
+        ("fall", "17.500"),
+    ] {
+        assert!(
+            events
+                .lines()
+                .any(|l| l.contains(&format!(">{kind}</td>")) && l.ends_with(&format!("<td>{severity}</td></tr>"))),
+            "{kind} {severity}"
+        );
+    }
+    assert_eq!(events.matches(">bump</td>").count(), {
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+        s["bumps"].as_u64().unwrap() as usize
+    });
+    std::fs::remove_dir_all(dir).unwrap();
+}
