@@ -30,12 +30,56 @@
 //! - `close_pair_fraction`: the share of runner-pair-ticks with centres
 //!   closer than a quarter of the two radii summed;
 //! - `non_finite`: the count of NaN or infinite numbers in `runners.csv`.
+//!
+//! The real-race figures (`../shared/REAL-RACES.md`), per race, to be
+//! pooled over races by [`crate::validation`]:
+//!
+//! - `interfered`: runners that took part in a bump or suffered a check or
+//!   a crowd, or fell (`summary.json`'s `bumps`, `checks`, `crowds`,
+//!   `fell`);
+//! - `incidents`: events of all four kinds (`events.csv` rows), and of
+//!   those `incidents_first_bend` and `incidents_home_straight` by the
+//!   event's `section`;
+//! - `fall`: whether any runner fell;
+//! - `centroid_7s`: `race.csv`'s mean distance from the pack centroid (over
+//!   the whole field) at [`CENTROID_TIME`] = 7 s, m;
+//! - `path_excess[i]`: per finisher (a runner with a place; fallers and
+//!   runners still running at the end are left out), in box order,
+//!   `path_length_m / race distance − 1` (dimensionless);
+//! - `moving_ticks`: runner-ticks of `runners.csv` before the runner
+//!   finished at a speed of at least [`YAW_MIN_SPEED`] = 3 m/s; of those,
+//!   `yaw_violations` turn faster than [`YAW_LIMIT`] = 0.6 rad/s with none of
+//!   the runner's own events (any kind with it as `box_a` or `box_b`)
+//!   within [`YAW_EVENT_WINDOW`] = 0.5 s.
 
 use crate::error::SimError;
 use crate::race_folder::{RaceFolder, RunnerRows};
 use crate::scenario::resolve_runners;
+use crate::sim::tolerance::TIME_EPSILON;
 use crate::track::{FIRST_BEND, HOME_STRAIGHT, SECOND_BEND};
 use std::path::Path;
+
+/// Time of the early-pack figure `centroid_7s`, s (the seed paper, 4.3.1:
+/// the real pack stays about 2 m from its centroid until ~7 s).
+pub const CENTROID_TIME: f64 = 7.0;
+
+/// Yaw rate above which a moving runner must be near one of its own
+/// events, rad/s (real dogs stay at or under ~0.4 rad/s except in bumps,
+/// Eager et al., Animals 2021; 0.6 leaves room for the early spike).
+pub const YAW_LIMIT: f64 = 0.6;
+
+/// How close in time, s, a runner's own event must be to excuse a yaw rate
+/// above [`YAW_LIMIT`] (either side of the event).
+pub const YAW_EVENT_WINDOW: f64 = 0.5;
+
+/// Speed below which any yaw rate is allowed, m/s (a runner leaving its box,
+/// pulling up or down after a fall turns sharply at walking pace).
+pub const YAW_MIN_SPEED: f64 = 3.0;
+
+/// How far short of the race distance a finisher may run, as a share of it
+/// (0.5 %: the running line is measured 1 m off the rail, and a railer may
+/// run a little inside it, but not by more).
+pub const SHORT_PATH: f64 = 0.005;
 
 /// The figures of one race.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -73,6 +117,26 @@ pub struct RaceFigures {
     pub close_pair_fraction: f64,
     /// NaN or infinite values in `runners.csv`.
     pub non_finite: usize,
+    /// Runners with at least one bump, check or crowd, or a fall.
+    pub interfered: usize,
+    /// Events of all four kinds in `events.csv`.
+    pub incidents: usize,
+    /// Of those, in the first bend.
+    pub incidents_first_bend: usize,
+    /// Of those, in the home straight (the start, the run to the first bend
+    /// and the run home).
+    pub incidents_home_straight: usize,
+    /// Whether any runner fell.
+    pub fall: bool,
+    /// Mean distance from the pack centroid at [`CENTROID_TIME`], m.
+    pub centroid_7s: f64,
+    /// Per finisher, box order: path length over the race distance, minus 1.
+    pub path_excess: Vec<f64>,
+    /// Runner-ticks before finishing at [`YAW_MIN_SPEED`] or faster.
+    pub moving_ticks: usize,
+    /// Of those, |yaw rate| > [`YAW_LIMIT`] with no own event within
+    /// [`YAW_EVENT_WINDOW`].
+    pub yaw_violations: usize,
 }
 
 /// Least-squares slope of `y` on `x`.
@@ -241,6 +305,207 @@ impl RaceFigures {
             }
         }
         f.close_pair_fraction = close as f64 / pairs.max(1) as f64;
+
+        f.centroid_7s = centroid.get(at(CENTROID_TIME)).copied().unwrap_or(f64::NAN);
+        f.real_race_figures(folder, &series);
         f
+    }
+
+    /// The real-race figures (module doc) from the summary, the events and
+    /// the runners' series.
+    fn real_race_figures(&mut self, folder: &RaceFolder, series: &[RunnerSeries]) {
+        let count = |r: &serde_json::Value, key: &str| r[key].as_u64().unwrap_or(0);
+        let distance = folder.scenario.race.distance;
+        for r in folder.summary["runners"].as_array().into_iter().flatten() {
+            let fell = r["fell"].as_bool().unwrap_or(false);
+            self.fall |= fell;
+            if fell || count(r, "bumps") + count(r, "checks") + count(r, "crowds") > 0 {
+                self.interfered += 1;
+            }
+            if !r["place"].is_null() {
+                let path = r["path_length_m"].as_f64().unwrap_or(f64::NAN);
+                self.path_excess.push(path / distance - 1.0);
+            }
+        }
+        self.incidents = folder.events.len();
+        let in_section = |name: &str| folder.events.iter().filter(|e| e.section == name).count();
+        self.incidents_first_bend = in_section(FIRST_BEND);
+        self.incidents_home_straight = in_section(HOME_STRAIGHT);
+        for (runner, s) in folder.runners.iter().zip(series) {
+            let own: Vec<f64> = folder
+                .events
+                .iter()
+                .filter(|e| e.box_a == runner.box_number || e.box_b == Some(runner.box_number))
+                .map(|e| e.time)
+                .collect();
+            let end = s.finished.iter().position(|&x| x).unwrap_or(s.t.len());
+            for i in (0..end).filter(|&i| s.speed[i] >= YAW_MIN_SPEED) {
+                self.moving_ticks += 1;
+                let near_event = || {
+                    own.iter()
+                        .any(|&te| (s.t[i] - te).abs() <= YAW_EVENT_WINDOW + TIME_EPSILON)
+                };
+                if s.yaw[i] > YAW_LIMIT && !near_event() {
+                    self.yaw_violations += 1;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::race_folder::{RaceRecord, Recorded, RunnerRecord};
+    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+    use crate::sim::components::{CongestionEvent, EventKind};
+    use crate::sim::record::{RaceRow, RunnerRow};
+    use glam::DVec2;
+
+    const DT: f64 = 0.1;
+    const TICKS: u64 = 100; // 0 to 9.9 s
+
+    fn event(kind: EventKind, time: f64, box_a: usize, box_b: Option<usize>, section: &'static str) -> CongestionEvent {
+        CongestionEvent {
+            tick: (time / DT).round() as u64,
+            time,
+            kind,
+            box_a,
+            box_b,
+            position: DVec2::ZERO,
+            distance: 0.0,
+            section,
+            severity: 1.0,
+        }
+    }
+
+    /// A made-up default race of 8 runners at 10 m/s, 10 m apart, turning
+    /// at 0.1 rad/s, except where `row` says otherwise (box, t → speed,
+    /// |yaw rate|, finished).
+    fn folder(
+        summary: serde_json::Value,
+        events: Vec<CongestionEvent>,
+        row: impl Fn(usize, f64) -> Option<(f64, f64, bool)>,
+    ) -> RaceFolder {
+        let scenario = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).unwrap();
+        let runners = (1..=8)
+            .map(|b| RunnerRows {
+                box_number: b,
+                rows: (0..TICKS)
+                    .map(|tick| {
+                        let t = tick as f64 * DT;
+                        let (speed, yaw, finished) = row(b, t).unwrap_or((10.0, 0.1, false));
+                        RunnerRecord {
+                            tick,
+                            t,
+                            row: RunnerRow {
+                                box_number: b,
+                                position: DVec2::new(10.0 * t, 10.0 * b as f64),
+                                speed,
+                                yaw_rate: -yaw,
+                                section: HOME_STRAIGHT,
+                                finished,
+                                ..RunnerRow::default()
+                            },
+                        }
+                    })
+                    .collect(),
+            })
+            .collect();
+        let race = (0..TICKS)
+            .map(|tick| RaceRecord {
+                tick,
+                t: tick as f64 * DT,
+                row: RaceRow {
+                    centroid_mean_dist: 1.0 + 0.25 * tick as f64 * DT,
+                    ..RaceRow::default()
+                },
+            })
+            .collect();
+        RaceFolder {
+            dir: "made-up".into(),
+            scenario,
+            summary,
+            factor_names: Vec::new(),
+            runners,
+            lure: (0..TICKS)
+                .map(|tick| Recorded {
+                    tick,
+                    t: tick as f64 * DT,
+                    row: Default::default(),
+                })
+                .collect(),
+            race,
+            events,
+        }
+    }
+
+    fn summary_runner(b: usize, counts: [u64; 3], fell: bool, path: f64) -> serde_json::Value {
+        serde_json::json!({
+            "box": b, "place": if fell { None } else { Some(b) },
+            "bumps": counts[0], "checks": counts[1], "crowds": counts[2],
+            "fell": fell, "path_length_m": path,
+        })
+    }
+
+    #[test]
+    fn real_race_figures_from_a_made_up_folder() {
+        let runners: Vec<serde_json::Value> = (1..=8)
+            .map(|b| match b {
+                1 | 4 => summary_runner(b, [1, 0, 0], false, 530.25),
+                2 => summary_runner(b, [0, 1, 0], false, 520.0),
+                3 => summary_runner(b, [0, 0, 0], true, 200.0),
+                5 => summary_runner(b, [0, 0, 2], false, 525.0),
+                _ => summary_runner(b, [0, 0, 0], false, 535.5),
+            })
+            .collect();
+        let events = vec![
+            event(EventKind::Bump, 2.0, 1, Some(4), FIRST_BEND),
+            event(EventKind::Check, 3.0, 2, None, FIRST_BEND),
+            event(EventKind::Fall, 6.0, 3, None, SECOND_BEND),
+            event(EventKind::Crowd, 1.0, 5, Some(6), HOME_STRAIGHT),
+            event(EventKind::Crowd, 8.0, 5, Some(7), HOME_STRAIGHT),
+        ];
+        let f = RaceFigures::from_folder(&folder(serde_json::json!({ "runners": runners }), events, |b, t| {
+            let between = |a: f64, z: f64| t > a - 1e-9 && t < z - 1e-9;
+            match b {
+                // Box 1 swerves at 0.8 rad/s from 2.0 s to 2.8 s after its
+                // bump at 2.0 s: excused up to 2.5 s, 3 ticks beyond.
+                1 if between(2.0, 2.9) => Some((10.0, 0.8, false)),
+                // Box 4, the bump's box_b, turns hard at 2.4 s: excused.
+                4 if between(2.4, 2.5) => Some((10.0, 0.9, false)),
+                // Box 6 turns hard at 5.0-5.4 s, 4 s after the crowd it
+                // squeezed: 5 violations.
+                6 if between(5.0, 5.5) => Some((10.0, 0.7, false)),
+                // Box 7 turns hard slowly, then after finishing: neither counts.
+                7 if between(5.0, 6.0) => Some((2.5, 1.5, false)),
+                7 if t > 9.0 - 1e-9 => Some((10.0, 1.5, true)),
+                // Box 8 at exactly 0.6 rad/s: not above the limit.
+                8 => Some((10.0, 0.6, false)),
+                // Box 3 falls at 6 s and stops.
+                3 if t > 6.0 - 1e-9 => Some((0.0, 0.0, false)),
+                _ => None,
+            }
+        }));
+        // Interfered: boxes 1, 2, 3 (fell), 4, 5; not 6 (it squeezed), 7, 8.
+        assert_eq!(f.interfered, 5);
+        assert_eq!(
+            (f.incidents, f.incidents_first_bend, f.incidents_home_straight, f.fall),
+            (5, 2, 2, true)
+        );
+        // race.csv's centroid distance at 7 s: 1 + 0.25 * 7 = 2.75 m (to 1e-12 m).
+        assert!((f.centroid_7s - 2.75).abs() < 1e-12, "{}", f.centroid_7s);
+        // Finishers in box order (box 3 fell): 530.25/525 - 1 = 0.01, ...
+        let expected = [0.01, 520.0 / 525.0 - 1.0, 0.01, 0.0, 535.5 / 525.0 - 1.0, 0.02, 0.02];
+        assert_eq!(f.path_excess.len(), expected.len());
+        for (got, want) in f.path_excess.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        }
+        // Moving ticks: 8 runners x 100, less box 3 after its fall (40),
+        // box 7's 10 slow ticks and its 10 after finishing.
+        assert_eq!(f.moving_ticks, 800 - 40 - 10 - 10);
+        // Violations: box 1 at 2.6, 2.7, 2.8 s (more than 0.5 s after its
+        // bump), box 6 at 5.0-5.4 s.
+        assert_eq!(f.yaw_violations, 3 + 5);
     }
 }

@@ -8,7 +8,7 @@ use crate::output::OutputDir;
 use crate::plots::PLOT_FILES;
 use crate::race_files::EVENTS_FILE;
 use crate::race_folder::RaceFolder;
-use crate::validation::validate;
+use crate::validation::{tolerance_text, validate};
 use base64::Engine;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -58,23 +58,20 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
             r["checks"]
         );
     }
-    h.push_str("</table>\n<h2>Published figures, this race</h2>\n<table><tr><th>figure</th><th>paper</th><th>this race</th><th>tolerance</th><th>result</th></tr>\n");
+    h.push_str("</table>\n<h2>Published figures, this race</h2>\n<table><tr><th>figure</th><th>published</th><th>source</th><th>this race</th><th>tolerance</th><th>result</th></tr>\n");
     for r in &rows {
-        let tol = if r.tolerance.1.is_infinite() {
-            format!("&gt; {}", r.tolerance.0)
-        } else {
-            format!("{} to {}", r.tolerance.0, r.tolerance.1)
-        };
+        let tol = escape(&tolerance_text(r.tolerance));
         let _ = writeln!(
             h,
-            "<tr><td style=\"text-align:left\">{} {}</td><td>{}</td><td>{:.3}</td><td>{tol}</td><td{}>{}</td></tr>",
+            "<tr><td style=\"text-align:left\">{} {}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{tol}</td><td{}>{}</td></tr>",
             escape(r.figure),
             if r.unit.is_empty() {
                 String::new()
             } else {
                 format!("({})", escape(r.unit))
             },
-            escape(r.paper),
+            escape(r.published),
+            escape(r.source),
             r.mean,
             if r.pass { "" } else { " class=\"fail\"" },
             if r.pass { "pass" } else { "fail" }

@@ -67,7 +67,9 @@ fn top_speed_and_acceleration_phase() {
                 "seed {seed} box {}: 95 % of top speed at {t:.2} s",
                 i + 1
             );
-            // Paper: >= 3.9 m/s^2 average over the first 5 s; accepted >= 3.6 m/s^2.
+            // Paper: >= 3.9 m/s^2 average over the first 5 s; accepted >= 3.6 m/s^2
+            // per runner (loosely: one boxed in early gets going late); the
+            // field mean over the races must reach 3.9 (the validation table).
             let a = f.accel_5s[i];
             assert!(
                 a >= 3.6,
@@ -182,11 +184,17 @@ fn all_finish_avoidance_works_and_no_nan() {
 #[test]
 fn the_validation_table_passes_on_the_same_races() {
     // `greyhound-sim validate` uses the same function: the two cannot disagree.
+    // The seed paper's twelve rows; the real-race rows after them are
+    // tests/real_race_bands.rs's. The acceleration row's accepted range
+    // starts at the paper's 3.9 m/s^2 (issue #15): it fails until the
+    // contact-model issue's drag lands (today 3.71-3.77 m/s^2).
     let figures: Vec<RaceFigures> = figures().iter().map(|(_, f)| f.clone()).collect();
     let rows = greyhound_sim::validation::validate(&figures);
-    assert_eq!(rows.len(), 12);
-    for r in &rows {
+    assert_eq!(rows.len(), 20);
+    for r in &rows[..12] {
+        assert!(r.source.starts_with("seed paper"), "{}: {}", r.figure, r.source);
         assert!(r.pass, "{}: mean {:.3} outside {:?}", r.figure, r.mean, r.tolerance);
         assert!(r.p5 <= r.mean && r.mean <= r.p95 + 1e-12);
+        assert!(r.interval.0 <= r.mean && r.mean <= r.interval.1);
     }
 }
