@@ -144,9 +144,7 @@ pub fn resolve_contacts(
                 let ca = capsule(DVec2::ZERO, a.direction, m.body_length, m.body_width);
                 let cb = capsule(offset, b.direction, m.body_length, m.body_width);
                 let origin = Pose::translation(0.0, 0.0);
-                let Ok(Some(contact)) =
-                    parry2d::query::contact(&origin, &ca, &origin, &cb, prediction as f32)
-                else {
+                let Ok(Some(contact)) = parry2d::query::contact(&origin, &ca, &origin, &cb, prediction as f32) else {
                     continue;
                 };
                 let gap = f64::from(contact.dist);
@@ -224,7 +222,14 @@ pub fn log_bumps(
     track: Single<&TrackGeometry, With<TrackEntity>>,
     touching: Res<Touching>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<(&Heat, &BoxNumber, &Kinematics, &RaceProgress, &mut Congestion, &mut FallHazard)>,
+    mut runners: Query<(
+        &Heat,
+        &BoxNumber,
+        &Kinematics,
+        &RaceProgress,
+        &mut Congestion,
+        &mut FallHazard,
+    )>,
     mut scratch: Local<BumpScratch>,
 ) {
     let sections = track.track.sections();
@@ -255,7 +260,11 @@ pub fn log_bumps(
         return;
     }
     places.clear();
-    places.extend(runners.iter().map(|(h, b, _, p, ..)| ((h.0, b.0), (p.distance, p.section))));
+    places.extend(
+        runners
+            .iter()
+            .map(|(h, b, _, p, ..)| ((h.0, b.0), (p.distance, p.section))),
+    );
     for &(heat, t) in bumped.iter() {
         let Some(&(_, (distance, section))) = places.iter().find(|x| x.0 == (heat, t.a)) else {
             continue;
@@ -274,7 +283,9 @@ pub fn log_bumps(
     }
     let (scale, fall_speed) = (params.model.fall_bump_scale, params.model.fall_min_speed);
     for (h, b, k, p, mut cong, mut hazard) in &mut runners {
-        let mine = bumped.iter().filter(|(heat, t)| *heat == h.0 && (t.a == b.0 || t.b == b.0));
+        let mine = bumped
+            .iter()
+            .filter(|(heat, t)| *heat == h.0 && (t.a == b.0 || t.b == b.0));
         for (_, t) in mine {
             cong.bumps += 1;
             cong.by_section[p.section].bumps += 1;

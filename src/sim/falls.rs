@@ -65,7 +65,10 @@ pub fn falls(
         }
         cong.fell = true;
         cong.by_section[p.section].falls += 1;
-        commands.entity(entity).remove::<Running>().insert(Fallen { time: clock.time });
+        commands
+            .entity(entity)
+            .remove::<Running>()
+            .insert(Fallen { time: clock.time });
         fallen.push((
             h.0,
             CongestionEvent {

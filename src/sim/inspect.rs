@@ -12,7 +12,7 @@
 //! [`WatchRow`]s, read from the components themselves.
 
 use super::components::{
-    BoxNumber, Forced, Character, Congestion, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Running,
+    BoxNumber, Character, Congestion, Forced, Kinematics, Lure, LureState, RaceClock, RaceProgress, Runner, Running,
     Senses, TrackEntity, TrackGeometry, VelocitySum,
 };
 use super::factor::FactorRegistry;

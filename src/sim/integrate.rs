@@ -40,8 +40,8 @@ use super::components::{
     Character, Fallen, Heat, Kinematics, Landing, RaceClock, RaceParams, RaceProgress, Runner, Running, Senses,
     TickStart, TrackEntity, TrackGeometry, VelocitySum,
 };
-use super::factors::G;
 use super::factor::velocity_factor;
+use super::factors::G;
 use super::tolerance::{DIRECTION_MIN_SPEED, TIME_EPSILON};
 use crate::angle::{signed_angle, turn};
 use bevy_ecs::prelude::*;

@@ -58,8 +58,8 @@ use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, SingleThreadedExecutor
 use bookkeeping::{begin_tick, detect_checks, sections_and_finishes};
 use contact::{log_bumps, resolve_contacts};
 use crowding::detect_crowding;
-use falls::falls;
 use factors::sum_built_ins;
+use falls::falls;
 use integrate::{
     IntegrateSystems, apply_limits, euler_step, slide_fallen, solid_rails, start_runners, track_progress_step,
 };

@@ -8,8 +8,8 @@
 //! the snapshot, so they cannot change the simulation.
 
 use super::components::{
-    BoxNumber, CongestionEvent, Fallen, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceLogs, RaceProgress, Runner,
-    TrackEntity, TrackGeometry,
+    BoxNumber, CongestionEvent, Fallen, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceLogs, RaceProgress,
+    Runner, TrackEntity, TrackGeometry,
 };
 use super::factor::FactorRegistry;
 use bevy_ecs::prelude::*;

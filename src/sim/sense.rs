@@ -37,9 +37,9 @@ use super::components::{
     Character, Heat, Kinematics, Lure, LureState, Neighbour, RaceClock, RaceParams, RaceProgress, Runner, Senses,
     TrackEntity, TrackGeometry,
 };
-use crate::scenario::{ModelSpec, RunningStyle};
 use super::field::{ByHeat, heat_slot};
 use crate::angle::signed_angle;
+use crate::scenario::{ModelSpec, RunningStyle};
 use bevy_ecs::prelude::*;
 use glam::{DVec2, DVec3};
 

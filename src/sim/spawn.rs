@@ -4,11 +4,11 @@
 //! heats of one scenario in one world (one seed each, one shared track).
 
 use super::components::*;
+use super::contact::{ContactChange, Touching};
 use super::factor::FactorRegistry;
 use super::factors::RailNeighbourhood;
-use super::inspect::InspectRegistry;
-use super::contact::{ContactChange, Touching};
 use super::falls::FALL_STREAM;
+use super::inspect::InspectRegistry;
 use super::integrate::{LimitsChange, RailsChange, RuntimeFault};
 use super::lure;
 use super::record::{SnapshotEveryTick, TickSnapshot};

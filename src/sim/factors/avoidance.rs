@@ -37,12 +37,12 @@
 //! [`ModelSpec::avoidance_radius`]: crate::scenario::ModelSpec::avoidance_radius
 //! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
 
+use crate::sim::body::{half_spine, spine_gap};
 use crate::sim::components::{Forced, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use crate::sim::tolerance::{DIRECTION_MIN_SPEED, RELATIVE_SPEED2_MIN, SCREEN_SLACK};
 use bevy_ecs::prelude::*;
 use glam::DVec2;
-use crate::sim::body::{half_spine, spine_gap};
 
 velocity_factor!(
     /// v4: collision-avoidance correction, m/s.
@@ -174,7 +174,11 @@ fn intrusion(nb: &Neighbour, velocity: DVec2, heading: DVec2, shape: &Shape) -> 
     let at = nb.offset + rel_v * t;
     let (spines, dir) = spine_gap(at, heading, nb.direction, shape.half_spine, heading);
     let depth = shape.margin - (spines - shape.width);
-    Ok(if depth > 0.0 { (dir, depth, t) } else { (DVec2::ZERO, 0.0, 0.0) })
+    Ok(if depth > 0.0 {
+        (dir, depth, t)
+    } else {
+        (DVec2::ZERO, 0.0, 0.0)
+    })
 }
 
 /// The bodies and the prediction the avoidance test uses.

@@ -19,8 +19,8 @@
 //! [`ModelSpec::rail_offset_min`]: crate::scenario::ModelSpec::rail_offset_min
 //! [`ModelSpec::rail_offset_scale`]: crate::scenario::ModelSpec::rail_offset_scale
 
-use crate::sim::components::{Character, RaceClock, RaceParams, RaceProgress, Running, Senses};
 use crate::scenario::RunningStyle;
+use crate::sim::components::{Character, RaceClock, RaceParams, RaceProgress, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 

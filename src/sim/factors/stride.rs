@@ -47,7 +47,11 @@ pub fn stride(
         let v_eq = (c.top_speed - m.fatigue_rate * running).max(1.0);
         let hold = drag_constant(c, m) * v_eq;
         let u = k.speed / v_eq;
-        let falloff = if m.thrust_falloff == 2.0 { u * u } else { u.powf(m.thrust_falloff) };
+        let falloff = if m.thrust_falloff == 2.0 {
+            u * u
+        } else {
+            u.powf(m.thrust_falloff)
+        };
         let thrust = c.stride_acceleration - (c.stride_acceleration - hold) * falloff;
         f.0 = k.direction * (thrust * clock.dt);
     }
