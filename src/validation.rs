@@ -191,14 +191,16 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
         .mean_of(per(|r| mean(&r.top_speed))),
         fig("time to 95 % of top speed", "s", "~5", "seed paper 4.1.2", (3.0, 5.5))
             .mean_of(per(|r| mean(&r.time_to_95))),
+        // The field's median runner, as the contact-model issue defines the
+        // figure: one runner checked at the start does not make it.
         fig(
-            "mean acceleration over the first 5 s",
+            "mean acceleration over the first 5 s (field median)",
             "m/s^2",
             ">= 3.9",
             "seed paper, abstract (minimum average, first 5 s)",
             (3.9, 5.0),
         )
-        .mean_of(per(|r| mean(&r.accel_5s))),
+        .mean_of(per(|r| crate::figures::median(&r.accel_5s))),
         fig(
             "loss of speed after top speed",
             "m/s^2",

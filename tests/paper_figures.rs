@@ -186,8 +186,8 @@ fn the_validation_table_passes_on_the_same_races() {
     // `greyhound-sim validate` uses the same function: the two cannot disagree.
     // The seed paper's twelve rows; the real-race rows after them are
     // tests/real_race_bands.rs's. The acceleration row's accepted range
-    // starts at the paper's 3.9 m/s^2 (issue #15): it fails until the
-    // contact-model issue's drag lands (today 3.71-3.77 m/s^2).
+    // starts at the paper's 3.9 m/s^2 (issue #15), met by the stride thrust
+    // that stays high until near top speed.
     let figures: Vec<RaceFigures> = figures().iter().map(|(_, f)| f.clone()).collect();
     let rows = greyhound_sim::validation::validate(&figures);
     assert_eq!(rows.len(), 20);

@@ -98,10 +98,13 @@ model_constants! {
     /// Longest look-ahead, m. At least `sight_min` (a cross-field check).
     sight_max: f64 = 16.0, in Interval::open_closed(0.0, 100.0, "m");
     /// Largest lateral change of aim per metre of look-ahead,
-    /// dimensionless (m/m): a runner drifts toward the rail line at an angle
-    /// of at most `atan(lane_change)` instead of diving straight at it from
-    /// a wide box.
-    lane_change: f64 = 0.3, in Interval::open_closed(0.0, 1.0, "m/m");
+    /// dimensionless (m/m): a runner drifts toward its preferred line at an
+    /// angle of at most `atan(lane_change)` (~6°) instead of diving at it
+    /// across the boxes beside it; 0.1 still lets a runner from box 8 reach
+    /// the rail (~5 m across) well within the ~100 m run to the first bend.
+    /// (It was 0.3 while the runners avoided each other perfectly; with
+    /// contacts, 0.3 had the whole field cross at the boxes.)
+    lane_change: f64 = 0.1, in Interval::open_closed(0.0, 1.0, "m/m");
     /// Closest line to the inside rail a runner aims for, as clearance
     /// between its body and the rail, m. The sight point lies on the lure
     /// path ahead, but no closer to the rail than this: dogs follow the
@@ -228,7 +231,7 @@ model_constants! {
     /// sustainable speed (v1: `a_s − (a_s − C·v_eq)·(v/v_eq)^n`),
     /// dimensionless exponent `n`: the thrust stays high until close to top
     /// speed, as the paper's ≥ 3.9 m/s² over the first 5 s needs.
-    thrust_falloff: f64 = 2.0, in Interval::closed(1.0, 10.0, "");
+    thrust_falloff: f64 = 3.0, in Interval::closed(1.0, 10.0, "");
     /// Contact bodies: a runner's length nose to tail, m (a capsule along
     /// its heading; MODEL.md: about 1 m).
     body_length: f64 = 1.0, in Interval::open_closed(0.0, 3.0, "m");
@@ -248,10 +251,10 @@ model_constants! {
     /// Falls: the bump severity (relative normal speed, m/s) at which a
     /// bump brings a runner down with probability `1 − 1/e`; the
     /// probability is `1 − exp(−(s/scale)²)`, rising with severity.
-    fall_bump_scale: f64 = 3.0, in Interval::open_closed(0.0, 100.0, "m/s");
+    fall_bump_scale: f64 = 12.0, in Interval::open_closed(0.0, 100.0, "m/s");
     /// Falls: the speed lost in a check on a bend (m/s) at which it brings
     /// the runner down with probability `1 − 1/e` (same shape as bumps).
-    fall_check_scale: f64 = 6.0, in Interval::open_closed(0.0, 100.0, "m/s");
+    fall_check_scale: f64 = 20.0, in Interval::open_closed(0.0, 100.0, "m/s");
     /// Falls: a bump brings a runner down only at this speed or more, and a
     /// check only on a bend at this speed or more, m/s.
     fall_min_speed: f64 = 12.0, in Interval::closed(0.0, 30.0, "m/s");

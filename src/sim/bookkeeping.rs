@@ -123,8 +123,10 @@ pub fn detect_checks(
             ));
         };
         // A swerve: the runner turns faster than the limit, and what others
-        // forced on it turned it that way.
+        // forced on it (its avoidance of them, contacts) alone asked for a
+        // turn that fast, the same way.
         let swerving = k.yaw_rate.abs() > m.check_swerve_rate
+            && forced.swerve.abs() > m.check_swerve_rate
             && forced.swerve * k.yaw_rate > 0.0
             && k.speed >= m.check_swerve_min_speed;
         if cong.in_swerve {

@@ -1,20 +1,21 @@
 //! Crowding: a runner squeezed, between the rail and another runner or
 //! between two runners, with less lateral room than its body needs.
 //!
-//! The room a runner needs across the track is its body circle's diameter,
-//! `2·body_radius` (the space the scenario gives a galloping body, which the
-//! rails keep clear too). For each running runner, the others level with it
-//! (their distances run within `model.body_length`, nose to tail) bound its
-//! room: the nearest inside it (or the inside rail, `n = 0`) from the left,
-//! the nearest outside it (or the fence) from the right, each taking its
-//! own body circle. With `room = (n_out − r_out) − (n_in + r_in)`, the
-//! runner is **crowded** when `room < 2·r`; the event's severity is the
-//! room lacking, `2·r − room` (m), and `box_b` the nearer of the runners
-//! squeezing it. One event per episode: the episode ends once the runner
+//! The room a runner needs across the track is its body's width and the
+//! clearance a galloping runner keeps on each side (the avoidance margin):
+//! `needed = body_width + 2·avoidance_margin`. For each running runner,
+//! the others level with it (their distances run within
+//! `model.body_length`, nose to tail) bound its room: the nearest inside it
+//! (or the inside rail, `n = 0`) from the left, the nearest outside it (or
+//! the fence) from the right, each taking its own half width. With
+//! `room = (n_out − w/2) − (n_in + w/2)`, the runner is **crowded** when
+//! `room < needed` and at least one side is another runner (the rail and
+//! the fence are 7 m apart); the event's severity is the room lacking,
+//! `needed − room` (m), and `box_b` the nearer of the runners squeezing it. One event per episode: the episode ends once the runner
 //! has had its room for `model.check_window`.
 
 use super::components::{
-    BoxNumber, Character, Congestion, CongestionEvent, EventKind, Heat, RaceClock, RaceLogs, RaceParams, RaceProgress,
+    BoxNumber, Congestion, CongestionEvent, EventKind, Heat, RaceClock, RaceLogs, RaceParams, RaceProgress,
     Runner, Running, TrackEntity, TrackGeometry,
 };
 use super::field::ByHeat;
@@ -29,8 +30,6 @@ struct Lane {
     n: f64,
     /// Distance run, m.
     distance: f64,
-    /// Body radius, m.
-    radius: f64,
 }
 
 /// Finds the crowded runners and logs each new crowding episode.
@@ -44,7 +43,6 @@ pub fn detect_crowding(
         (
             &Heat,
             &BoxNumber,
-            &Character,
             &RaceProgress,
             Has<Running>,
             &mut Congestion,
@@ -58,17 +56,17 @@ pub fn detect_crowding(
     let sections = track.track.sections();
     let CrowdScratch { field, crowds } = &mut *scratch;
     field.rebuild(
-        runners.iter().map(|(h, b, c, p, ..)| Lane {
+        runners.iter().map(|(h, b, p, ..)| Lane {
             heat: h.0,
             box_number: b.0,
             n: p.rail_offset,
             distance: p.distance,
-            radius: c.0.body_radius,
         }),
         |l| (l.heat, l.box_number),
     );
     crowds.clear();
-    for (h, b, c, p, running, mut cong) in &mut runners {
+    let half = 0.5 * m.body_width;
+    for (h, b, p, running, mut cong) in &mut runners {
         if !running || p.finish_time.is_some() {
             continue;
         }
@@ -80,19 +78,19 @@ pub fn detect_crowding(
                 continue;
             }
             if o.n <= p.rail_offset {
-                let edge = o.n + o.radius;
+                let edge = o.n + half;
                 if edge > inside.0 {
                     inside = (edge, Some(o.box_number));
                 }
             } else {
-                let edge = o.n - o.radius;
+                let edge = o.n - half;
                 if edge < outside.0 {
                     outside = (edge, Some(o.box_number));
                 }
             }
         }
         let room = outside.0 - inside.0;
-        let needed = 2.0 * c.0.body_radius;
+        let needed = m.body_width + 2.0 * m.avoidance_margin;
         if room >= needed {
             // An episode ends after a whole window with room.
             if cong.in_crowd {

@@ -5,7 +5,7 @@
 //! is about a quarter of a default race's CPU time when the world holds one
 //! race; a world of `H` heats pays it once for all of them. Heats never
 //! interact (every system that looks at other runners or at the lure keeps
-//! to the runner's own [`Heat`]), every heat starts at tick 0, and the
+//! to the runner's own [`Heat`](super::components::Heat)), every heat starts at tick 0, and the
 //! per-runner arithmetic is the same, so each heat's outcome is
 //! bit-for-bit that of its race run alone, whatever `H` is.
 //!

@@ -92,7 +92,7 @@ pub fn velocity_sum(e: &EntityRef) -> Option<Value> {
     e.get::<VelocitySum>().map(|v| serde_json::json!([v.0.x, v.0.y]))
 }
 
-/// Which entities [`Race::inspect`] shows.
+/// Which entities [`Race::inspect`](super::Race::inspect) shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EntitySelector {
     /// The runner from this box.

@@ -23,13 +23,15 @@
 //!
 //! The neighbours. A runner chasing the lure looks at the lure, not at the
 //! others: it reacts to what it saw `perception_delay` ago, and only within
-//! its forward field of view (`field_of_view`, degrees). Its neighbours are
-//! the others as they were then *relative to it* (offset and relative
-//! velocity at that time; the relative velocity is added to its own
-//! velocity now), those within the avoidance radius and inside the field of
-//! view of its heading then. The field's states of the last
-//! `perception_delay / dt` ticks are kept in a ring; at the start, before
-//! that much history exists, the oldest kept state is used.
+//! its forward field of view (`field_of_view`, degrees, about its heading).
+//! It knows where it is itself; each other runner it places where it saw it
+//! then, carried forward over the delay at the velocity it saw it at (what
+//! a brain does with a stale glimpse), so the estimate misses whatever the
+//! other did since: a brake, a swerve, a bump. Not a perfect prediction of
+//! everyone's motion, and not a stale picture taken literally either (a
+//! runner abreast at 19 m/s would then seem 4 m behind). The field's states
+//! of the last `perception_delay / dt` ticks are kept in a ring; at the
+//! start, before that much history exists, the oldest kept state is used.
 //!
 //! A runner senses only its own heat: its neighbours and its lure.
 
@@ -137,21 +139,21 @@ pub fn sense(
         senses.sight_direction = to_sight.normalize_or(k.direction);
 
         senses.neighbours.clear();
-        let then = seen.heat(heat.0);
-        let Some(me) = then.iter().find(|f| f.box_number == c.box_number) else {
-            continue;
-        };
+        // What the runner saw of the others `delay` ago, carried forward
+        // at the velocity it saw them at: an estimate that misses whatever
+        // they did since (braking, swerving, being bumped).
+        let lag = delay.min(*filled - 1) as f64 * clock.dt;
         let r2 = m.avoidance_radius * m.avoidance_radius;
-        for f in then {
-            let offset = f.position - me.position;
+        for f in seen.heat(heat.0) {
+            let offset = f.position + f.velocity * lag - k.position;
             let d2 = offset.length_squared();
-            // In view: within half the field of view of the heading then.
-            let in_view = offset.dot(me.direction) >= half_view_cos * d2.sqrt();
+            // In view: within half the field of view of its heading.
+            let in_view = offset.dot(k.direction) >= half_view_cos * d2.sqrt();
             if f.box_number != c.box_number && d2 <= r2 && in_view {
                 senses.neighbours.push(Neighbour {
                     box_number: f.box_number,
                     offset,
-                    velocity: f.velocity - me.velocity + k.velocity,
+                    velocity: f.velocity,
                     direction: f.direction,
                     radius: f.radius,
                 });

@@ -1,5 +1,5 @@
 //! The runner velocity factors v1-v8 of the paper (section 2.3), one file
-//! and one system each, listed once in [`built_in_factors!`]'s invocation
+//! and one system each, listed once in `built_in_factors!`'s invocation
 //! below: that list drives their registration, their sum, the recorded
 //! columns and the inspector. Every system writes only its own factor
 //! component, the change of velocity it makes this tick; the reducer sums

@@ -47,8 +47,9 @@ pub fn stride(
         let v_eq = (c.top_speed - m.fatigue_rate * running).max(1.0);
         let hold = drag_constant(c, m) * v_eq;
         let u = k.speed / v_eq;
-        let falloff = if m.thrust_falloff == 2.0 {
-            u * u
+        // The default exponent 3 without a powf on every runner's tick.
+        let falloff = if m.thrust_falloff == 3.0 {
+            u * u * u
         } else {
             u.powf(m.thrust_falloff)
         };
