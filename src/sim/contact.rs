@@ -37,6 +37,7 @@ use super::factor::velocity_factor;
 use super::field::{ByHeat, heat_slot};
 use super::integrate::Moving;
 use crate::angle::signed_angle;
+use crate::sim::body::{half_spine, spine_gap};
 use crate::sim::tolerance::DIRECTION_MIN_SPEED;
 use bevy_ecs::prelude::*;
 use glam::{DVec2, Vec2};
@@ -132,13 +133,20 @@ pub fn resolve_contacts(
         |f| (f.heat, f.box_number),
     );
     let prediction = 0.5 * m.body_width;
-    let reach = m.body_length + m.body_width + prediction;
+    let reach = m.body_length + prediction;
+    let half = half_spine(m.body_length, m.body_width);
     pushes.clear();
     for group in field.heats() {
         for (i, a) in group.iter().enumerate() {
             for b in &group[i + 1..] {
                 let offset = b.position - a.position;
                 if offset.length_squared() > reach * reach {
+                    continue;
+                }
+                // The spines' distance screens out the pairs clear of each
+                // other before parry's contact query.
+                let (spines, _) = spine_gap(offset, a.direction, b.direction, half, a.direction);
+                if spines - m.body_width >= prediction {
                     continue;
                 }
                 let ca = capsule(DVec2::ZERO, a.direction, m.body_length, m.body_width);

@@ -147,9 +147,18 @@ pub fn sense(
         for f in seen.heat(heat.0) {
             let offset = f.position + f.velocity * lag - k.position;
             let d2 = offset.length_squared();
-            // In view: within half the field of view of its heading.
-            let in_view = offset.dot(k.direction) >= half_view_cos * d2.sqrt();
-            if f.box_number != c.box_number && d2 <= r2 && in_view {
+            if f.box_number == c.box_number || d2 > r2 {
+                continue;
+            }
+            // In view: within half the field of view of its heading,
+            // `ahead ≥ cos(fov/2)·|offset|`, compared in squares.
+            let ahead = offset.dot(k.direction);
+            let in_view = if half_view_cos >= 0.0 {
+                ahead >= 0.0 && ahead * ahead >= half_view_cos * half_view_cos * d2
+            } else {
+                ahead >= 0.0 || ahead * ahead <= half_view_cos * half_view_cos * d2
+            };
+            if in_view {
                 senses.neighbours.push(Neighbour {
                     box_number: f.box_number,
                     offset,

@@ -161,7 +161,8 @@ fn intrusion(nb: &Neighbour, velocity: DVec2, heading: DVec2, shape: &Shape) -> 
         return Err(Screen::Behind);
     }
     let rel_v = nb.velocity - velocity;
-    let reach = shape.length + shape.width + shape.margin + rel_v.length() * shape.horizon;
+    // A capsule lies within the circle of half its length about its centre.
+    let reach = shape.length + shape.margin + rel_v.length() * shape.horizon;
     if nb.offset.length_squared() > reach * reach {
         return Err(Screen::OutOfReach(reach));
     }
