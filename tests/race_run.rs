@@ -192,25 +192,53 @@ fn a_slow_dog_on_the_rail_checks_the_field_behind_it() {
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect();
     assert!(!checks.is_empty(), "runners are checked: {events}");
+    // The field behind is checked; the slow leader only when it is run
+    // into (a contact forces its loss of speed too).
+    assert!(
+        checks.iter().any(|c| c[3] != "1"),
+        "the field behind is checked: {events}"
+    );
     for c in &checks {
-        assert_ne!(c[3], "1", "the slow leader is not the one checked");
         assert_eq!(c[4], "", "a check names one runner");
+        if c[3] == "1" {
+            let bumped = events
+                .lines()
+                .filter(|l| l.contains(",bump,"))
+                .any(|l| l.split(',').nth(3) == Some("1") || l.split(',').nth(4) == Some("1"));
+            assert!(bumped, "the slow leader is checked only when bumped: {events}");
+        }
     }
-    // A check is a real loss of speed: more than 1 m/s within 0.5 s in runners.csv.
+    // A check is a real loss of speed (more than 1 m/s within 0.5 s in
+    // runners.csv) or a forced swerve (its yaw rate past 0.6 rad/s then);
+    // behind a slow leader, some are losses of speed.
     let runners = read(&dir, "runners.csv");
-    let c = &checks[0];
-    let tick: u64 = c[0].parse().unwrap();
-    let speed_at = |t: u64| -> f64 {
+    let row_at = |t: u64, b: &str| -> Vec<f64> {
         runners
             .lines()
             .skip(1)
             .map(|l| l.split(',').collect::<Vec<_>>())
-            .find(|f| f[0] == t.to_string() && f[2] == c[3])
-            .map(|f| f[7].parse().unwrap())
+            .find(|f| f[0] == t.to_string() && f[2] == b)
+            .map(|f| f.iter().map(|x| x.parse().unwrap_or(f64::NAN)).collect())
             .unwrap()
     };
-    let peak = (tick - 50..tick).map(speed_at).fold(0.0, f64::max);
-    assert!(peak - speed_at(tick) > 1.0, "speed fell {peak} -> {}", speed_at(tick));
+    let mut losses = 0;
+    for c in &checks {
+        let tick: u64 = c[0].parse().unwrap();
+        let now = row_at(tick, &c[3]);
+        let peak = (tick.saturating_sub(50)..tick)
+            .map(|t| row_at(t, &c[3])[7])
+            .fold(0.0, f64::max);
+        if peak - now[7] > 1.0 {
+            losses += 1;
+        } else {
+            assert!(
+                now[9].abs() > 0.6,
+                "box {} at tick {tick}: neither a loss nor a swerve",
+                c[3]
+            );
+        }
+    }
+    assert!(losses > 0, "no check is a loss of speed: {events}");
     let summary: serde_json::Value = serde_json::from_str(&read(&dir, "summary.json")).unwrap();
     assert_eq!(summary["checks"].as_u64().unwrap() as usize, checks.len());
     std::fs::remove_dir_all(dir).unwrap();
@@ -298,8 +326,8 @@ fn a_user_factor_is_one_system_and_one_call() {
         max_gap = max_gap.max(a.position.distance(b.position));
         assert_eq!(
             b.factors.len(),
-            11,
-            "the custom factor is recorded with the eight built-in ones and the two corrections"
+            12,
+            "the custom factor is recorded with the eight built-in ones and the three corrections"
         );
     }
     assert!(max_gap > 0.5, "the swerve moved box 1 by {max_gap:.2} m");

@@ -183,7 +183,7 @@ mod tests {
     #[test]
     fn factor_columns_come_from_the_header() {
         let header = format!("{},stride_x,stride_y,startle_x,startle_y", RUNNER_COLUMNS.join(","));
-        let row = "5,0.0500,2,1,2,3,4,5,0.1,0.2,6,1.5,home_straight,0,0.5,0.25,-1,inf";
+        let row = "5,0.0500,2,1,2,3,4,5,0.1,0.2,6,1.5,home_straight,0,0,0.5,0.25,-1,inf";
         let dir = folder("factors", &[(RUNNERS_FILE, &format!("{header}\n{row}\n"))]);
         let mut rows = Rows::<RunnerRecord>::open(&dir).unwrap();
         assert_eq!(rows.columns().factor_names(), ["stride", "startle"]);

@@ -15,8 +15,8 @@
 //! has had its room for `model.check_window`.
 
 use super::components::{
-    BoxNumber, Congestion, CongestionEvent, EventKind, Heat, RaceClock, RaceLogs, RaceParams, RaceProgress,
-    Runner, Running, TrackEntity, TrackGeometry,
+    BoxNumber, Congestion, CongestionEvent, EventKind, Heat, RaceClock, RaceLogs, RaceParams, RaceProgress, Runner,
+    Running, TrackEntity, TrackGeometry,
 };
 use super::field::ByHeat;
 use bevy_ecs::prelude::*;
@@ -39,16 +39,7 @@ pub fn detect_crowding(
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<
-        (
-            &Heat,
-            &BoxNumber,
-            &RaceProgress,
-            Has<Running>,
-            &mut Congestion,
-        ),
-        With<Runner>,
-    >,
+    mut runners: Query<(&Heat, &BoxNumber, &RaceProgress, Has<Running>, &mut Congestion), With<Runner>>,
     mut scratch: Local<CrowdScratch>,
 ) {
     let m = &params.model;

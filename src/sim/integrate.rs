@@ -340,15 +340,15 @@ mod tests {
     use glam::DVec2;
 
     /// Runs `race` to its end and checks, for every runner and tick, that
-    /// the recorded columns (factors, limits, rails) add up to the tick's
-    /// change of velocity; returns how many ticks the limits and the rails
-    /// changed something (m/s beyond rounding).
-    fn columns_add_up(mut race: Race) -> (usize, usize) {
+    /// the recorded columns (factors, limits, contact, rails) add up to the
+    /// tick's change of velocity; returns how many runner-ticks the limits,
+    /// the contacts and the rails changed something (m/s beyond rounding).
+    fn columns_add_up(mut race: Race) -> (usize, usize, usize) {
         let names: Vec<&str> = race.world().resource::<FactorRegistry>().names().collect();
-        let limits = names.iter().position(|&n| n == "limits").expect("a limits column");
-        let rails = names.iter().position(|&n| n == "rails").expect("a rails column");
+        let column = |name: &str| names.iter().position(|&n| n == name).expect("a column");
+        let (limits, contact, rails) = (column("limits"), column("contact"), column("rails"));
         let mut before: Vec<DVec2> = race.snapshot().runners.iter().map(|r| r.velocity).collect();
-        let (mut limited, mut railed) = (0, 0);
+        let (mut limited, mut touched, mut railed) = (0, 0, 0);
         while race.step().expect("the race runs") {
             let snap = race.snapshot();
             for (r, v0) in snap.runners.iter().zip(&mut before) {
@@ -361,23 +361,31 @@ mod tests {
                     r.box_number
                 );
                 limited += usize::from(r.factors[limits].length() > 1e-9);
+                touched += usize::from(r.factors[contact].length() > 1e-9);
                 railed += usize::from(r.factors[rails].length() > 1e-9);
                 *v0 = r.velocity;
             }
         }
-        (limited, railed)
+        (limited, touched, railed)
     }
 
     #[test]
     fn a_tick_s_columns_add_up_to_its_change_of_velocity() {
         let s = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default is valid");
-        let (limited, _) = columns_add_up(Race::new(&s));
+        let (limited, touched, _) = columns_add_up(Race::new(&s));
         assert!(limited > 0, "the limits never acted");
-        // A crowded start pushes runners into the rail: the rails column
-        // is exercised too.
+        assert!(touched > 0, "no runner touched another");
+        // A crowded start of railers without the rail's push, aiming hard
+        // at the lure's path: the rails column is exercised too.
         let mut crowded = crate::scenario::crowded_start();
-        crowded.model.rail_gain = 0.5;
-        let (_, railed) = columns_add_up(Race::new(&crowded));
+        crowded.model.rail_gain = 0.0;
+        crowded.model.lane_change = 1.0;
+        crowded.runners.styles = crate::scenario::StyleShares {
+            railer: 1.0,
+            middle: 0.0,
+            wide: 0.0,
+        };
+        let (_, _, railed) = columns_add_up(Race::new(&crowded));
         assert!(railed > 0, "no runner met the rails");
     }
 }

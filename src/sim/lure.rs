@@ -88,11 +88,14 @@ pub fn commanded_speed(rules: &[LureRule], a: f64, b: f64, pace: f64, reference:
     }
 }
 
+/// A runner still on its feet (a fallen runner is not the leader).
+type Standing = (With<Runner>, Without<Fallen>);
+
 /// Moves each heat's lure one tick.
 pub fn drive_lure(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    runners: Query<(&Heat, &RaceProgress), (With<Runner>, Without<Fallen>)>,
+    runners: Query<(&Heat, &RaceProgress), Standing>,
     mut lures: Query<(&Heat, &LureDrive, &mut LureState), With<Lure>>,
     mut leaders: Local<Vec<f64>>,
 ) {

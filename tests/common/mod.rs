@@ -67,7 +67,9 @@ pub fn winner_box(summary: &serde_json::Value) -> u64 {
 pub fn race_with_every_kind(dir: &std::path::Path) -> Vec<f64> {
     use greyhound_sim::output::OutputDir;
     use greyhound_sim::race_files::{run_with_files, write_scenario};
-    let s = crowded_start();
+    let mut s = crowded_start();
+    // No runner reaches 30 m/s: the race itself brings none down.
+    s.model.fall_min_speed = 30.0;
     let out = OutputDir::prepare(dir, true).unwrap();
     write_scenario(&out, &s).unwrap();
     run_with_files(greyhound_sim::sim::Race::new(&s), &s, &out, s.outputs.record_every).unwrap();
@@ -83,6 +85,9 @@ pub fn race_with_every_kind(dir: &std::path::Path) -> Vec<f64> {
     let events = std::fs::read_to_string(&events_path).unwrap();
     let mut lines: Vec<String> = events.lines().map(str::to_string).collect();
     let header = lines.remove(0);
+    // The race's own bumps stay; its checks, crowds and falls are replaced
+    // by the ones added here, so the tests know exactly which there are.
+    lines.retain(|l| l.split(',').nth(2) == Some("bump"));
     for (kind, b, other, tick, severity) in added {
         // tick,t,box,x,y,...,distance(10),rail_offset,section(12)
         let row: Vec<&str> = runners
@@ -99,19 +104,17 @@ pub fn race_with_every_kind(dir: &std::path::Path) -> Vec<f64> {
     std::fs::write(&events_path, format!("{header}\n{}\n", lines.join("\n"))).unwrap();
     let path = dir.join("summary.json");
     let mut summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    summary["checks"] = (summary["checks"].as_u64().unwrap() + 1).into();
-    summary["crowds"] = (summary["crowds"].as_u64().unwrap() + 2).into();
+    summary["checks"] = 1.into();
+    summary["crowds"] = 2.into();
     summary["falls"] = 1.into();
     for r in summary["runners"].as_array_mut().unwrap() {
-        match r["box"].as_u64().unwrap() {
-            2 => r["checks"] = (r["checks"].as_u64().unwrap() + 1).into(),
-            4 | 7 => r["crowds"] = (r["crowds"].as_u64().unwrap() + 1).into(),
-            6 => {
-                r["fell"] = true.into();
-                r["place"] = serde_json::Value::Null;
-                r["finish_time_s"] = serde_json::Value::Null;
-            }
-            _ => {}
+        let b = r["box"].as_u64().unwrap();
+        r["checks"] = u64::from(b == 2).into();
+        r["crowds"] = u64::from(b == 4 || b == 7).into();
+        r["fell"] = (b == 6).into();
+        if b == 6 {
+            r["place"] = serde_json::Value::Null;
+            r["finish_time_s"] = serde_json::Value::Null;
         }
     }
     std::fs::write(&path, serde_json::to_string_pretty(&summary).unwrap()).unwrap();
