@@ -178,6 +178,8 @@ struct RunnerSeries {
     y: Vec<f64>,
     section: Vec<&'static str>,
     finished: Vec<bool>,
+    /// Whether it has fallen, per row.
+    fallen: Vec<bool>,
 }
 
 impl RunnerSeries {
@@ -190,6 +192,7 @@ impl RunnerSeries {
             y: r.series(|row| row.position.y),
             section: r.series(|row| row.section),
             finished: r.series(|row| row.finished),
+            fallen: r.series(|row| row.fallen),
         }
     }
 }
@@ -224,8 +227,12 @@ impl RaceFigures {
         let mut spikes = Vec::new();
         let mut spike_times = Vec::new();
         for s in &series {
-            let end = s.finished.iter().position(|&x| x).unwrap_or(s.t.len());
-            if end < s.t.len() {
+            // A runner's figures end at its finish, or at its fall: a
+            // fallen runner leaves the speed figures from the tick it falls.
+            let end = (0..s.t.len())
+                .find(|&i| s.finished[i] || s.fallen[i])
+                .unwrap_or(s.t.len());
+            if s.finished.iter().any(|&x| x) {
                 f.finished += 1;
             }
             let (imax, vmax) = s.speed[..end]
