@@ -81,6 +81,8 @@ pub struct FactorEntry {
     pub name: &'static str,
     /// Reads the change of velocity from a runner entity, m/s.
     pub read: fn(&EntityRef) -> Option<DVec2>,
+    /// Zeroes it on a runner that no factor acts on any more (a fall).
+    pub clear: fn(&mut bevy_ecs::system::EntityCommands),
 }
 
 impl std::fmt::Debug for FactorEntry {
@@ -94,6 +96,9 @@ impl FactorEntry {
         Self {
             name: F::NAME,
             read: |e| e.get::<F>().map(VelocityFactor::velocity),
+            clear: |e| {
+                e.insert(F::default());
+            },
         }
     }
 }

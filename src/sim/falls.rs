@@ -22,6 +22,7 @@ use super::components::{
     BoxNumber, Congestion, CongestionEvent, EventKind, FallHazard, FallRng, Fallen, Heat, Kinematics, RaceClock,
     RaceLogs, RaceProgress, Running, TrackEntity, TrackGeometry,
 };
+use super::factor::FactorRegistry;
 use bevy_ecs::prelude::*;
 use rand::RngExt;
 
@@ -49,6 +50,7 @@ pub fn falls(
         ),
         With<Running>,
     >,
+    registry: Res<FactorRegistry>,
     mut fallen: Local<Vec<(usize, CongestionEvent)>>,
 ) {
     let sections = track.track.sections();
@@ -65,10 +67,12 @@ pub fn falls(
         }
         cong.fell = true;
         cong.by_section[p.section].falls += 1;
-        commands
-            .entity(entity)
-            .remove::<Running>()
-            .insert(Fallen { time: clock.time });
+        let mut e = commands.entity(entity);
+        e.remove::<Running>().insert(Fallen { time: clock.time });
+        // No factor acts on it any more: its columns read zero from now on.
+        for f in registry.factors() {
+            (f.clear)(&mut e);
+        }
         fallen.push((
             h.0,
             CongestionEvent {

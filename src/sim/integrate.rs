@@ -209,14 +209,16 @@ fn within_grip(v: DVec2, wanted: DVec2, normal: glam::DVec3, mu: f64, dt: f64) -
 }
 
 /// A fallen runner slides to a stop: its speed falls at `μ·g` (the grip of
-/// a body on the surface) along its heading.
+/// a body on the surface) along its heading; the change is its `limits`
+/// column.
 pub fn slide_fallen(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&mut Kinematics, &mut TickStart), With<Fallen>>,
+    mut runners: Query<(&mut Kinematics, &mut TickStart, &mut LimitsChange), With<Fallen>>,
 ) {
     let loss = params.model.grip * G * clock.dt;
-    for (mut k, mut start) in &mut runners {
+    for (mut k, mut start, mut change) in &mut runners {
+        let before = k.velocity;
         // A sliding body turns along a rail it meets without a limit.
         *start = TickStart {
             heading: k.heading,
@@ -226,6 +228,8 @@ pub fn slide_fallen(
         k.speed = (k.speed - loss).max(0.0);
         k.velocity = k.direction * k.speed;
         k.yaw_rate = 0.0;
+        // The slide is recorded with the limits: no factor acts on it.
+        change.0 = k.velocity - before;
     }
 }
 

@@ -107,9 +107,11 @@ pub struct AccumulateSlot(pub usize);
 fn tick_schedule() -> Schedule {
     let mut schedule = Schedule::default();
     schedule.set_executor(SingleThreadedExecutor::new());
-    // `falls`, the last built-in system, queues commands (a fallen runner's
-    // markers): they are applied at the end of the tick.
-    schedule.set_apply_final_deferred(true);
+    // The built-in systems that queue commands (`start_runners`, `falls`)
+    // are each followed by another, so an automatic sync point applies
+    // them; the end-of-tick pass over every system's command buffer is
+    // skipped until a user adds systems of their own.
+    schedule.set_apply_final_deferred(false);
     schedule.set_build_settings(ScheduleBuildSettings {
         ambiguity_detection: LogLevel::Error,
         ..Default::default()
@@ -152,7 +154,7 @@ fn tick_schedule() -> Schedule {
         solid_rails.in_set(IntegrateSystems::Rails),
         track_progress_step.in_set(IntegrateSystems::Progress),
         drive_lure.in_set(RaceSystems::Lure),
-        (sections_and_finishes, log_bumps, detect_checks, detect_crowding, falls)
+        (sections_and_finishes, log_bumps, detect_checks, falls, detect_crowding)
             .chain()
             .in_set(RaceSystems::Bookkeeping),
     ));
