@@ -128,6 +128,8 @@ pub struct RaceFigures {
     pub incidents_home_straight: usize,
     /// Whether any runner fell.
     pub fall: bool,
+    /// Runners that fell.
+    pub fallen: usize,
     /// Mean distance from the pack centroid at [`CENTROID_TIME`], m.
     pub centroid_7s: f64,
     /// Per finisher, box order: path length over the race distance, minus 1.
@@ -326,6 +328,7 @@ impl RaceFigures {
         for r in folder.summary["runners"].as_array().into_iter().flatten() {
             let fell = r["fell"].as_bool().unwrap_or(false);
             self.fall |= fell;
+            self.fallen += usize::from(fell);
             if fell || count(r, "bumps") + count(r, "checks") + count(r, "crowds") > 0 {
                 self.interfered += 1;
             }

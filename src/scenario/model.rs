@@ -105,6 +105,11 @@ model_constants! {
     /// (It was 0.3 while the runners avoided each other perfectly; with
     /// contacts, 0.3 had the whole field cross at the boxes.)
     lane_change: f64 = 0.1, in Interval::open_closed(0.0, 1.0, "m/m");
+    /// The same on a straight with no bend within the look-ahead, m/m:
+    /// runners leave the boxes and run on toward the first bend, taking
+    /// their lines as it comes into sight (crossing at the turn, as wide
+    /// drawn railers do, is what crowds it).
+    lane_change_straight: f64 = 0.05, in Interval::closed(0.0, 1.0, "m/m");
     /// Closest line to the inside rail a runner aims for, as clearance
     /// between its body and the rail, m. The sight point lies on the lure
     /// path ahead, but no closer to the rail than this: dogs follow the

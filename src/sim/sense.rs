@@ -42,6 +42,7 @@ use super::components::{
 use super::field::{ByHeat, heat_slot};
 use crate::angle::signed_angle;
 use crate::scenario::{ModelSpec, RunningStyle};
+use crate::track::SectionKind;
 use bevy_ecs::prelude::*;
 use glam::{DVec2, DVec3};
 
@@ -128,7 +129,15 @@ pub fn sense(
         };
         let rail_line = preferred_line(layout.lure_offset, c.body_radius, c.style, m);
         senses.preferred_line = rail_line;
-        let lane = (rail_line - progress.rail_offset).clamp(-m.lane_change * look, m.lane_change * look);
+        // A runner takes its line as a bend comes into sight; until then it
+        // runs on from its box, drifting only slowly.
+        let bend_ahead = track.sections()[track.section_index_at(progress.s + look)].kind == SectionKind::Bend;
+        let lane_change = if bend_ahead {
+            m.lane_change
+        } else {
+            m.lane_change_straight
+        };
+        let lane = (rail_line - progress.rail_offset).clamp(-lane_change * look, lane_change * look);
         let sight = track.to_world(TrackCoord {
             s: progress.s + look,
             n: progress.rail_offset + lane,
