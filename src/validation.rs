@@ -208,7 +208,12 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.1.2",
             (0.07, 0.20),
         )
-        .mean_of(per(|r| mean(&r.decel))),
+        // A runner that fell before a second past its top speed has no
+        // slope (NaN): the mean is over the others.
+        .mean_of(per(|r| {
+            let finite: Vec<f64> = r.decel.iter().copied().filter(|x| x.is_finite()).collect();
+            mean(&finite)
+        })),
         fig(
             "yaw rate mid first bend",
             "rad/s",

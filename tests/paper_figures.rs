@@ -100,12 +100,17 @@ fn top_speed_and_acceleration_phase() {
 fn speed_is_lost_slowly_after_top_speed() {
     for (seed, f) in figures() {
         // Paper 4.1.2: ~0.13 m/s^2; accepted 0.07-0.20 m/s^2 for the field mean of the linear fits.
-        let d = mean(f.decel.iter().copied());
+        // A runner that fell soon after its top speed has no slope (NaN).
+        let d = mean(f.decel.iter().copied().filter(|x| x.is_finite()));
         assert!((0.07..=0.20).contains(&d), "seed {seed}: loss of speed {d:.3} m/s^2");
         // No runner collapses after its top speed (one checked or bumped
         // may gain a little again, so only the fall is bounded).
         for (i, &x) in f.decel.iter().enumerate() {
-            assert!(x <= 0.3, "seed {seed} box {}: loss of speed {x:.3} m/s^2", i + 1);
+            assert!(
+                x.is_nan() || x <= 0.3,
+                "seed {seed} box {}: loss of speed {x:.3} m/s^2",
+                i + 1
+            );
         }
     }
 }
