@@ -85,30 +85,38 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
 fn print_table(name: &str, seed: u64, o: &RaceOutcome) {
     outln!("{name}, seed {seed}: {} ticks, {:.2} s simulated", o.ticks, o.time_s);
     outln!(
-        "{:>5} {:>4} {:>9} {:>8} {:>10} {:>6} {:>7}",
+        "{:>5} {:>4} {:>9} {:>8} {:>10} {:>6} {:>7} {:>7} {:>7}",
         "place",
         "box",
         "time s",
         "margin",
         "top m/s",
         "bumps",
-        "checks"
+        "checks",
+        "crowds",
+        "style"
     );
     let mut rows: Vec<_> = o.runners.iter().collect();
     rows.sort_by_key(|r| (r.place.is_none(), r.place, r.box_number));
     for r in rows {
         let place = r.place.map_or("-".to_string(), |p| p.to_string());
-        let time = r.finish_time_s.map_or("DNF".to_string(), |t| format!("{t:.3}"));
+        let time = match r.finish_time_s {
+            Some(t) => format!("{t:.3}"),
+            None if r.fell => "fell".to_string(),
+            None => "DNF".to_string(),
+        };
         let margin = match (r.finish_time_s, o.winner_time_s) {
             (Some(t), Some(w)) => format!("+{:.3}", t - w),
             _ => "-".to_string(),
         };
         outln!(
-            "{place:>5} {:>4} {time:>9} {margin:>8} {:>10.2} {:>6} {:>7}",
+            "{place:>5} {:>4} {time:>9} {margin:>8} {:>10.2} {:>6} {:>7} {:>7} {:>7}",
             r.box_number,
             r.top_speed_mps,
             r.bumps,
-            r.checks
+            r.checks,
+            r.crowds,
+            r.style.name()
         );
     }
 }
