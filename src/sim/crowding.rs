@@ -11,8 +11,9 @@
 //! `room = (n_out − w/2) − (n_in + w/2)`, the runner is **crowded** when
 //! `room < needed` and at least one side is another runner (the rail and
 //! the fence are 7 m apart); the event's severity is the room lacking,
-//! `needed − room` (m), and `box_b` the nearer of the runners squeezing it. One event per episode: the episode ends once the runner
-//! has had its room for `model.check_window`.
+//! `needed − room` (m), and `box_b` the nearer of the runners squeezing
+//! it. One event per episode: the episode ends once the runner has had its
+//! room for `model.check_window`.
 
 use super::components::{
     BoxNumber, Congestion, CongestionEvent, EventKind, Heat, RaceClock, RaceLogs, RaceParams, RaceProgress, Runner,
