@@ -233,10 +233,8 @@ pub struct Neighbour {
     pub offset: DVec2,
     /// Its velocity, m/s.
     pub velocity: DVec2,
-    /// Its unit heading.
+    /// Its unit heading (its body is a capsule along it, `sim::body`).
     pub direction: DVec2,
-    /// Its body radius, m.
-    pub radius: f64,
 }
 
 /// The sum of all registered factors this tick: the velocity the reducer

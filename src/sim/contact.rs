@@ -40,7 +40,7 @@ use crate::angle::signed_angle;
 use crate::sim::body::{half_spine, spine_gap};
 use crate::sim::tolerance::DIRECTION_MIN_SPEED;
 use bevy_ecs::prelude::*;
-use glam::{DVec2, Vec2};
+use glam::DVec2;
 use parry2d::math::Pose;
 use parry2d::shape::Capsule;
 
@@ -89,10 +89,12 @@ struct Body {
 /// The capsule of a body of length `length` and width `width` (m) along
 /// `direction`, centred at `centre` relative to the pair's origin.
 fn capsule(centre: DVec2, direction: DVec2, length: f64, width: f64) -> Capsule {
-    let half = direction * (0.5 * (length - width)).max(0.0);
-    let a = (centre - half).as_vec2();
-    let b = (centre + half).as_vec2();
-    Capsule::new(Vec2::new(a.x, a.y), Vec2::new(b.x, b.y), (0.5 * width) as f32)
+    let half = direction * half_spine(length, width);
+    Capsule::new(
+        (centre - half).as_vec2(),
+        (centre + half).as_vec2(),
+        (0.5 * width) as f32,
+    )
 }
 
 /// Finds the pairs in contact after the Euler step and resolves them.

@@ -95,10 +95,6 @@ mod tests {
     use glam::DVec2;
     use std::sync::Arc;
 
-    fn crowded() -> Scenario {
-        crate::scenario::crowded_start()
-    }
-
     fn alone(s: &Scenario, track: &Arc<Track>, seed: u64) -> RaceOutcome {
         let mut one = s.clone();
         one.simulation.seed = seed;
@@ -107,7 +103,7 @@ mod tests {
 
     #[test]
     fn heats_in_one_world_finish_exactly_as_their_races_run_alone() {
-        let s = crowded();
+        let s = crate::scenario::crowded_start();
         let track = Arc::new(Track::new(&s.track));
         let seeds = [11, 12, 13, 14, 15];
         let heats = Race::run_heats(&s, Arc::clone(&track), &seeds).expect("the heats run");
@@ -142,7 +138,7 @@ mod tests {
 
     #[test]
     fn a_fault_names_the_seed_of_its_heat_and_its_lowest_box() {
-        let s = crowded();
+        let s = crate::scenario::crowded_start();
         let seeds = [40, 41, 42];
         let mut race = Race::with_heats(&s, Arc::new(Track::new(&s.track)), &seeds);
         race.add_factor::<Faulty, _>(faulty).expect("a new factor");

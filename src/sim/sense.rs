@@ -84,7 +84,6 @@ pub fn sense(
             position: k.position,
             velocity: k.velocity,
             direction: k.direction,
-            radius: c.0.body_radius,
         }),
         |f| (f.heat, f.box_number),
     );
@@ -173,7 +172,6 @@ pub fn sense(
                     offset,
                     velocity: f.velocity,
                     direction: f.direction,
-                    radius: f.radius,
                 });
             }
         }
@@ -204,8 +202,6 @@ struct FieldEntry {
     velocity: DVec2,
     /// Unit heading.
     direction: DVec2,
-    /// Body radius, m.
-    radius: f64,
 }
 
 /// Buffers [`sense`] reuses from tick to tick.
