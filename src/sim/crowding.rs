@@ -1,9 +1,11 @@
 //! Crowding: a runner squeezed, between the rail and another runner or
 //! between two runners, with less lateral room than its body needs.
 //!
-//! The room a runner needs across the track is its body's width and the
-//! clearance a galloping runner keeps on each side (the avoidance margin):
-//! `needed = body_width + 2·avoidance_margin`. For each running runner,
+//! The room a runner needs across the track is its body's width,
+//! `needed = body_width`: less, and it cannot run on without touching what
+//! is beside it. (Not the avoidance margin as well: runners settle at that
+//! margin from each other, so a runner between two would be "crowded" by
+//! centimetres of noise at the spacing the avoidance itself keeps.) For each running runner,
 //! the others level with it (their distances run within
 //! `model.body_length`, nose to tail) bound its room: the nearest inside it
 //! (or the inside rail, `n = 0`) from the left, the nearest outside it (or
@@ -82,7 +84,7 @@ pub fn detect_crowding(
             }
         }
         let room = outside.0 - inside.0;
-        let needed = m.body_width + 2.0 * m.avoidance_margin;
+        let needed = m.body_width;
         if room >= needed {
             // An episode ends after a whole window with room.
             if cong.in_crowd {
