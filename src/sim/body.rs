@@ -3,7 +3,7 @@
 //! 1 m by 0.25-0.3 m). Side-by-side runners can be centimetres apart,
 //! nose-to-tail ones a length apart, which one circle cannot represent.
 //! The avoidance factor measures predicted clearances with it; the contact
-//! test is parry's capsule contact (`sim::contact`).
+//! contacts use the same spine distance (`sim::contact`).
 
 use glam::DVec2;
 

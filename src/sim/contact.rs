@@ -5,7 +5,10 @@
 //! to tail and `model.body_width` wide (MODEL.md: side-by-side runners can
 //! be centimetres apart, nose-to-tail ones a length apart; one circle would
 //! overstate the lateral spacing). After the Euler step, [`resolve_contacts`]
-//! tests the pairs of each heat with parry's capsule contact. Two bodies
+//! tests the pairs of each heat: two capsules of one width overlap where
+//! their spines (`sim::body::spine_gap`, the segments' closest points) come
+//! closer than that width, and the line between those points is the
+//! contact normal (exact for capsules, so no iterative query). Two bodies
 //! that overlap and approach along the contact normal `n̂` exchange the
 //! impulse of a collision with restitution `e` (`model.contact_restitution`):
 //!
@@ -41,8 +44,6 @@ use crate::sim::body::{half_spine, spine_gap};
 use crate::sim::tolerance::DIRECTION_MIN_SPEED;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
-use parry2d::math::Pose;
-use parry2d::shape::Capsule;
 
 velocity_factor!(
     /// What contacts with other runners changed of the velocity this tick,
@@ -84,17 +85,6 @@ struct Body {
     direction: DVec2,
     /// kg.
     mass: f64,
-}
-
-/// The capsule of a body of length `length` and width `width` (m) along
-/// `direction`, centred at `centre` relative to the pair's origin.
-fn capsule(centre: DVec2, direction: DVec2, length: f64, width: f64) -> Capsule {
-    let half = direction * half_spine(length, width);
-    Capsule::new(
-        (centre - half).as_vec2(),
-        (centre + half).as_vec2(),
-        (0.5 * width) as f32,
-    )
 }
 
 /// Finds the pairs in contact after the Euler step and resolves them.
@@ -145,20 +135,16 @@ pub fn resolve_contacts(
                 if offset.length_squared() > reach * reach {
                     continue;
                 }
-                // The spines' distance screens out the pairs clear of each
-                // other before parry's contact query.
-                let (spines, _) = spine_gap(offset, a.direction, b.direction, half, a.direction);
-                if spines - m.body_width >= prediction {
+                // Two capsules of one width touch where their spines come
+                // within that width: the gap and the normal are the spines'
+                // closest points' (exact, no iterative contact query).
+                // Spines that cross are pushed apart along the centres' line.
+                let apart = offset.try_normalize().unwrap_or(a.direction.perp());
+                let (spines, n) = spine_gap(offset, a.direction, b.direction, half, apart);
+                let gap = spines - m.body_width;
+                if gap >= prediction {
                     continue;
                 }
-                let ca = capsule(DVec2::ZERO, a.direction, m.body_length, m.body_width);
-                let cb = capsule(offset, b.direction, m.body_length, m.body_width);
-                let origin = Pose::translation(0.0, 0.0);
-                let Ok(Some(contact)) = parry2d::query::contact(&origin, &ca, &origin, &cb, prediction as f32) else {
-                    continue;
-                };
-                let gap = f64::from(contact.dist);
-                let n = DVec2::new(f64::from(contact.normal1.x), f64::from(contact.normal1.y));
                 let v_n = (b.velocity - a.velocity).dot(n);
                 let list = heat_slot(&mut touching.0, a.heat, Vec::new());
                 list.push(Touch {
