@@ -13,12 +13,17 @@ fn race_prints_the_table_and_writes_every_file() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     assert!(stdout.contains("seed 7"), "{stdout}");
     assert!(stdout.contains("place  box"), "{stdout}");
-    // Eight result rows, places 1..8.
-    let rows: Vec<&str> = stdout
+    // Eight result rows: places 1..k for the finishers, then `-` for any
+    // runner that fell.
+    let rows: Vec<Vec<&str>> = stdout
         .lines()
-        .filter(|l| l.split_whitespace().next().is_some_and(|w| w.parse::<u32>().is_ok()))
+        .map(|l| l.split_whitespace().collect::<Vec<_>>())
+        .filter(|w| w.len() > 2 && w[1].parse::<u32>().is_ok() && (w[0] == "-" || w[0].parse::<u32>().is_ok()))
         .collect();
     assert_eq!(rows.len(), 8, "{stdout}");
+    let places: Vec<u32> = rows.iter().filter_map(|w| w[0].parse().ok()).collect();
+    assert_eq!(places, (1..=places.len() as u32).collect::<Vec<_>>(), "{stdout}");
+    assert!(rows[places.len()..].iter().all(|w| w[0] == "-" && w[2] == "fell"), "{stdout}");
     for name in common::RACE_FILES {
         assert!(out.join(name).is_file(), "{name} written");
     }

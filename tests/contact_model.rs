@@ -104,10 +104,22 @@ fn a_fallen_runner_stops_has_no_place_and_the_race_still_ends() {
     s.model.fall_min_speed = 0.0;
     let mut race = Race::new(&s);
     let mut falls = Vec::new();
+    let contact = {
+        let names = race.world().resource::<greyhound_sim::sim::FactorRegistry>();
+        names.names().position(|n| n == "contact").unwrap()
+    };
+    // Fallen runners another body pushed (a fallen body is an obstacle).
+    let mut pushed = std::collections::BTreeSet::new();
     let mut last = None;
     while race.step().unwrap() {
         let snap = race.snapshot();
         falls.extend(snap.events.iter().filter(|e| e.kind == EventKind::Fall).cloned());
+        pushed.extend(
+            snap.runners
+                .iter()
+                .filter(|r| r.fallen && r.factors[contact] != DVec2::ZERO)
+                .map(|r| r.box_number),
+        );
         last = Some(snap.clone());
     }
     let outcome = race.outcome();
@@ -120,9 +132,11 @@ fn a_fallen_runner_stops_has_no_place_and_the_race_still_ends() {
         // It slides to a stop at grip·g, no factor acting on it any more.
         let row = &last.runners[r.box_number - 1];
         let fall = falls.iter().find(|e| e.box_a == r.box_number).unwrap();
+        // Unless another runner ran into it since.
+        let run_into = pushed.contains(&r.box_number);
         let slowed = fall.severity - s.model.grip * 9.806_65 * (last.time - fall.time);
         assert!(
-            row.fallen && row.speed <= slowed.max(0.0) + 1e-6,
+            row.fallen && (run_into || row.speed <= slowed.max(0.0) + 1e-6),
             "box {}: {row:?}",
             r.box_number
         );

@@ -183,6 +183,7 @@ fn a_slow_dog_on_the_rail_checks_the_field_behind_it() {
     }];
     s.model.avoidance_pass_bias = 0.0;
     s.model.lane_change = 1.0;
+    s.model.lane_change_straight = 1.0;
     let dir = scratch("checks");
     run_into(Race::new(&s), &s, &dir).unwrap();
     let events = read(&dir, "events.csv");
