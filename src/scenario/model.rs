@@ -108,9 +108,10 @@ model_constants! {
     /// The same on a straight with no bend within the look-ahead, m/m:
     /// runners leave the boxes and run on toward the first bend, taking
     /// their lines as it comes into sight (crossing at the turn, as wide
-    /// drawn railers do, is what crowds it). 0.025: at 0.05 the run-up
-    /// crossing made 51 % of the incidents where real races have ~25 %.
-    lane_change_straight: f64 = 0.025, in Interval::closed(0.0, 1.0, "m/m");
+    /// drawn railers do, is what crowds it). 0.05 keeps the paper's early
+    /// yaw spike (0.34 rad/s); 0.025 would put the incidents where real
+    /// races have them but drops the spike to 0.297 (README, Congestion).
+    lane_change_straight: f64 = 0.05, in Interval::closed(0.0, 1.0, "m/m");
     /// Closest line to the inside rail a runner aims for, as clearance
     /// between its body and the rail, m. The sight point lies on the lure
     /// path ahead, but no closer to the rail than this: dogs follow the
