@@ -220,6 +220,10 @@ pub struct Senses {
     pub outward: DVec2,
     /// Rail offset of the runner's preferred line (its running style), m.
     pub preferred_line: f64,
+    /// How far across (m) the sight point may lie from the runner's own
+    /// line this tick: `lane_change·L` (a bend in sight) or
+    /// `lane_change_straight·L`. What moves a runner toward its line.
+    pub line_reach: f64,
     /// Runners within the avoidance radius, by box number.
     pub neighbours: Vec<Neighbour>,
 }

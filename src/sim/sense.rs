@@ -136,7 +136,8 @@ pub fn sense(
         } else {
             m.lane_change_straight
         };
-        let lane = (rail_line - progress.rail_offset).clamp(-lane_change * look, lane_change * look);
+        senses.line_reach = lane_change * look;
+        let lane = (rail_line - progress.rail_offset).clamp(-senses.line_reach, senses.line_reach);
         let sight = track.to_world(TrackCoord {
             s: progress.s + look,
             n: progress.rail_offset + lane,

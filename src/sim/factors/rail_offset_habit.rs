@@ -12,8 +12,12 @@
 //! rail offset, `d` its distance to the lure.
 //!
 //! A middle or wide runner (its running style) also keeps out to its
-//! preferred line (`Senses::preferred_line`): its wanted offset is at least
-//! that line, so it does not dive to the rail. A railer's wanted offset is
+//! preferred line (`Senses::preferred_line`), so it does not dive to the
+//! rail: inside that line it is pushed out by its shortfall, but by no more
+//! than the sight point's lateral reach this tick (`Senses::line_reach`,
+//! `lane_change·L`), so one drawn inside drifts out to its line as the
+//! sight point leads it, at the lane change's pace, instead of being thrown
+//! across the boxes beside it at the start. A railer's wanted offset is
 //! eq. 16's alone.
 //!
 //! [`ModelSpec::rail_offset_min`]: crate::scenario::ModelSpec::rail_offset_min
@@ -51,11 +55,15 @@ pub fn rail_offset_habit(
             m.rail_offset_min,
             m.rail_offset_scale,
         );
-        let wanted = match c.style {
-            RunningStyle::Railer => wanted,
-            RunningStyle::Middle | RunningStyle::Wide => wanted.max(senses.preferred_line),
+        let n = progress.rail_offset;
+        // A runner's style holds it on its line; it does not throw it
+        // across the field from an inside box: toward a line farther out
+        // than the sight point reaches, the push is that reach's worth.
+        let style_short = match c.style {
+            RunningStyle::Railer => 0.0,
+            RunningStyle::Middle | RunningStyle::Wide => (senses.preferred_line - n).min(senses.line_reach),
         };
-        let short = (wanted - progress.rail_offset).max(0.0);
+        let short = (wanted - n).max(style_short).max(0.0);
         f.0 = senses.outward * (m.rail_offset_gain * short * clock.dt);
     }
 }
