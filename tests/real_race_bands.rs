@@ -3,11 +3,6 @@
 //! each measured from its race folder, against the bands of the real
 //! race records, stewards' reports and tracking.
 //!
-//! **Ignored until the contact model's calibration (issue #15) is done**:
-//! the default races have too many incidents in the run-up to the first
-//! bend (half of them on the home straight, a third at the first bend, two
-//! in three runners interfered with; README, "Congestion"). Run it with
-//! `cargo test --test real_race_bands -- --ignored`.
 //! Do not widen these tolerances to make it pass; they are the bands plus
 //! the sampling error of 40 races, derived below. The full-size check is
 //! `validate --races 200` and the 1,000-race figures in the README.
@@ -136,7 +131,6 @@ fn sample() -> (Vec<RaceFigures>, Vec<ValidationRow>) {
 }
 
 #[test]
-#[ignore = "the contact model's calibration is not done (issue #15): too many incidents before the first bend"]
 fn default_races_land_in_the_real_race_bands() {
     let (figures, rows) = sample();
     assert_eq!(figures.len(), RACES as usize);

@@ -97,21 +97,21 @@ model_constants! {
     sight_min: f64 = 4.0, in Interval::open_closed(0.0, 50.0, "m");
     /// Longest look-ahead, m. At least `sight_min` (a cross-field check).
     sight_max: f64 = 16.0, in Interval::open_closed(0.0, 100.0, "m");
-    /// Largest lateral change of aim per metre of look-ahead,
-    /// dimensionless (m/m): a runner drifts toward its preferred line at an
-    /// angle of at most `atan(lane_change)` (~6°) instead of diving at it
-    /// across the boxes beside it; 0.1 still lets a runner from box 8 reach
-    /// the rail (~5 m across) well within the ~100 m run to the first bend.
-    /// (It was 0.3 while the runners avoided each other perfectly; with
-    /// contacts, 0.3 had the whole field cross at the boxes.)
-    lane_change: f64 = 0.1, in Interval::open_closed(0.0, 1.0, "m/m");
+    /// Largest lateral change of aim per metre of look-ahead once a bend
+    /// is within the look-ahead, dimensionless (m/m): a runner moves toward
+    /// its preferred line at an angle of at most `atan(lane_change)` (~7°)
+    /// instead of diving at it across the runners beside it. Calibrated
+    /// with `lane_change_straight` (README, Congestion): the turn onto the
+    /// line as the bend comes into sight is the paper's early yaw spike
+    /// (0.33 rad/s at 0.125 on 200 races, ~0.4 published), and the crossing
+    /// it causes is the first-bend congestion of real races.
+    lane_change: f64 = 0.125, in Interval::open_closed(0.0, 1.0, "m/m");
     /// The same on a straight with no bend within the look-ahead, m/m:
-    /// runners leave the boxes and run on toward the first bend, taking
-    /// their lines as it comes into sight (crossing at the turn, as wide
-    /// drawn railers do, is what crowds it). 0.05 keeps the paper's early
-    /// yaw spike (0.34 rad/s); 0.025 would put the incidents where real
-    /// races have them but drops the spike to 0.297 (README, Congestion).
-    lane_change_straight: f64 = 0.05, in Interval::closed(0.0, 1.0, "m/m");
+    /// runners leave the boxes and run on toward the first bend nearly on
+    /// their box lines (0.015 m/m, under 1°), taking their lines as it
+    /// comes into sight. At 0.05 the run-up crossing made 43 % of the
+    /// incidents where real races have ~25 %; at 0.015 it makes 19-21 %.
+    lane_change_straight: f64 = 0.015, in Interval::closed(0.0, 1.0, "m/m");
     /// Closest line to the inside rail a runner aims for, as clearance
     /// between its body and the rail, m. The sight point lies on the lure
     /// path ahead, but no closer to the rail than this: dogs follow the
