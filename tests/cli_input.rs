@@ -24,9 +24,14 @@ fn run_track(scenario: &Path, out: &Path) -> Output {
 /// folder was created.
 fn assert_rejected(case: &str, from: &str, to: &str, expect: &[&str]) {
     assert!(DEFAULT.contains(from), "{case}: `{from}` not in the default scenario");
+    assert_rejected_text(case, &DEFAULT.replacen(from, to, 1), expect);
+}
+
+/// As [`assert_rejected`], for the scenario `text`.
+fn assert_rejected_text(case: &str, text: &str, expect: &[&str]) {
     let dir = scratch(case);
     let file = dir.join(format!("{case}.toml"));
-    std::fs::write(&file, DEFAULT.replacen(from, to, 1)).unwrap();
+    std::fs::write(&file, text).unwrap();
     let out_dir = dir.join("out");
     let out = run_track(&file, &out_dir);
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -41,6 +46,7 @@ fn assert_rejected(case: &str, from: &str, to: &str, expect: &[&str]) {
     assert_eq!(stderr.lines().count(), 1, "{case}: one message:\n{stderr}");
     assert!(!stderr.contains("panicked"), "{case}: panic");
     assert!(!out_dir.exists(), "{case}: output written for a bad scenario");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// Line number (1-based) of the first line of the modified file that
@@ -78,7 +84,7 @@ fn missing_field() {
         "missing-dt",
         "dt = 0.01",
         "",
-        &["field `simulation.dt`", "missing field", "(allowed: (0, 0.05] s)"],
+        &["field `simulation.dt`", "missing field", "(allowed: [0.0005, 0.05] s)"],
     );
 }
 
@@ -92,7 +98,7 @@ fn wrong_type() {
         &[
             "field `simulation.dt`",
             "invalid type",
-            "(allowed: (0, 0.05] s)",
+            "(allowed: [0.0005, 0.05] s)",
             &line_of("dt = 0.01", to, "dt ="),
         ],
     );
@@ -135,7 +141,7 @@ fn time_step_out_of_range() {
         to,
         &[
             "field `simulation.dt`",
-            "(0, 0.05] s",
+            "[0.0005, 0.05] s",
             &line_of("dt = 0.01", to, "dt ="),
         ],
     );
@@ -143,7 +149,24 @@ fn time_step_out_of_range() {
         "dt-zero",
         "dt = 0.01",
         "dt = 0.0",
-        &["field `simulation.dt`", "(0, 0.05] s"],
+        &["field `simulation.dt`", "[0.0005, 0.05] s"],
+    );
+    // `scenario --check` accepted these, and `race` then wrote gigabytes.
+    for (name, dt) in [("dt-tiny", "dt = 1e-6"), ("dt-tinier", "dt = 1e-300")] {
+        assert_rejected(name, "dt = 0.01", dt, &["field `simulation.dt`", "[0.0005, 0.05] s"]);
+    }
+    // In range, but 600 s at 0.5 ms is 1,200,000 ticks.
+    let long = DEFAULT
+        .replace("dt = 0.01", "dt = 0.0005")
+        .replace("time_limit = 60.0", "time_limit = 600.0");
+    assert_rejected_text(
+        "tick-bound",
+        &long,
+        &[
+            "field `simulation.time_limit`",
+            "1200000 ticks is over the bound of 1000000 ticks",
+            "time_limit / dt <= 1000000 ticks",
+        ],
     );
 }
 

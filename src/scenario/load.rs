@@ -205,7 +205,7 @@ mod tests {
         assert_eq!(e.field.as_deref(), Some("simulation.dt"));
         let line = text.lines().position(|l| l.starts_with("dt = 0.2")).unwrap() + 1;
         assert_eq!(e.location, Some((line, 6)));
-        assert_eq!(e.allowed.as_deref(), Some("(0, 0.05] s"));
+        assert_eq!(e.allowed.as_deref(), Some("[0.0005, 0.05] s"));
     }
 
     #[test]

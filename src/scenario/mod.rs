@@ -27,6 +27,7 @@ pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load
 pub use model::ModelSpec;
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runners::{RunnerCharacter, resolve_runners};
+pub use validate::{DT_RANGE, TICK_LIMIT};
 
 use serde::{Deserialize, Serialize};
 
@@ -342,7 +343,8 @@ pub struct LureSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
-    /// Time step of the explicit Euler integration, s, in (0, 0.05].
+    /// Time step of the explicit Euler integration, s, in [0.0005, 0.05], with
+    /// `time_limit / dt` at most [`TICK_LIMIT`] ticks.
     pub dt: f64,
     /// Seed of every random stream in the race.
     pub seed: u64,

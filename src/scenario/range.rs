@@ -90,12 +90,17 @@ impl fmt::Display for Interval {
 }
 
 /// `v` as an error message shows it: whole numbers without a decimal point,
-/// others to at most three decimals.
+/// others to at most three decimals (six below 0.1).
 pub(crate) fn fmt_num(v: f64) -> String {
     if v == v.trunc() && v.abs() < 1e9 {
         format!("{v:.0}")
     } else {
-        let s = format!("{v:.3}");
+        // Small values (a time step of 0.0005 s) keep their digits.
+        let s = if v.abs() < 0.1 {
+            format!("{v:.6}")
+        } else {
+            format!("{v:.3}")
+        };
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     }
 }

@@ -16,6 +16,15 @@ pub fn oval_lap_length(track: &TrackSpec) -> f64 {
     2.0 * track.straight_length + 2.0 * (PI * track.bend_radius + track.easement_length)
 }
 
+/// The most ticks one run may take: a scenario whose `time_limit / dt`
+/// exceeds it is refused (a run of a million ticks already writes ~1 GB).
+pub const TICK_LIMIT: u64 = 1_000_000;
+
+/// The time steps that make physical sense, s: below 0.5 ms a tick moves a
+/// runner less than a centimetre (and the files grow without bound), above
+/// 50 ms it jumps past the body's own length at top speed.
+pub const DT_RANGE: (f64, f64) = (0.0005, 0.05);
+
 /// Runs every check on `s`, returning the first problem.
 pub fn validate(s: &Scenario) -> Check {
     if s.name.trim().is_empty() {
@@ -51,12 +60,24 @@ pub fn validate(s: &Scenario) -> Check {
     validate_runners(&s.runners, s.boxes.count)?;
     validate_lure(&s.lure)?;
     let sim = &s.simulation;
-    in_range("simulation.dt", sim.dt, Interval::open_closed(0.0, 0.05, "s"))?;
+    in_range("simulation.dt", sim.dt, Interval::closed(DT_RANGE.0, DT_RANGE.1, "s"))?;
     in_range(
         "simulation.time_limit",
         sim.time_limit,
         Interval::open_closed(0.0, 600.0, "s"),
     )?;
+    let ticks = (sim.time_limit / sim.dt).ceil();
+    if ticks > TICK_LIMIT as f64 {
+        return Err(problem(
+            "simulation.time_limit",
+            format!(
+                "time_limit / dt = {} s / {} s = {ticks:.0} ticks is over the bound of {TICK_LIMIT} ticks",
+                fmt_num(sim.time_limit),
+                sim.dt
+            ),
+            format!("time_limit / dt <= {TICK_LIMIT} ticks"),
+        ));
+    }
     in_range("simulation.run_out", sim.run_out, Interval::closed(0.0, 10.0, "s"))?;
     if s.outputs.dir.trim().is_empty() {
         return Err(problem("outputs.dir", "must not be empty", "a folder path"));
