@@ -142,6 +142,9 @@ impl<R: Row> Rows<R> {
     /// Opens `R::FILE` in the race folder `dir` and reads its header.
     pub fn open(dir: &Path) -> Result<Self, SimError> {
         let path = dir.join(R::FILE);
+        if path.is_dir() {
+            return Err(InputError::file(path.display().to_string(), "is a folder, not the race's file").into());
+        }
         let file = File::open(&path).map_err(|e| {
             SimError::Input(InputError::file(
                 path.display().to_string(),
@@ -149,7 +152,7 @@ impl<R: Row> Rows<R> {
             ))
         })?;
         let mut lines = BufReader::new(file).lines();
-        let first = lines.next().transpose().map_err(|e| SimError::io(&path, e))?;
+        let first = lines.next().transpose().map_err(|e| bad(&path, 1, &e.to_string()))?;
         let header = Header {
             names: first.unwrap_or_default().split(',').map(str::to_string).collect(),
             path,
@@ -196,7 +199,17 @@ impl<R: Row> Iterator for Rows<R> {
     fn next(&mut self) -> Option<Self::Item> {
         let line = match self.lines.next()? {
             Ok(line) => line,
-            Err(e) => return Some(Err(SimError::io(&self.header.path, e))),
+            Err(e) => {
+                // Not text (a binary file, a cut multi-byte character) is
+                // the file's fault, not the machine's.
+                self.line += 1;
+                let kind = e.kind();
+                return Some(Err(if kind == std::io::ErrorKind::InvalidData {
+                    bad(&self.header.path, self.line, &e.to_string())
+                } else {
+                    SimError::io(&self.header.path, e)
+                }));
+            }
         };
         self.line += 1;
         let cells = Cells {

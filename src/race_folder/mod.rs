@@ -10,9 +10,11 @@
 //! is an [`InputError`] (exit 2) naming the
 //! file, the line and the column.
 
+mod check;
 mod csv;
 mod rows;
 
+pub use check::{ReplayBounds, check_replay};
 pub use csv::{Cells, Header, Row, Rows};
 pub use rows::{LureRecord, RaceRecord, Recorded, RunnerColumns, RunnerRecord};
 
@@ -134,8 +136,16 @@ pub fn read_scenario(dir: &Path) -> Result<Scenario, SimError> {
 /// The folder's `summary.json`.
 pub fn read_summary(dir: &Path) -> Result<serde_json::Value, SimError> {
     let path = dir.join(SUMMARY_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
-    serde_json::from_str(&text).map_err(|e| SimError::Runtime(format!("{SUMMARY_FILE}: {e}")))
+    let label = path.display().to_string();
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| InputError::file(&label, format!("cannot read the race folder's {SUMMARY_FILE}: {e}")))?;
+    serde_json::from_str(&text).map_err(|e| {
+        InputError::file(
+            format!("{label}:{}:{}", e.line(), e.column()),
+            format!("not a summary written by greyhound-sim: {e}"),
+        )
+        .into()
+    })
 }
 
 #[cfg(test)]

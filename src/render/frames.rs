@@ -16,7 +16,7 @@ use crate::track::{RaceLayout, Track};
 use glam::DVec2;
 use std::collections::VecDeque;
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
@@ -110,6 +110,38 @@ fn encode_loop(
     }
 }
 
+/// Makes `frames` an empty folder of frames: the frames and `video` of an
+/// earlier render removed, so a folder never mixes two renders. A `frames`
+/// that is not a folder is refused (exit 2); only the files greyhound-sim
+/// writes there are removed.
+fn clear_frames(frames: &Path, video: &Path) -> Result<(), SimError> {
+    let label = frames.display().to_string();
+    if frames.exists() && !frames.is_dir() {
+        return Err(InputError::file(label, "exists and is not a folder: cannot write the frames there").into());
+    }
+    if video.is_dir() {
+        return Err(InputError::file(video.display().to_string(), "is a folder: cannot write the video there").into());
+    }
+    std::fs::create_dir_all(frames)
+        .map_err(|e| InputError::file(&label, format!("cannot create the frames folder: {e}")))?;
+    let ours = |name: &str| {
+        let name = name
+            .strip_prefix('.')
+            .map_or(name, |n| n.strip_suffix(".tmp").unwrap_or(n));
+        name.starts_with("frame_") && name.ends_with(".png")
+    };
+    for entry in std::fs::read_dir(frames).map_err(|e| SimError::io(frames, e))? {
+        let path = entry.map_err(|e| SimError::io(frames, e))?.path();
+        if path.is_file() && path.file_name().is_some_and(|n| ours(&n.to_string_lossy())) {
+            std::fs::remove_file(&path).map_err(|e| SimError::io(&path, e))?;
+        }
+    }
+    match std::fs::remove_file(video) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(SimError::io(video, e)),
+        _ => Ok(()),
+    }
+}
+
 /// Renders a race, one tick at a time, into `DIR/frames/` (and
 /// `DIR/race.mp4`).
 pub struct Replay {
@@ -120,6 +152,8 @@ pub struct Replay {
     options: RenderOptions,
     previous: Option<(f64, Vec<RunnerPose>, DVec2)>,
     next_frame: u64,
+    /// No frame at or past this index: the race's own length bounds them.
+    frame_limit: u64,
     trails: Vec<VecDeque<(f64, DVec2)>>,
     /// Events still marked: kind, position (m), time (s).
     events: Vec<(EventKind, DVec2, f64)>,
@@ -157,9 +191,9 @@ impl Replay {
             &scenario.boxes,
             &scenario.lure,
         ));
-        let renderer = FrameRenderer::new(options.size.0, options.size.1, &track_mesh(&track, &layout))?;
         let frames_dir = out.path().join("frames");
-        std::fs::create_dir_all(&frames_dir).map_err(|e| SimError::io(&frames_dir, e))?;
+        clear_frames(&frames_dir, &out.path().join("race.mp4"))?;
+        let renderer = FrameRenderer::new(options.size.0, options.size.1, &track_mesh(&track, &layout))?;
         let mut missing_ffmpeg = false;
         let mut video_path = None;
         let ffmpeg = if options.video {
@@ -194,7 +228,7 @@ impl Replay {
         let size = options.size;
         let thread = std::thread::spawn(move || encode_loop(rx, frames_dir, size, ffmpeg));
         let (lo, hi) = track.rails().bounds();
-        let total = (expected_time * f64::from(options.fps)).floor() as u64 + 1;
+        let total = (expected_time.max(0.0) * f64::from(options.fps)).floor() as u64 + 1;
         let progress = std::io::stderr().is_terminal().then(|| {
             let bar = indicatif::ProgressBar::new(total);
             bar.set_style(
@@ -211,6 +245,8 @@ impl Replay {
             options,
             previous: None,
             next_frame: 0,
+            // One frame of slack for the last tick's rounding.
+            frame_limit: total + 1,
             trails: Vec::new(),
             events: Vec::new(),
             fallen: Vec::new(),
@@ -248,6 +284,13 @@ impl Replay {
             }
         }
         let fps = f64::from(self.options.fps);
+        let last = self.frame_limit as f64 / fps;
+        if !time.is_finite() || time > last {
+            return Err(SimError::Runtime(format!(
+                "race time {time} s is past the end of the race ({:.4} s): no frames drawn for it",
+                (self.frame_limit - 2) as f64 / fps
+            )));
+        }
         let (t0, before, lure0) = match self.previous.take() {
             Some(prev) => prev,
             None => (time, runners.clone(), lure),

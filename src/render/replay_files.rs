@@ -7,7 +7,7 @@ use super::frames::{RenderOptions, Replay};
 use super::scene::RunnerPose;
 use crate::error::SimError;
 use crate::output::OutputDir;
-use crate::race_folder::{LureRecord, Rows, RunnerRecord, read_scenario};
+use crate::race_folder::{LureRecord, Rows, RunnerRecord, check_replay, read_scenario};
 use crate::sim::components::CongestionEvent;
 use std::collections::HashMap;
 use std::path::Path;
@@ -38,12 +38,14 @@ fn pose(row: &RunnerRecord) -> RunnerPose {
 pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError> {
     let scenario = read_scenario(dir)?;
     let count = scenario.runners.count;
+    // Every value checked before a frame is drawn; the frames then end at
+    // the race's own last tick.
+    let bounds = check_replay(dir, &scenario)?;
     let mut runners = Rows::<RunnerRecord>::open(dir)?;
     let mut lure = Rows::<LureRecord>::open(dir)?;
     let mut events = events_by_tick(dir)?;
-    let expected = scenario.simulation.time_limit;
     let out = OutputDir::prepare(dir, true)?;
-    let mut replay = Replay::new(&out, &scenario, options, expected)?;
+    let mut replay = Replay::new(&out, &scenario, options, bounds.time_s)?;
     let mut poses = Vec::with_capacity(count);
     let result = (|| {
         let mut next = runners.next_of(count)?;

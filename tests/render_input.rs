@@ -1,0 +1,232 @@
+//! `render` on damaged race folders: every value the replay reads is
+//! checked before a frame is drawn, so a bad `t`, a NaN position, a box
+//! not in the race, a truncated file or a `lure.csv` of another run is
+//! refused with exit 2 naming `file:line` and the column, within seconds
+//! and without writing frames (these once rendered frames until the disk
+//! was full). No graphics adapter is needed: the checks come first.
+
+use std::path::Path;
+
+mod common;
+use common::{bin, run_bounded, scratch};
+
+/// A fresh race folder (no plots) of `seed` in `dir`.
+fn race(dir: &Path, seed: u64) {
+    let out = bin()
+        .args(["race", "--no-plots", "--seed", &seed.to_string(), "--out"])
+        .arg(dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// Copies the files of `from` into a new folder `to`.
+fn copy(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+    }
+}
+
+/// Rewrites the lines of `file` in `dir` (line 1 at index 0).
+fn edit(dir: &Path, file: &str, change: impl FnOnce(&mut Vec<String>)) {
+    let path = dir.join(file);
+    let mut lines: Vec<String> = std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    change(&mut lines);
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+}
+
+/// Sets column `column` of line `line` (1-based) to `value`.
+fn set(lines: &mut [String], line: usize, column: usize, value: &str) {
+    let mut cells: Vec<&str> = lines[line - 1].split(',').collect();
+    cells[column] = value;
+    lines[line - 1] = cells.join(",");
+}
+
+/// `render` of `dir` exits 2 within 20 s naming every part, and draws nothing.
+fn assert_refused(case: &str, dir: &Path, parts: &[&str]) {
+    let out = run_bounded(bin().args(["render", "--fps", "1", "--size", "64x64"]).arg(dir), 20.0);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{case}: exit code; stderr:\n{stderr}");
+    for part in parts {
+        assert!(stderr.contains(part), "{case}: `{part}` missing from:\n{stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "{case}: {stderr}");
+    let frames = dir.join("frames");
+    let drawn = frames.is_dir() && std::fs::read_dir(&frames).unwrap().next().is_some();
+    assert!(!drawn, "{case}: frames drawn from a refused folder");
+}
+
+type Change = Box<dyn Fn(&mut Vec<String>)>;
+
+#[test]
+fn damaged_race_folders_are_refused_naming_the_line_and_column() {
+    let root = scratch("damaged");
+    let good = root.join("good");
+    race(&good, 525);
+    let other = root.join("other");
+    race(&other, 1);
+    // Line 1001 of runners.csv is tick 124, box 8 (8 rows a tick, header first).
+    let runners: Vec<(&str, Change, Vec<&str>)> = vec![
+        (
+            "t-huge",
+            Box::new(|l| set(l, 1001, 1, "1e12")),
+            vec!["runners.csv:1001:", "column `t`"],
+        ),
+        (
+            "t-nan",
+            Box::new(|l| set(l, 1001, 1, "NaN")),
+            vec!["runners.csv:1001:", "column `t`"],
+        ),
+        (
+            "t-inf",
+            Box::new(|l| set(l, 1001, 1, "inf")),
+            vec!["runners.csv:1001:", "column `t`"],
+        ),
+        (
+            "x-nan",
+            Box::new(|l| set(l, 1001, 3, "NaN")),
+            vec!["runners.csv:1001:", "column `x`", "finite"],
+        ),
+        (
+            "y-inf",
+            Box::new(|l| set(l, 1001, 4, "-inf")),
+            vec!["runners.csv:1001:", "column `y`"],
+        ),
+        (
+            "heading-huge",
+            Box::new(|l| set(l, 1001, 8, "1e308")),
+            vec!["runners.csv:1001:", "column `heading`"],
+        ),
+        (
+            "speed-negative",
+            Box::new(|l| set(l, 1001, 7, "-3")),
+            vec!["runners.csv:1001:", "column `speed`", "[0, 100] m/s"],
+        ),
+        (
+            "box-0",
+            Box::new(|l| set(l, 1001, 2, "0")),
+            vec!["runners.csv:1001:", "column `box`", "1..=8"],
+        ),
+        (
+            "box-99",
+            Box::new(|l| set(l, 1001, 2, "99")),
+            vec!["runners.csv:1001:", "column `box`"],
+        ),
+        (
+            "box-minus-1",
+            Box::new(|l| set(l, 1001, 2, "-1")),
+            vec!["runners.csv:1001:", "column `box`"],
+        ),
+        (
+            "box-twice",
+            Box::new(|l| set(l, 1001, 2, "7")),
+            vec!["runners.csv:1001:", "box 7 twice at tick 124"],
+        ),
+        (
+            "tick-minus-1",
+            Box::new(|l| set(l, 1001, 0, "-1")),
+            vec!["runners.csv:1001:", "column `tick`"],
+        ),
+        (
+            "ticks-swapped",
+            Box::new(|l| l.swap(1001, 1009)),
+            vec![
+                "runners.csv:1002:",
+                "tick 126 after tick 124",
+                "a recorded tick is missing",
+            ],
+        ),
+        (
+            "ticks-reversed",
+            Box::new(|l| l[1..].reverse()),
+            vec!["runners.csv:2:", "the first tick is 3215, not 0"],
+        ),
+        (
+            "half",
+            Box::new(|l| l.truncate(12_865)),
+            vec!["runners.csv", "cut short", "tick 3215"],
+        ),
+        (
+            "header-only",
+            Box::new(|l| l.truncate(1)),
+            vec!["runners.csv:1:", "only its header"],
+        ),
+    ];
+    for (case, change, parts) in runners {
+        let dir = root.join(case);
+        copy(&good, &dir);
+        edit(&dir, "runners.csv", change);
+        assert_refused(case, &dir, &parts);
+    }
+    let lure: Vec<(&str, Change, Vec<&str>)> = vec![
+        (
+            "lure-x-nan",
+            Box::new(|l| set(l, 500, 2, "NaN")),
+            vec!["lure.csv:500:", "column `x`"],
+        ),
+        (
+            "lure-tick-minus-1",
+            Box::new(|l| set(l, 3214, 0, "-1")),
+            vec!["lure.csv:3214:", "column `tick`"],
+        ),
+        (
+            "lure-duplicated",
+            Box::new(|l| l[3213] = l[3212].clone()),
+            vec!["lure.csv:3214:", "tick 3211, but runners.csv:25698 records tick 3212"],
+        ),
+        (
+            "lure-short",
+            Box::new(|l| l.truncate(100)),
+            vec!["lure.csv", "ends", "before runners.csv's tick 99"],
+        ),
+        (
+            "lure-long",
+            Box::new(|l| l.push(l[3216].replace("3215,", "3216,"))),
+            vec!["lure.csv:3218:", "past runners.csv's last tick"],
+        ),
+    ];
+    for (case, change, parts) in lure {
+        let dir = root.join(case);
+        copy(&good, &dir);
+        edit(&dir, "lure.csv", change);
+        assert_refused(case, &dir, &parts);
+    }
+    // The lure of another race (seed 1 ends at another tick).
+    let dir = root.join("lure-other-seed");
+    copy(&good, &dir);
+    std::fs::copy(other.join("lure.csv"), dir.join("lure.csv")).unwrap();
+    assert_refused("lure-other-seed", &dir, &["lure.csv:"]);
+    // An event of a box not in the race.
+    let dir = root.join("event-box");
+    copy(&good, &dir);
+    edit(&dir, "events.csv", |l| set(l, 2, 3, "99"));
+    assert_refused("event-box", &dir, &["events.csv:2:", "column `box_a`"]);
+    // A summary that does not parse, and one claiming a longer race.
+    let dir = root.join("summary-cut");
+    copy(&good, &dir);
+    edit(&dir, "summary.json", |l| l.truncate(3));
+    assert_refused("summary-cut", &dir, &["summary.json:"]);
+    let dir = root.join("summary-ticks");
+    copy(&good, &dir);
+    edit(&dir, "summary.json", |l| {
+        l[5] = "  \"ticks\": 3300,".into();
+    });
+    assert_refused("summary-ticks", &dir, &["runners.csv", "ran to tick 3300"]);
+    // A folder where a file should be, a file where the frames folder should be.
+    let dir = root.join("runners-folder");
+    copy(&good, &dir);
+    std::fs::remove_file(dir.join("runners.csv")).unwrap();
+    std::fs::create_dir(dir.join("runners.csv")).unwrap();
+    assert_refused("runners-folder", &dir, &["runners.csv", "is a folder"]);
+    let dir = root.join("frames-file");
+    copy(&good, &dir);
+    std::fs::write(dir.join("frames"), "not a folder").unwrap();
+    assert_refused("frames-file", &dir, &["frames", "is not a folder"]);
+    std::fs::remove_dir_all(root).unwrap();
+}
