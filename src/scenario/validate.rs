@@ -349,5 +349,14 @@ fn validate_lure(l: &LureSpec) -> Check {
             Interval::closed(0.0, 40.0, "m/s"),
         )?;
     }
+    // The table's speeds are read relative to its fastest reachable row: a
+    // table with none above zero would drive the lure at 0 / 0 m/s.
+    if crate::sim::lure::reference_speed(&l.rules) <= 0.0 {
+        return Err(problem(
+            "lure.rules",
+            "no rule that can match has a speed above 0 m/s, so the lure could never be driven",
+            "at least one reachable rule with speed > 0 m/s",
+        ));
+    }
     Ok(())
 }

@@ -99,9 +99,12 @@ pub struct Fault {
 }
 
 impl RuntimeFault {
+    /// The `box_number` of a fault of the lure, not of a runner.
+    pub const LURE: usize = 0;
+
     /// Records a fault; of several in one tick the lowest heat and box is
     /// kept, whatever the query order.
-    fn report(&mut self, tick: u64, heat: usize, box_number: usize, what: String) {
+    pub(super) fn report(&mut self, tick: u64, heat: usize, box_number: usize, what: String) {
         if self
             .fault
             .as_ref()

@@ -25,7 +25,8 @@
 //! leader's, so as the leader tires the separation steps up and the lure
 //! slows: the inverse lure-speed/separation relation of paper 4.3.3, and
 //! the late rise of the separation of the paper's simulated races (Fig. 9).
-//! A fallen runner is not the leader.
+//! A fallen runner is not the leader. A non-finite lure is a runtime
+//! fault, as a runner's non-finite velocity is: the race stops incomplete.
 //! Unreachable rows (an earlier row of the same side with a threshold at
 //! or below theirs, like the paper's last row) are kept but never match and
 //! do not count for `X_ref`.
@@ -41,6 +42,7 @@ use super::components::{
     Fallen, Heat, Lure, LureDrive, LurePhase, LureState, RaceClock, RaceProgress, Runner, TrackEntity, TrackGeometry,
 };
 use super::field::heat_slot;
+use super::integrate::RuntimeFault;
 use crate::scenario::{LureGap, LureRule};
 use bevy_ecs::prelude::*;
 
@@ -98,6 +100,7 @@ pub fn drive_lure(
     runners: Query<(&Heat, &RaceProgress), Standing>,
     mut lures: Query<(&Heat, &LureDrive, &mut LureState), With<Lure>>,
     mut leaders: Local<Vec<f64>>,
+    mut fault: ResMut<RuntimeFault>,
 ) {
     // Each heat's leader distance: a maximum, so query order cannot change it.
     leaders.clear();
@@ -135,5 +138,11 @@ pub fn drive_lure(
         state.distance += speed * dt;
         state.position = layout.lure_point(&track.track, layout.start_s + state.distance);
         state.separation = state.distance - leader_distance;
+        // A non-finite lure stops the race, as a runner's does.
+        let numbers = [state.speed, state.distance, state.position.x, state.position.y];
+        if numbers.iter().any(|v| !v.is_finite()) {
+            let what = format!("non-finite lure speed {} at distance {}", state.speed, state.distance);
+            fault.report(clock.tick, heat.0, RuntimeFault::LURE, what);
+        }
     }
 }

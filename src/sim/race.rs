@@ -329,6 +329,9 @@ impl Race {
             box_number,
             what,
         } = fault;
+        if *box_number == RuntimeFault::LURE {
+            return format!("tick {tick}: the lure: {what}");
+        }
         let registry = self.world.resource::<FactorRegistry>().clone();
         let entity = self
             .world
