@@ -2,7 +2,8 @@
 //! shards that merge into the single-machine run (every file, and the
 //! summary's contact fields checked against the rows, `contact.rs`), merge
 //! refusals naming file, line, column and field, a comparison of a scenario
-//! with itself, the example design pairs, bad input, and Ctrl-C (`ctrl_c.rs`).
+//! with itself, the example design pairs, bad input, Ctrl-C (`ctrl_c.rs`),
+//! and every row of a merge checked against its batch (`merge_rows.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -14,6 +15,8 @@ mod contact;
 #[cfg(unix)]
 #[path = "batch/ctrl_c.rs"]
 mod ctrl_c;
+#[path = "batch/merge_rows.rs"]
+mod merge_rows;
 use contact::check_contact_summary;
 
 /// A short race (100 m) so debug-build tests stay quick.

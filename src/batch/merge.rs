@@ -6,15 +6,18 @@
 //! may appear twice (the same shard given twice, or overlapping runs), and
 //! every row must parse: each field of `results.csv`, `sections.csv` and
 //! `events.csv` is checked against its column's type, an error naming the
-//! file, line, column and field. A merge that covers less than a whole batch (a
+//! file, line, column and field; and the folders must be of one batch, each
+//! row agreeing with it ([`super::merge_check`]). A merge that covers less than a whole batch (a
 //! shard missing, or a shard stopped by Ctrl-C) is written but marked
 //! `complete: false`, and [`Merged::missing`] says what is missing.
 
+use super::merge_check::{Batch, batch_of, check_events, check_results, check_sections, same_batch};
 use super::rows::{EVENTS_FIELDS, Field, RESULTS_FIELDS, SECTIONS_FIELDS};
 use super::summary::{Accumulator, BatchSummary};
 use super::{EVENTS_HEADER, RESULTS_HEADER, SCENARIO_FILE, SECTIONS_HEADER};
 use crate::error::{InputError, SimError};
 use crate::output::OutputDir;
+use crate::scenario::parse_str;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
@@ -31,6 +34,8 @@ pub struct Merged {
 /// One folder's files, checked.
 struct Folder {
     summary: serde_json::Value,
+    /// The batch it says it belongs to.
+    batch: Batch,
     scenario: String,
     /// `(seed, box, line)`.
     results: Vec<(u64, u64, String)>,
@@ -116,35 +121,47 @@ fn stray(dir: &Path, name: &str, line: usize, seed: u64) -> SimError {
 }
 
 fn load(dir: &Path) -> Result<Folder, SimError> {
+    let summary_path = dir.join("summary.json").display().to_string();
     let summary: serde_json::Value = serde_json::from_str(&read(dir, "summary.json")?)
-        .map_err(|e| InputError::file(dir.join("summary.json").display().to_string(), e.to_string()))?;
+        .map_err(|e| InputError::file(format!("{summary_path}:{}:{}", e.line(), e.column()), e.to_string()))?;
+    let batch = batch_of(dir, &summary)?;
     let scenario = read(dir, SCENARIO_FILE)?;
+    let runners = parse_str(&scenario, &dir.join(SCENARIO_FILE).display().to_string())?
+        .runners
+        .count;
     let text = read(dir, "results.csv")?;
-    let mut results = Vec::new();
-    for (_, f) in rows(dir, "results.csv", &text, RESULTS_HEADER, &RESULTS_FIELDS)? {
-        results.push((whole(f[0]), whole(f[1]), format!("{}\n", f.join(","))));
-    }
+    let rows_here = rows(dir, "results.csv", &text, RESULTS_HEADER, &RESULTS_FIELDS)?;
+    check_results(dir, &batch, runners, &rows_here)?;
+    let results: Vec<(u64, u64, String)> = rows_here
+        .iter()
+        .map(|(_, f)| (whole(f[0]), whole(f[1]), format!("{}\n", f.join(","))))
+        .collect();
     let seeds: BTreeSet<u64> = results.iter().map(|r| r.0).collect();
     let text = read(dir, "sections.csv")?;
+    let rows_here = rows(dir, "sections.csv", &text, SECTIONS_HEADER, &SECTIONS_FIELDS)?;
     let mut sections = Vec::new();
-    for (line, f) in rows(dir, "sections.csv", &text, SECTIONS_HEADER, &SECTIONS_FIELDS)? {
+    for (line, f) in &rows_here {
         let seed = whole(f[0]);
         if !seeds.contains(&seed) {
-            return Err(stray(dir, "sections.csv", line, seed));
+            return Err(stray(dir, "sections.csv", *line, seed));
         }
         sections.push((seed, f[1].to_string(), format!("{}\n", f.join(","))));
     }
+    check_sections(dir, &seeds.iter().copied().collect::<Vec<_>>(), &rows_here)?;
     let text = read(dir, "events.csv")?;
+    let rows_here = rows(dir, "events.csv", &text, EVENTS_HEADER, &EVENTS_FIELDS)?;
+    check_events(dir, runners, &rows_here)?;
     let mut events = Vec::new();
-    for (line, f) in rows(dir, "events.csv", &text, EVENTS_HEADER, &EVENTS_FIELDS)? {
+    for (line, f) in &rows_here {
         let seed = whole(f[0]);
         if !seeds.contains(&seed) {
-            return Err(stray(dir, "events.csv", line, seed));
+            return Err(stray(dir, "events.csv", *line, seed));
         }
         events.push((seed, format!("{}\n", f.join(","))));
     }
     Ok(Folder {
         summary,
+        batch,
         scenario,
         results,
         sections,
@@ -206,6 +223,8 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
             .into());
         }
     }
+    let batches: Vec<Batch> = folders.iter().map(|f| f.batch).collect();
+    same_batch(dirs, &batches)?;
     let mut owner: BTreeMap<u64, usize> = BTreeMap::new();
     for (i, f) in folders.iter().enumerate() {
         for &(seed, _, _) in &f.results {
@@ -260,8 +279,11 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
         acc.add_events(line);
     }
     let scenario_name = first.summary["scenario"].as_str().unwrap_or_default();
-    let first_seed = results.first().map_or(0, |r| r.0);
-    let summary = acc.summary(scenario_name, first_seed, None, missing.is_empty());
+    let seeds = super::Seeds {
+        shard: None,
+        ..first.batch.seeds
+    };
+    let summary = acc.summary(scenario_name, seeds, missing.is_empty());
     out.write_with("results.csv", |w| {
         writeln!(w, "{RESULTS_HEADER}")?;
         results.iter().try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))

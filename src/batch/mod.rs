@@ -11,6 +11,7 @@
 
 mod compare;
 mod merge;
+mod merge_check;
 mod quantile;
 mod rows;
 mod stats;
@@ -174,7 +175,7 @@ pub fn run_batch(
     by_section.commit()?;
     events.commit()?;
     write_batch_scenario(out, scenario)?;
-    let summary = acc.summary(&scenario.name, seeds.first, seeds.shard, !interrupted);
+    let summary = acc.summary(&scenario.name, seeds, !interrupted);
     summary.write(out)?;
     Ok(BatchRun {
         races: done,

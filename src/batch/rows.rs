@@ -33,9 +33,10 @@ pub(super) enum Field {
     Whole,
     /// A whole number, or empty.
     OptWhole,
-    /// A finite real number.
+    /// A finite real number >= 0 (every real column of these files is a
+    /// time, a speed, a length or a severity).
     Real,
-    /// A finite real number, or empty.
+    /// A finite real number >= 0, or empty.
     OptReal,
     /// `true` or `false`.
     Bool,
@@ -68,7 +69,7 @@ pub(super) const EVENTS_FIELDS: [Field; 8] = {
 impl Field {
     /// Why `text` is not a value of this column, if it is not.
     pub(super) fn check(self, text: &str) -> Result<(), String> {
-        let real = |t: &str| t.parse::<f64>().is_ok_and(f64::is_finite);
+        let real = |t: &str| t.parse::<f64>().is_ok_and(|v| v.is_finite() && v >= 0.0);
         let ok = match self {
             Self::Whole => text.parse::<u64>().is_ok(),
             Self::OptWhole => text.is_empty() || text.parse::<u64>().is_ok(),
@@ -87,8 +88,8 @@ impl Field {
         match self {
             Self::Whole => "a whole number >= 0",
             Self::OptWhole => "a whole number >= 0, or empty",
-            Self::Real => "a finite number",
-            Self::OptReal => "a finite number, or empty",
+            Self::Real => "a finite number >= 0",
+            Self::OptReal => "a finite number >= 0, or empty",
             Self::Bool => "true or false",
             Self::Style => "railer, middle or wide",
             Self::Kind => "bump, check, crowd or fall",

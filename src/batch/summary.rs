@@ -126,6 +126,10 @@ pub struct BatchSummary {
     pub scenario: String,
     /// Races in the summary.
     pub races: u64,
+    /// Races of the whole batch this folder belongs to (`--races`, every
+    /// shard together): with `first_seed` and `shard` it says which seeds
+    /// the folder should hold, which `merge` checks.
+    pub races_requested: u64,
     /// First seed of the batch.
     pub first_seed: u64,
     /// Shard `[i, k]`, if one.
@@ -226,13 +230,20 @@ impl Accumulator {
         }
     }
 
-    /// The summary so far.
-    pub fn summary(&self, scenario: &str, first_seed: u64, shard: Option<(u64, u64)>, complete: bool) -> BatchSummary {
+    /// The summary so far, of the batch of `seeds` (all its races, every
+    /// shard together, before `seeds.shard` picks this folder's).
+    pub fn summary(&self, scenario: &str, seeds: super::Seeds, complete: bool) -> BatchSummary {
+        let super::Seeds {
+            races: races_requested,
+            first: first_seed,
+            shard,
+        } = seeds;
         let share = |t: &Tally| wilson(t.hits, t.n);
         let h = &self.bump_severities;
         BatchSummary {
             scenario: scenario.to_string(),
             races: self.races,
+            races_requested,
             first_seed,
             shard,
             complete,

@@ -67,5 +67,7 @@ fn ctrl_c_stops_cleanly_with_the_finished_races_written() {
     assert_eq!(read(&out.join("events.csv")), read(&full.join("events.csv")));
     let mut whole: serde_json::Value = serde_json::from_str(&read(&full.join("summary.json"))).unwrap();
     whole["complete"] = serde_json::Value::Bool(false);
+    // The stopped run records the batch it was asked for.
+    whole["races_requested"] = 100_000.into();
     assert_eq!(summary, whole);
 }

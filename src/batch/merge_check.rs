@@ -1,0 +1,250 @@
+//! What `merge` checks of each folder beyond the types of its fields: the
+//! batch it says it belongs to (`summary.json`: first seed, races of the
+//! whole batch, shard I/K) agreeing with the other folders', and its rows
+//! agreeing with that batch and with the scenario: boxes and places of the
+//! race (a place `1..=N`, or empty with an empty time for a runner that did
+//! not finish), as many rows per seed as the scenario has runners, one row
+//! per section, and exactly the shard's own seeds, in order (all of them
+//! when the folder says it is complete, the first ones when it was
+//! stopped). Every refusal is an [`InputError`] (exit 2) naming the file,
+//! line:column and field, or both folders and the field.
+
+use super::Seeds;
+use crate::error::{InputError, SimError};
+use crate::track::SECTION_NAMES;
+use std::path::Path;
+
+/// A row of a batch file: its line number and its fields.
+pub(super) type Line<'a> = (usize, Vec<&'a str>);
+
+/// The batch a folder's `summary.json` says it belongs to, and whether it
+/// ran all of its seeds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Batch {
+    /// The batch's seeds (every shard's) and this folder's shard.
+    pub(super) seeds: Seeds,
+    /// `complete`.
+    pub(super) complete: bool,
+}
+
+/// The batch recorded in the folder `dir`'s `summary.json`.
+pub(super) fn batch_of(dir: &Path, summary: &serde_json::Value) -> Result<Batch, SimError> {
+    let file = dir.join("summary.json").display().to_string();
+    let missing = |field: &str, allowed: &str| -> SimError {
+        InputError::field(
+            &file,
+            field,
+            format!(
+                "is {}, not what a batch of this version writes",
+                summary.get(field).map_or("missing".into(), |v| v.to_string())
+            ),
+            allowed,
+        )
+        .into()
+    };
+    let whole = |field: &str| {
+        summary[field]
+            .as_u64()
+            .ok_or_else(|| missing(field, "a whole number >= 0"))
+    };
+    let first = whole("first_seed")?;
+    let races = whole("races_requested")?;
+    let complete = summary["complete"]
+        .as_bool()
+        .ok_or_else(|| missing("complete", "true or false"))?;
+    let shard = match &summary["shard"] {
+        serde_json::Value::Null => None,
+        s => {
+            let part = |i: usize| s.get(i).and_then(serde_json::Value::as_u64);
+            match (part(0), part(1)) {
+                (Some(i), Some(k)) if (1..=k).contains(&i) && k <= races => Some((i, k)),
+                _ => return Err(missing("shard", "null or [I, K] with 1 <= I <= K <= races_requested")),
+            }
+        }
+    };
+    super::check_seed_range(first, races).map_err(|_| missing("races_requested", "seeds that fit in 64 bits"))?;
+    Ok(Batch {
+        seeds: Seeds { races, first, shard },
+        complete,
+    })
+}
+
+/// Every folder of the same batch as the first: first seed, races of the
+/// whole batch, and the number of shards.
+pub(super) fn same_batch(dirs: &[&Path], batches: &[Batch]) -> Result<(), SimError> {
+    let (Some(d0), Some(b0)) = (dirs.first(), batches.first()) else {
+        return Ok(());
+    };
+    let shards = |b: &Batch| b.seeds.shard.map_or("none".to_string(), |(_, k)| format!("K = {k}"));
+    for (dir, b) in dirs.iter().zip(batches).skip(1) {
+        let differs = [
+            ("first_seed", b0.seeds.first.to_string(), b.seeds.first.to_string()),
+            ("races_requested", b0.seeds.races.to_string(), b.seeds.races.to_string()),
+            ("shard", shards(b0), shards(b)),
+        ];
+        if let Some((field, a, here)) = differs.into_iter().find(|(_, a, b)| a != b) {
+            return Err(InputError::field(
+                dir.join("summary.json").display().to_string(),
+                field,
+                format!(
+                    "{here} here but {a} in {}: folders of different batches",
+                    d0.join("summary.json").display()
+                ),
+                "folders of one batch: the same first_seed, races_requested and shard count K in every folder",
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// Column (1-based, in characters) of field `i` of `fields`.
+fn column(fields: &[&str], i: usize) -> usize {
+    1 + fields[..i].iter().map(|f| f.chars().count() + 1).sum::<usize>()
+}
+
+/// An error at field `i` of the row `(line, fields)` of `file`.
+fn at(file: &str, (line, fields): &Line, i: usize, name: &str, what: String, allowed: String) -> SimError {
+    InputError::field(file, name, what, allowed)
+        .at(*line, column(fields, i))
+        .into()
+}
+
+/// The rows of `results.csv`: boxes and places of a race of `runners`,
+/// `runners` rows per seed, and the seeds those of the folder's shard.
+pub(super) fn check_results(dir: &Path, batch: &Batch, runners: usize, rows: &[Line]) -> Result<(), SimError> {
+    let file = dir.join("results.csv").display().to_string();
+    let in_race = format!("1..={runners}");
+    let mut expected = batch.seeds.iter();
+    let shard = batch
+        .seeds
+        .shard
+        .map_or(String::new(), |(i, k)| format!(" of shard {i}/{k}"));
+    let describe = format!(
+        "the seeds{shard} of the batch of {} races from seed {}",
+        batch.seeds.races, batch.seeds.first
+    );
+    // The seed being read and the boxes seen for it.
+    let mut current: Option<(u64, &Line)> = None;
+    let mut seen = vec![false; runners];
+    let close = |current: Option<(u64, &Line)>, seen: &mut [bool]| -> Result<(), SimError> {
+        if let Some((seed, row)) = current {
+            let n = seen.iter().filter(|s| **s).count();
+            if n != runners {
+                return Err(at(
+                    &file,
+                    row,
+                    0,
+                    "seed",
+                    format!("seed {seed} has {n} rows, the race {runners} runners"),
+                    format!("{runners} rows per seed, boxes {in_race} once each"),
+                ));
+            }
+        }
+        seen.iter_mut().for_each(|s| *s = false);
+        Ok(())
+    };
+    for row in rows {
+        let f = &row.1;
+        let seed: u64 = f[0].parse().unwrap_or_default();
+        if current.is_none_or(|(s, _)| s != seed) {
+            close(current, &mut seen)?;
+            let next = expected.next();
+            if next != Some(seed) {
+                let what = match next {
+                    Some(n) => format!("seed {seed} where {describe} go on with {n}"),
+                    None => format!("seed {seed} is past {describe}"),
+                };
+                return Err(at(&file, row, 0, "seed", what, format!("{describe}, in order")));
+            }
+            current = Some((seed, row));
+        }
+        let b: usize = f[1].parse().unwrap_or_default();
+        if !(1..=runners).contains(&b) {
+            let what = format!("box {b} is not in the race");
+            return Err(at(&file, row, 1, "box", what, in_race.clone()));
+        }
+        if std::mem::replace(&mut seen[b - 1], true) {
+            let what = format!("box {b} twice for seed {seed}");
+            return Err(at(
+                &file,
+                row,
+                1,
+                "box",
+                what,
+                format!("each box of {in_race} once per seed"),
+            ));
+        }
+        if !f[2].is_empty() && !f[2].parse::<usize>().is_ok_and(|p| (1..=runners).contains(&p)) {
+            let what = format!("place {} is not a place of the race", f[2]);
+            return Err(at(
+                &file,
+                row,
+                2,
+                "place",
+                what,
+                format!("{in_race}, or empty for a runner that did not finish"),
+            ));
+        }
+        if f[2].is_empty() != f[3].is_empty() {
+            let what = "a place without a finish time, or a time without a place".to_string();
+            let allowed = "both given, or both empty for a runner that did not finish".to_string();
+            return Err(at(&file, row, 3, "finish_time_s", what, allowed));
+        }
+    }
+    close(current, &mut seen)?;
+    if batch.complete
+        && let Some(next) = expected.next()
+    {
+        return Err(InputError::field(
+            &file,
+            "seed",
+            format!("summary.json says complete, but seed {next} and those after it have no rows"),
+            describe,
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The rows of `sections.csv`: one row per section of the track for each
+/// race of `results.csv` (`seeds`, in order; rows of other seeds are
+/// refused before this).
+pub(super) fn check_sections(dir: &Path, seeds: &[u64], rows: &[Line]) -> Result<(), SimError> {
+    let file = dir.join("sections.csv").display().to_string();
+    let allowed = || format!("one row per section ({}) per seed", SECTION_NAMES.join(", "));
+    let mut rows_of = std::collections::BTreeMap::<u64, Vec<&str>>::new();
+    for row in rows {
+        let seed: u64 = row.1[0].parse().unwrap_or_default();
+        let name = row.1[1];
+        let names = rows_of.entry(seed).or_default();
+        if !SECTION_NAMES.contains(&name) || names.contains(&name) {
+            let what = format!("`{name}` is not a section, or twice for seed {seed}");
+            return Err(at(&file, row, 1, "section", what, allowed()));
+        }
+        names.push(name);
+    }
+    for seed in seeds {
+        let n = rows_of.get(seed).map_or(0, Vec::len);
+        if n != SECTION_NAMES.len() {
+            return Err(InputError::field(&file, "section", format!("seed {seed} has {n} rows"), allowed()).into());
+        }
+    }
+    Ok(())
+}
+
+/// The rows of `events.csv`: boxes of the race.
+pub(super) fn check_events(dir: &Path, runners: usize, rows: &[Line]) -> Result<(), SimError> {
+    let file = dir.join("events.csv").display().to_string();
+    for row in rows {
+        for (i, name) in [(4, "box_a"), (5, "box_b")] {
+            let text = row.1[i];
+            if (i == 4 || !text.is_empty()) && !text.parse::<usize>().is_ok_and(|b| (1..=runners).contains(&b)) {
+                let what = format!("box {text} is not in the race");
+                let allowed = format!("1..={runners}{}", if i == 5 { ", or empty" } else { "" });
+                return Err(at(&file, row, i, name, what, allowed));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,210 @@
+//! `merge` checks every row against the folder's batch and scenario, and
+//! refuses folders of different batches: each a case the merge once
+//! accepted with `complete: true` (a winner silently dropped, a gap or a
+//! mix of seeds).
+
+use super::{bin, ok, read, scratch, short_scenario};
+use std::path::Path;
+
+/// `merge` of `dirs` into `out`: exit 2, nothing written, the message.
+fn refused(dirs: &[&Path], out: &Path) -> String {
+    let o = bin().arg("merge").args(dirs).arg("--out").arg(out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!out.join("summary.json").exists(), "written on refusal");
+    err
+}
+
+/// A copy of `from` at `to` with line `line` (1-based) of `file` changed.
+fn broken(from: &Path, to: &Path, file: &str, change: impl FnOnce(&mut Vec<String>)) {
+    let _ = std::fs::remove_dir_all(to);
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+    }
+    let mut lines: Vec<String> = read(&to.join(file)).lines().map(str::to_string).collect();
+    change(&mut lines);
+    std::fs::write(to.join(file), lines.join("\n") + "\n").unwrap();
+}
+
+/// Field `i` of line `line` (1-based) set to `value`.
+fn set(lines: &mut [String], line: usize, i: usize, value: &str) {
+    let mut f: Vec<&str> = lines[line - 1].split(',').collect();
+    f[i] = value;
+    lines[line - 1] = f.join(",");
+}
+
+/// A change to a file's lines.
+type Change = Box<dyn Fn(&mut Vec<String>)>;
+
+#[test]
+fn merge_checks_every_row_and_the_batch_of_every_folder() {
+    let dir = scratch("merge-rows");
+    let sc = short_scenario(&dir);
+    let batch = |out: &str, args: &[&str]| {
+        ok(bin()
+            .args(["batch", "--scenario"])
+            .arg(&sc)
+            .args(args)
+            .arg("--out")
+            .arg(dir.join(out))
+            .output()
+            .unwrap());
+        dir.join(out)
+    };
+    let s1 = batch("s1", &["--races", "6", "--seed", "9", "--shard", "1/2"]);
+    let s2 = batch("s2", &["--races", "6", "--seed", "9", "--shard", "2/2"]);
+    // Each shard records its whole batch.
+    let summary: serde_json::Value = serde_json::from_str(&read(&s2.join("summary.json"))).unwrap();
+    assert_eq!(
+        (
+            &summary["races"],
+            &summary["races_requested"],
+            &summary["first_seed"],
+            &summary["shard"]
+        ),
+        (&3.into(), &6.into(), &9.into(), &serde_json::json!([2, 2]))
+    );
+    let out = dir.join("out");
+    // results.csv line 2 is seed 9, box 1: `seed,box,place,finish_time_s,...`.
+    let cases: Vec<(&str, Change, &[&str])> = vec![
+        (
+            "place-abc",
+            Box::new(|l| set(l, 2, 2, "abc")),
+            &["results.csv:2:", "field `place`"],
+        ),
+        (
+            "time-abc",
+            Box::new(|l| set(l, 2, 3, "abc")),
+            &["results.csv:2:", "field `finish_time_s`"],
+        ),
+        (
+            "time-nan",
+            Box::new(|l| set(l, 2, 3, "NaN")),
+            &["results.csv:2:", "field `finish_time_s`", "finite"],
+        ),
+        (
+            "speed-negative",
+            Box::new(|l| set(l, 2, 4, "-1.0")),
+            &["results.csv:2:", "field `top_speed_mps`", ">= 0"],
+        ),
+        (
+            "box-99",
+            Box::new(|l| set(l, 2, 1, "99")),
+            &["results.csv:2:3:", "field `box`", "box 99", "1..=8"],
+        ),
+        (
+            "box-twice",
+            Box::new(|l| set(l, 3, 1, "1")),
+            &["results.csv:3:3:", "box 1 twice for seed 9"],
+        ),
+        (
+            "place-0",
+            Box::new(|l| set(l, 2, 2, "0")),
+            &["results.csv:2:5:", "field `place`", "1..=8, or empty"],
+        ),
+        (
+            "place-9",
+            Box::new(|l| set(l, 2, 2, "9")),
+            &["results.csv:2:5:", "field `place`"],
+        ),
+        (
+            "place-without-time",
+            Box::new(|l| set(l, 2, 3, "")),
+            &["results.csv:2:", "field `finish_time_s`", "both empty"],
+        ),
+        (
+            "seven-rows",
+            Box::new(|l| drop(l.remove(3))),
+            &["results.csv:2:1:", "seed 9 has 7 rows, the race 8 runners"],
+        ),
+        (
+            "extra-seed",
+            Box::new(|l| {
+                let extra: Vec<String> = l[1..9].iter().map(|r| r.replacen("9,", "100,", 1)).collect();
+                l.extend(extra);
+            }),
+            &["results.csv:26:1:", "seed 100 is past the seeds of shard 1/2"],
+        ),
+        (
+            "seed-of-other-shard",
+            Box::new(|l| {
+                for r in &mut l[9..17] {
+                    *r = r.replacen("11,", "12,", 1);
+                }
+            }),
+            &[
+                "results.csv:10:1:",
+                "seed 12 where the seeds of shard 1/2",
+                "go on with 11",
+            ],
+        ),
+        (
+            "race-missing",
+            Box::new(|l| l.truncate(17)),
+            &["results.csv", "says complete, but seed 13"],
+        ),
+    ];
+    for (case, change, parts) in cases {
+        let bad = dir.join(case);
+        broken(&s1, &bad, "results.csv", change);
+        let err = refused(&[&bad, &s2], &out);
+        for p in parts {
+            assert!(err.contains(p), "{case}: `{p}` not in {err}");
+        }
+    }
+    let bad = dir.join("section-missing");
+    broken(&s1, &bad, "sections.csv", |l| drop(l.remove(2)));
+    let err = refused(&[&bad, &s2], &out);
+    assert!(
+        err.contains("sections.csv") && err.contains("seed 9 has 3 rows"),
+        "{err}"
+    );
+    let bad = dir.join("event-box");
+    broken(&s1, &bad, "events.csv", |l| {
+        l.push("9,5,0.0500,bump,1,12,home_straight,0.300000".into())
+    });
+    let err = refused(&[&bad, &s2], &out);
+    assert!(
+        err.contains("events.csv:") && err.contains("field `box_b`") && err.contains("box 12"),
+        "{err}"
+    );
+
+    // Shards of other batches: another race count, another first seed,
+    // another shard count. Each names both folders and the field.
+    for (name, args, field) in [
+        (
+            "r7",
+            ["--races", "7", "--seed", "9", "--shard", "2/2"],
+            "races_requested",
+        ),
+        (
+            "f1000",
+            ["--races", "6", "--seed", "1000", "--shard", "2/2"],
+            "first_seed",
+        ),
+        ("k3", ["--races", "6", "--seed", "9", "--shard", "2/3"], "shard"),
+    ] {
+        let other = batch(name, &args);
+        let err = refused(&[&s1, &other], &out);
+        assert!(
+            err.contains(&format!("{name}/summary.json"))
+                && err.contains("s1/summary.json")
+                && err.contains(&format!("field `{field}`")),
+            "{name}: {err}"
+        );
+    }
+    // The two shards of one batch still merge, complete.
+    ok(bin()
+        .arg("merge")
+        .arg(&s1)
+        .arg(&s2)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap());
+    let merged: serde_json::Value = serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    assert_eq!((&merged["races"], &merged["complete"]), (&6.into(), &true.into()));
+    std::fs::remove_dir_all(dir).unwrap();
+}
