@@ -63,6 +63,37 @@ impl OutputDir {
     }
 }
 
+/// A hidden scratch folder removed, with everything in it, when dropped:
+/// on every way out of the step that uses it (done, an error, a stop), so
+/// none is left behind.
+#[derive(Debug)]
+pub struct ScratchDir {
+    dir: OutputDir,
+}
+
+impl ScratchDir {
+    /// Creates `path` afresh (an old one of an earlier run is cleared).
+    pub fn create(path: &Path) -> Result<Self, SimError> {
+        if path.exists() {
+            fs::remove_dir_all(path).map_err(|e| SimError::io(path, e))?;
+        }
+        Ok(Self {
+            dir: OutputDir::prepare(path, false)?,
+        })
+    }
+
+    /// The folder, to write into.
+    pub fn out(&self) -> &OutputDir {
+        &self.dir
+    }
+}
+
+impl Drop for ScratchDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(self.dir.path());
+    }
+}
+
 /// A file being written under a temporary name; [`AtomicFile::commit`]
 /// renames it into place, dropping it uncommitted deletes it.
 #[derive(Debug)]
@@ -99,14 +130,19 @@ impl AtomicFile {
     }
 
     /// Flushes, syncs and renames the file into place.
+    /// On failure (a full disk at the last flush, a rename refused) the
+    /// temporary file is removed too.
     pub fn commit(mut self) -> Result<(), SimError> {
         let writer = self.writer.take().expect("commit once");
-        let file = writer
+        let result = writer
             .into_inner()
-            .map_err(|e| SimError::io(&self.tmp, e.into_error()))?;
-        file.sync_all().map_err(|e| SimError::io(&self.tmp, e))?;
-        drop(file);
-        fs::rename(&self.tmp, &self.path).map_err(|e| SimError::io(&self.path, e))
+            .map_err(|e| SimError::io(&self.tmp, e.into_error()))
+            .and_then(|file| file.sync_all().map_err(|e| SimError::io(&self.tmp, e)))
+            .and_then(|()| fs::rename(&self.tmp, &self.path).map_err(|e| SimError::io(&self.path, e)));
+        if result.is_err() {
+            let _ = fs::remove_file(&self.tmp);
+        }
+        result
     }
 }
 
@@ -142,6 +178,35 @@ mod tests {
         // Now non-empty: refused without force, accepted with it.
         assert!(matches!(OutputDir::prepare(&dir, false), Err(SimError::Input(_))));
         assert!(OutputDir::prepare(&dir, true).is_ok());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_failed_commit_leaves_no_temp_file() {
+        let dir = scratch("failed-commit");
+        let out = OutputDir::prepare(&dir, false).unwrap();
+        // A non-empty folder where the file should go: the rename fails.
+        fs::create_dir_all(dir.join("a.txt/inside")).unwrap();
+        let mut f = out.create("a.txt").unwrap();
+        writeln!(f.writer(), "whole").unwrap();
+        assert!(dir.join(".a.txt.tmp").exists());
+        assert!(matches!(f.commit(), Err(SimError::Io { .. })));
+        assert!(!dir.join(".a.txt.tmp").exists(), "temp file left after a failed commit");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_scratch_folder_is_removed_on_every_way_out() {
+        let dir = scratch("scratch-dir");
+        let inner = dir.join(".race-7");
+        let failing = || -> Result<(), SimError> {
+            let s = ScratchDir::create(&inner)?;
+            s.out().write_with("runners.csv", |w| writeln!(w, "tick"))?;
+            assert!(inner.join("runners.csv").exists());
+            Err(SimError::Runtime("a step failed".into()))
+        };
+        assert!(failing().is_err());
+        assert!(!inner.exists(), "scratch folder left after an error");
         fs::remove_dir_all(&dir).unwrap();
     }
 }

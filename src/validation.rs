@@ -422,19 +422,34 @@ pub fn simulate(
     races: u64,
     work: &std::path::Path,
 ) -> Result<Vec<RaceFigures>, crate::error::SimError> {
-    use crate::output::OutputDir;
+    simulate_until(scenario, races, work, &std::sync::atomic::AtomicBool::new(false))
+}
+
+/// [`simulate`], stopped between races once `stop` is set (SIGINT,
+/// SIGTERM): an error saying how many ran. Each race's hidden folder is
+/// removed on every way out, an error or a stop included.
+pub fn simulate_until(
+    scenario: &crate::scenario::Scenario,
+    races: u64,
+    work: &std::path::Path,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<Vec<RaceFigures>, crate::error::SimError> {
+    use crate::output::ScratchDir;
     use crate::race_files::{run_with_files, write_scenario};
     use crate::sim::Race;
     let mut out = Vec::new();
     for k in 0..races {
+        if stop.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err(crate::error::SimError::Runtime(format!(
+                "stopped by a signal after {k} of {races} races: nothing written"
+            )));
+        }
         let mut s = scenario.clone();
         s.simulation.seed = scenario.simulation.seed.wrapping_add(k);
-        let dir = work.join(format!(".race-{}", s.simulation.seed));
-        let folder = OutputDir::prepare(&dir, true)?;
-        write_scenario(&folder, &s)?;
-        run_with_files(Race::new(&s), &s, &folder, 1)?;
-        out.push(RaceFigures::from_dir(&dir)?);
-        std::fs::remove_dir_all(&dir).map_err(|e| crate::error::SimError::io(&dir, e))?;
+        let folder = ScratchDir::create(&work.join(format!(".race-{}", s.simulation.seed)))?;
+        write_scenario(folder.out(), &s)?;
+        run_with_files(Race::new(&s), &s, folder.out(), 1)?;
+        out.push(RaceFigures::from_dir(folder.out().path())?);
     }
     Ok(out)
 }

@@ -7,8 +7,6 @@ use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Arguments of `greyhound-sim batch`.
 #[derive(clap::Args)]
@@ -88,16 +86,11 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         .into());
     }
     let out = OutputDir::prepare(&args.out, args.force)?;
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = Arc::clone(&stop);
-        // A second Ctrl-C while stopping is left to the default handler
-        // being unavailable: the flag is simply set again.
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
-    }
+    // SIGINT or SIGTERM: the races finished are written, then exit 130 or 143.
+    let stop = super::signals::install();
     let started = std::time::Instant::now();
     let run = with_progress(seeds.iter().count() as u64, |progress| {
-        run_batch(&scenario, seeds, threads(args.threads), &out, &stop, progress)
+        run_batch(&scenario, seeds, threads(args.threads), &out, stop, progress)
     })?;
     let secs = started.elapsed().as_secs_f64();
     outln!(

@@ -31,6 +31,7 @@ mod frames;
 mod inspect;
 mod race;
 mod render;
+mod signals;
 mod track;
 mod validate;
 
@@ -93,6 +94,8 @@ pub(crate) fn load_scenario(path: Option<&Path>) -> Result<Scenario, SimError> {
 /// Parses the command line, runs the command, returns the exit code.
 pub fn run() -> i32 {
     let cli = Cli::parse();
+    // A check that ran and failed (`validate`): exit 1.
+    let mut failed = false;
     let result = match cli.command {
         Command::Race(args) => race::run(&args),
         Command::Render(args) => render::run(&args),
@@ -101,20 +104,22 @@ pub fn run() -> i32 {
         Command::Compare(args) => batch::run_compare(&args),
         Command::Inspect(args) => inspect::run(&args),
         Command::Track(args) => track::run(&args),
-        Command::Validate(args) => match validate::run(&args) {
-            Ok(true) => Ok(()),
-            Ok(false) => return 1,
-            Err(e) => Err(e),
-        },
+        Command::Validate(args) => validate::run(&args).map(|pass| {
+            if !pass {
+                failed = true;
+            }
+        }),
         Command::Scenario(args) => run_scenario(&args),
     };
-    match result {
-        Ok(()) => 0,
+    let code = match result {
+        Ok(()) => i32::from(failed),
         Err(e) => {
             eprintln!("error: {e}");
             e.exit_code()
         }
-    }
+    };
+    // A command stopped by SIGINT or SIGTERM says so in its exit code.
+    signals::exit_code().unwrap_or(code)
 }
 
 fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {

@@ -4,7 +4,7 @@
 use super::load_scenario;
 use greyhound_sim::error::SimError;
 use greyhound_sim::output::OutputDir;
-use greyhound_sim::validation::{markdown, simulate, validate};
+use greyhound_sim::validation::{markdown, simulate_until, validate};
 use std::path::PathBuf;
 
 /// Arguments of `greyhound-sim validate`.
@@ -28,7 +28,9 @@ pub struct ValidateArgs {
 pub fn run(args: &ValidateArgs) -> Result<bool, SimError> {
     let scenario = load_scenario(args.scenario.as_deref())?;
     let out = OutputDir::prepare(&args.out, args.force)?;
-    let figures = simulate(&scenario, args.races, out.path())?;
+    // SIGINT or SIGTERM: stop between races, the hidden race folder removed.
+    let stop = super::signals::install();
+    let figures = simulate_until(&scenario, args.races, out.path(), stop)?;
     let rows = validate(&figures);
     let title = format!(
         "{} ({} races from seed {})",

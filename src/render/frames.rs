@@ -110,6 +110,21 @@ fn encode_loop(
     }
 }
 
+impl Drop for Replay {
+    /// A replay dropped unfinished (an error on the way) waits for its
+    /// encoder and removes the video's temporary file: no `.race.mp4.tmp`
+    /// is left, and no partial video is put in place.
+    fn drop(&mut self) {
+        self.encoder.tx = None;
+        if let Some(thread) = self.encoder.thread.take() {
+            let _ = thread.join();
+        }
+        if let Some((tmp, _)) = self.video_path.take() {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
 /// Makes `frames` an empty folder of frames: the frames and `video` of an
 /// earlier render removed, so a folder never mixes two renders. A `frames`
 /// that is not a folder is refused (exit 2); only the files greyhound-sim

@@ -80,7 +80,9 @@ pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError
         }
         Ok(())
     })();
-    let frames = replay.finish();
-    result?;
-    frames
+    match result {
+        Ok(()) => replay.finish(),
+        // Dropped unfinished: the encoder stops, no partial video is kept.
+        Err(e) => Err(e),
+    }
 }

@@ -1,15 +1,26 @@
-//! `batch` stopped by Ctrl-C (unix only: the test sends SIGINT).
+//! `batch` stopped by Ctrl-C or by SIGTERM (what Slurm and Kubernetes
+//! send), unix only: the test sends the signals.
 
 use super::{bin, ok, read, scratch, short_scenario};
 use std::process::Command;
 
 /// Ctrl-C: the races finished so far are written, `summary.json` says how
-/// many and that the run is incomplete, and the files equal an
-/// uninterrupted run of that many races.
+/// many and that the run is incomplete, the files equal an uninterrupted
+/// run of that many races, and the exit code is 130.
 #[test]
 fn ctrl_c_stops_cleanly_with_the_finished_races_written() {
+    stops_cleanly("INT", 130);
+}
+
+/// SIGTERM: the same as Ctrl-C (it once left only `.tmp` files), exit 143.
+#[test]
+fn sigterm_stops_cleanly_with_the_finished_races_written() {
+    stops_cleanly("TERM", 143);
+}
+
+fn stops_cleanly(signal: &str, code: i32) {
     use std::time::{Duration, Instant};
-    let dir = scratch("ctrl-c");
+    let dir = scratch(&format!("stop-{signal}"));
     let sc = short_scenario(&dir);
     let out = dir.join("stopped");
     let mut child = bin()
@@ -30,7 +41,7 @@ fn ctrl_c_stops_cleanly_with_the_finished_races_written() {
     }
     std::thread::sleep(Duration::from_millis(500));
     let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args([&format!("-{signal}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
@@ -39,11 +50,11 @@ fn ctrl_c_stops_cleanly_with_the_finished_races_written() {
         if let Some(s) = child.try_wait().unwrap() {
             break s;
         }
-        assert!(Instant::now() < deadline, "batch did not stop after Ctrl-C");
+        assert!(Instant::now() < deadline, "batch did not stop after SIG{signal}");
         std::thread::sleep(Duration::from_millis(50));
     };
     let output = child.wait_with_output().unwrap();
-    assert!(status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(status.code(), Some(code), "{}", String::from_utf8_lossy(&output.stderr));
     assert!(String::from_utf8_lossy(&output.stdout).contains("stopped early"));
     let summary: serde_json::Value = serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
     assert_eq!(summary["complete"], false);
@@ -70,4 +81,5 @@ fn ctrl_c_stops_cleanly_with_the_finished_races_written() {
     // The stopped run records the batch it was asked for.
     whole["races_requested"] = 100_000.into();
     assert_eq!(summary, whole);
+    std::fs::remove_dir_all(dir).unwrap();
 }
