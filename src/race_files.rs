@@ -212,16 +212,61 @@ impl Recorder for RaceFiles {
 /// writes `summary.json`, also after a runtime fault (marked incomplete,
 /// the files so far kept); returns the outcome or that fault.
 pub fn run_with_files(
-    mut race: crate::sim::Race,
+    race: crate::sim::Race,
     scenario: &Scenario,
     out: &OutputDir,
     record_every: u32,
 ) -> Result<RaceOutcome, SimError> {
-    race.add_recorder(Box::new(RaceFiles::create(out, record_every)?))?;
-    let result = race.run();
-    let outcome = race.outcome();
+    let (outcome, result) = run_files(race, out, record_every)?;
     write_summary(out, scenario, &outcome, result.as_ref().err())?;
-    result.map(|_| outcome)
+    result.map(|()| outcome)
+}
+
+/// Runs `race` with its CSV files streamed into `out`, without the
+/// summary (for a command that writes more before it: `summary.json`
+/// comes last, once everything it promised exists). Returns the outcome
+/// and the race's runtime fault, if any; an error only when the files
+/// cannot be opened.
+pub fn run_files(
+    mut race: crate::sim::Race,
+    out: &OutputDir,
+    record_every: u32,
+) -> Result<(RaceOutcome, Result<(), SimError>), SimError> {
+    race.add_recorder(Box::new(RaceFiles::create(out, record_every)?))?;
+    let result = race.run().map(|_| ());
+    Ok((race.outcome(), result))
+}
+
+/// What a race run writes in its folder beyond the CSVs, the summary and
+/// the scenario: the plots, the report, the frames and the video.
+pub const DERIVED_OUTPUTS: [&str; 4] = ["plots", "report.html", "frames", "race.mp4"];
+
+/// Removes from `out` every file a race run writes ([`DERIVED_OUTPUTS`]
+/// and the race files), so a forced re-run never leaves a folder that
+/// mixes two runs, even when it is stopped half-way: `summary.json` goes
+/// first, so a stopped run is never taken for a complete one.
+pub fn clear_race_outputs(out: &OutputDir) -> Result<(), SimError> {
+    let files = [
+        SUMMARY_FILE,
+        RUNNERS_FILE,
+        LURE_FILE,
+        RACE_FILE,
+        EVENTS_FILE,
+        SCENARIO_FILE,
+    ];
+    for name in files.into_iter().chain(DERIVED_OUTPUTS) {
+        let path = out.path().join(name);
+        let removed = if path.is_dir() {
+            std::fs::remove_dir_all(&path)
+        } else {
+            std::fs::remove_file(&path)
+        };
+        match removed {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(SimError::io(&path, e)),
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// `summary.json`.

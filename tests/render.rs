@@ -232,3 +232,29 @@ fn a_replay_from_files_marks_every_kind_where_and_while_it_happened() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_render_clears_the_frames_and_video_of_the_one_before() {
+    let dir = scratch("rerender");
+    let out = dir.join("race");
+    let o = bin().args(["race", "--no-plots", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success());
+    let render = |fps: &str| {
+        let o = bin()
+            .arg("render")
+            .arg(&out)
+            .args(["--fps", fps, "--size", "64x64"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    // The default race runs 32.15 s: floor(32.15 · fps) + 1 frames.
+    assert!(render("5").starts_with("161 frames"));
+    std::fs::write(out.join("race.mp4"), "an old video").unwrap();
+    std::fs::write(out.join("frames/.frame_000999.png.tmp"), "").unwrap();
+    assert!(render("1").starts_with("33 frames"));
+    assert_eq!(frames_in(&out).len(), 33, "161 frames of the render before left");
+    assert!(!out.join("race.mp4").exists(), "the video of another render left");
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -4,7 +4,7 @@ use super::frames::FrameArgs;
 use super::load_scenario;
 use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
-use greyhound_sim::race_files::{run_with_files, write_scenario};
+use greyhound_sim::race_files::{clear_race_outputs, run_files, write_scenario, write_summary};
 use greyhound_sim::render::{FrameRecorder, Replay};
 use greyhound_sim::sim::{Race, RaceOutcome};
 use std::path::PathBuf;
@@ -63,6 +63,9 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from(&scenario.outputs.dir));
     let out = OutputDir::prepare(&dir, args.force)?;
+    // A forced re-run clears the last run's files first: a run stopped
+    // half-way never leaves a folder that mixes two races.
+    clear_race_outputs(&out)?;
     write_scenario(&out, &scenario)?;
     let mut race = Race::new(&scenario);
     let mut video_error = None;
@@ -72,14 +75,32 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         let replay = Replay::new(&out, &scenario, options, scenario.simulation.time_limit)?;
         race.add_recorder(Box::new(FrameRecorder::new(replay)))?;
     }
-    let outcome = run_with_files(race, &scenario, &out, scenario.outputs.record_every)?;
-    if !args.no_plots {
+    let (outcome, result) = run_files(race, &out, scenario.outputs.record_every)?;
+    // The plots, the report and the video are promised too: summary.json
+    // says complete only once they exist. The plots read the folder, so a
+    // summary marked incomplete is written for them first; a run stopped
+    // while plotting leaves that one.
+    let pending = SimError::Runtime("stopped before the plots and report.html were written".into());
+    let provisional = result.as_ref().err().or((!args.no_plots).then_some(&pending));
+    write_summary(&out, &scenario, &outcome, provisional)?;
+    let result = result.and_then(|()| {
+        if args.no_plots {
+            return Ok(());
+        }
         greyhound_sim::plots::write_plots(out.path(), args.focus_box)?;
-        greyhound_sim::report::write_report(out.path())?;
+        greyhound_sim::report::write_report(out.path())
+    });
+    // A fault or a failed plot: no result table (a missing ffmpeg: the
+    // table, then its error).
+    let failed = result.is_err();
+    let result = result.and_then(|()| video_error.map_or(Ok(()), Err));
+    write_summary(&out, &scenario, &outcome, result.as_ref().err())?;
+    if failed {
+        return result;
     }
     print_table(&scenario.name, scenario.simulation.seed, &outcome);
     outln!("files -> {}", out.path().display());
-    video_error.map_or(Ok(()), Err)
+    result
 }
 
 fn print_table(name: &str, seed: u64, o: &RaceOutcome) {
