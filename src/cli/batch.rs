@@ -15,13 +15,13 @@ pub struct BatchArgs {
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
     /// Number of races, 1..=100000000 (seeds S, S+1, ...).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(1, 100_000_000))]
     races: u64,
     /// First seed (default: the scenario's).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
     /// Worker threads (default: all cores), 1..=1024.
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_name = "T", value_parser = super::whole_in::<u64>(1, 1024))]
     threads: Option<u64>,
     /// Run only the I-th of K interleaved slices of the seeds (1 <= I <= K).
     #[arg(long, value_name = "I/K")]
@@ -173,13 +173,13 @@ pub struct CompareArgs {
     #[arg(value_name = "B.toml")]
     b: PathBuf,
     /// Races per scenario (the same seeds for both), 1..=10000000.
-    #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = super::whole_in::<u64>(1, 10_000_000))]
     races: u64,
     /// First seed (default: A's).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_name = "T", value_parser = super::whole_in::<u64>(1, 1024))]
     threads: Option<u64>,
     /// Output folder for compare.md, compare.json, compare.png.
     #[arg(long, value_name = "DIR", default_value = "compare-out")]

@@ -7,7 +7,7 @@ use greyhound_sim::render::{CameraKind, FFMPEG_PACKAGE, RenderOptions, have_ffmp
 #[derive(clap::Args, Debug, Clone)]
 pub struct FrameArgs {
     /// Frames per second of race time, 1..=1000.
-    #[arg(long, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    #[arg(long, value_name = "N", default_value_t = 50, value_parser = super::whole_in::<u32>(1, 1000))]
     pub fps: u32,
     /// Frame size in pixels, WIDTHxHEIGHT (each 16..=8192).
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]

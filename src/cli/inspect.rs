@@ -17,10 +17,10 @@ pub struct InspectArgs {
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
     /// Seed (default: the scenario's).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
     /// The tick to stop at (0 = the boxes opening), a whole number.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     tick: Option<u64>,
     /// The race time to stop at, s (rounded to the nearest tick).
     #[arg(long, value_name = "T")]

@@ -50,23 +50,31 @@ struct Cli {
     command: Command,
 }
 
+/// Commands with number flags take negative numbers as values
+/// (`--seed -1`), so the flag's own range check names the flag.
 #[derive(Subcommand)]
 enum Command {
     /// Simulate a race and write its per-tick files and summary.
+    #[command(allow_negative_numbers = true)]
     Race(race::RaceArgs),
     /// Re-simulate to a tick and print every component of the chosen entities.
+    #[command(allow_negative_numbers = true)]
     Inspect(inspect::InspectArgs),
     /// Render a replay (PNG frames, optional MP4) from a race folder.
+    #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
     /// Run N races and compare the paper's published figures with them.
+    #[command(allow_negative_numbers = true)]
     Validate(validate::ValidateArgs),
     /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
     Track(track::TrackArgs),
     /// Run many races in parallel: results.csv, sections.csv, summary.json with 95% CIs.
+    #[command(allow_negative_numbers = true)]
     Batch(batch::BatchArgs),
     /// Combine batch shard folders into one.
     Merge(batch::MergeArgs),
     /// Run two scenarios on the same seeds and report paired differences.
+    #[command(allow_negative_numbers = true)]
     Compare(batch::CompareArgs),
     /// Print or check scenario files.
     Scenario(ScenarioArgs),
@@ -81,6 +89,26 @@ struct ScenarioArgs {
     /// Parse and validate a scenario file; exit 0 when it is valid.
     #[arg(long, value_name = "FILE")]
     check: Option<PathBuf>,
+}
+
+/// A value parser of a whole number in `lo..=hi` whose error gives the
+/// range, a negative number included (`--seed -1`: clap names the flag).
+pub(crate) fn whole_in<T>(lo: u64, hi: u64) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static
+where
+    T: TryFrom<u64>,
+{
+    move |text: &str| {
+        let allowed = format!("(allowed: a whole number in {lo}..={hi})");
+        let v: i128 = text
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{text}` is not a whole number {allowed}"))?;
+        u64::try_from(v)
+            .ok()
+            .filter(|v| (lo..=hi).contains(v))
+            .and_then(|v| T::try_from(v).ok())
+            .ok_or_else(|| format!("{v} is out of range {allowed}"))
+    }
 }
 
 /// Loads the scenario at `path`, or the embedded default.

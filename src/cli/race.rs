@@ -16,7 +16,7 @@ pub struct RaceArgs {
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
     /// Seed of every random stream (default: the scenario's `simulation.seed`).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
     /// Output folder (default: the scenario's `outputs.dir`, `race-out`).
     #[arg(long, value_name = "DIR")]
@@ -28,7 +28,7 @@ pub struct RaceArgs {
     #[arg(long)]
     no_plots: bool,
     /// The runner highlighted in plots/yaw_rate.png (default: the winner).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::whole_in::<usize>(1, 12))]
     focus_box: Option<usize>,
     /// Render frames while simulating, into DIR/frames/ (and DIR/race.mp4 with --video).
     #[arg(long)]

@@ -14,7 +14,7 @@ pub struct ValidateArgs {
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
     /// Number of races (seeds from the scenario's seed up), 1..=100000.
-    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = super::whole_in::<u64>(1, 100_000))]
     races: u64,
     /// Output folder for validation.md and validation.json.
     #[arg(long, value_name = "DIR", default_value = "validation-out")]
