@@ -50,6 +50,9 @@ fn parse_error(text: &str, file: &str, e: &toml::de::Error) -> InputError {
         return InputError::file(file, message);
     };
     let (line, col) = line_col(text, span.start);
+    if message.starts_with("duplicate key") {
+        return duplicate_key(text, file, span).at(line, col);
+    }
     let mut field = DeTable::parse(text)
         .ok()
         .and_then(|t| path_at(t.get_ref(), span.start))
@@ -70,6 +73,37 @@ fn parse_error(text: &str, file: &str, e: &toml::de::Error) -> InputError {
         err.field = Some(field);
     }
     err
+}
+
+/// A key given twice: its name and table, from the text at `span` (the
+/// parser's message names neither).
+fn duplicate_key(text: &str, file: &str, span: std::ops::Range<usize>) -> InputError {
+    let key = text
+        .get(span.clone())
+        .unwrap_or_default()
+        .split(['=', '\n'])
+        .next()
+        .unwrap_or_default()
+        .trim()
+        .trim_matches('"');
+    // The table is the last `[header]` before the key (none: the top level).
+    let table = text[..span.start.min(text.len())]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && !l.starts_with("[["))
+        .map(|l| l.trim_matches(['[', ']']).trim().to_string());
+    let (field, place) = match &table {
+        Some(t) if !key.is_empty() => (format!("{t}.{key}"), format!("table `[{t}]`")),
+        Some(t) => (t.clone(), "the file".to_string()),
+        None => (key.to_string(), "the top level".to_string()),
+    };
+    InputError::field(
+        file,
+        field,
+        format!("duplicate key `{key}` in {place}: each key once"),
+        "one value per key",
+    )
 }
 
 fn backticked(msg: &str) -> Option<String> {
@@ -150,17 +184,35 @@ fn allowed_range_of(path: &str) -> Option<String> {
     if let Some(name) = path.strip_prefix("model.") {
         return super::model::allowed_range(name).map(|range| range.to_string());
     }
-    let mut doc: toml::Table = toml::from_str(DEFAULT_SCENARIO_TOML).ok()?;
-    let mut slot: &mut toml::Value = doc.get_mut(path.split('.').next()?)?;
-    for part in path.split('.').skip(1) {
-        slot = slot.get_mut(part)?;
+    let mut doc = toml::Value::Table(toml::from_str(DEFAULT_SCENARIO_TOML).ok()?);
+    let mut slot: &mut toml::Value = &mut doc;
+    for part in path.split('.') {
+        let (key, index) = match part.split_once('[') {
+            Some((k, rest)) => (k, Some(rest.trim_end_matches(']').parse::<usize>().ok()?)),
+            None => (part, None),
+        };
+        slot = slot.get_mut(key)?;
+        if let Some(i) = index {
+            slot = slot.get_mut(i)?;
+        }
     }
-    if !slot.is_float() {
+    // A number is probed with a value no range allows: NaN for a real,
+    // 0 for a count (every count starts at 1); a whole number that takes
+    // 0 (a seed) is any 64-bit one.
+    let integer = slot.is_integer();
+    if integer {
+        *slot = toml::Value::Integer(0);
+    } else if slot.is_float() {
+        *slot = toml::Value::Float(f64::NAN);
+    } else {
         return None;
     }
-    *slot = toml::Value::Float(f64::NAN);
     let scenario: Scenario = doc.try_into().ok()?;
-    validate(&scenario).err().filter(|p| p.field == path).map(|p| p.allowed)
+    match validate(&scenario) {
+        Err(p) if p.field == path => Some(p.allowed),
+        Ok(()) if integer => Some(format!("a whole number in 0..={}", u64::MAX)),
+        _ => None,
+    }
 }
 
 /// 1-based line and column of byte `offset` in `text`.

@@ -25,6 +25,7 @@ mod validate;
 
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;
+pub use range::TEXT_LIMIT;
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runners::{RunnerCharacter, resolve_runners};
 pub use validate::{DT_RANGE, TICK_LIMIT};

@@ -139,3 +139,21 @@ pub(crate) fn count_in(field: &str, v: usize, lo: usize, hi: usize, what: &str) 
     }
     Ok(())
 }
+
+/// The longest text a scenario's names and paths may be, in characters:
+/// a name shows in titles, plots and tables, and a 2 MB name once made a
+/// race take a minute to plot.
+pub const TEXT_LIMIT: usize = 200;
+
+/// Checks that text field `field` is at most [`TEXT_LIMIT`] characters.
+pub(crate) fn text_in(field: &str, v: &str) -> Check {
+    let n = v.chars().count();
+    if n > TEXT_LIMIT {
+        return Err(problem(
+            field,
+            format!("{n} characters is too long"),
+            format!("at most {TEXT_LIMIT} characters"),
+        ));
+    }
+    Ok(())
+}

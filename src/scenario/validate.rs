@@ -5,7 +5,7 @@
 //! loader can point at the field's line and column. The first problem found
 //! is reported; fields are checked in file order.
 
-use super::range::{Check, Interval, count_in, fmt_num, in_range, problem};
+use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
 use super::{Distribution, LureSpec, RunnersSpec, Scenario, TrackSpec};
 use std::f64::consts::PI;
 
@@ -30,6 +30,14 @@ pub fn validate(s: &Scenario) -> Check {
     if s.name.trim().is_empty() {
         return Err(problem("name", "must not be empty", "any non-empty text"));
     }
+    text_in("name", &s.name)?;
+    text_in("track.name", &s.track.name)?;
+    for (i, o) in s.runners.overrides.iter().enumerate() {
+        if let Some(name) = &o.name {
+            text_in(&format!("runners.overrides[{i}].name"), name)?;
+        }
+    }
+    text_in("outputs.dir", &s.outputs.dir)?;
     // The race distance depends on the track, so the track goes first.
     validate_track(&s.track)?;
     let lap = oval_lap_length(&s.track);

@@ -1,0 +1,134 @@
+//! Scenario messages that say what is wrong where: a duplicate key names
+//! the key and its table; a value of the wrong type gives the field's
+//! allowed range (counts, the seed, rule fields inside arrays); a text
+//! field over 200 characters is refused (a 2 MB name once made `race`
+//! take a minute). Each exits 2 with one message naming the file and
+//! line:column.
+
+mod common;
+use common::{DEFAULT, bin, scratch};
+
+/// `scenario --check` on `text`: exit 2 and the one-line message.
+fn refused(dir: &std::path::Path, case: &str, text: &str) -> String {
+    let file = dir.join(format!("{case}.toml"));
+    std::fs::write(&file, text).unwrap();
+    let out = bin().args(["scenario", "--check"]).arg(&file).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{case}: {stderr}");
+    assert!(
+        stderr.contains(&format!("{case}.toml:")),
+        "{case}: file not named: {stderr}"
+    );
+    assert_eq!(stderr.lines().count(), 1, "{case}: {stderr}");
+    stderr
+}
+
+/// The default with the `n`-th (0-based) `from` replaced by `to`.
+fn replace_nth(from: &str, n: usize, to: &str) -> String {
+    let at = DEFAULT
+        .match_indices(from)
+        .nth(n)
+        .unwrap_or_else(|| panic!("`{from}` #{n}"))
+        .0;
+    format!("{}{to}{}", &DEFAULT[..at], &DEFAULT[at + from.len()..])
+}
+
+#[test]
+fn duplicate_keys_name_the_key_and_table() {
+    let dir = scratch("duplicate");
+    let e = refused(&dir, "dt", &replace_nth("dt = 0.01", 0, "dt = 0.01\ndt = 0.02"));
+    assert!(
+        e.contains("duplicate key `dt` in table `[simulation]`") && e.contains("field `simulation.dt`"),
+        "{e}"
+    );
+    let e = refused(&dir, "name", &replace_nth("name = ", 0, "name = \"x\"\nname = "));
+    assert!(e.contains("duplicate key `name` in the top level"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn type_errors_give_the_allowed_range() {
+    let dir = scratch("types");
+    for (case, from, n, to, field, range) in [
+        (
+            "boxes-count",
+            "count = 8",
+            0,
+            "count = \"eight\"",
+            "boxes.count",
+            "(allowed: 1..=12)",
+        ),
+        (
+            "runners-count",
+            "count = 8",
+            1,
+            "count = 8.5",
+            "runners.count",
+            "(allowed: 1..=8 (boxes.count))",
+        ),
+        (
+            "seed",
+            "seed = 525",
+            0,
+            "seed = -1",
+            "simulation.seed",
+            "0..=18446744073709551615",
+        ),
+        (
+            "record-every",
+            "record_every = 1",
+            0,
+            "record_every = 1.5",
+            "outputs.record_every",
+            "(allowed: 1..=1000)",
+        ),
+        (
+            "rule-gap",
+            "gap_over = 30.0",
+            0,
+            "gap_over = \"x\"",
+            "lure.rules[0].gap_over",
+            "(allowed: [0, 500] m)",
+        ),
+        (
+            "rule-speed",
+            "speed = 3.3378",
+            0,
+            "speed = true",
+            "lure.rules[1].speed",
+            "(allowed: [0, 40] m/s)",
+        ),
+    ] {
+        let e = refused(&dir, case, &replace_nth(from, n, to));
+        assert!(
+            e.contains(&format!("field `{field}`")) && e.contains(range),
+            "{case}: {e}"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn text_fields_are_bounded() {
+    let dir = scratch("text");
+    let long = "x".repeat(201);
+    let text = replace_nth("name = \"The Meadows 525 m\"", 0, &format!("name = \"{long}\""));
+    let e = refused(&dir, "name", &text);
+    assert!(
+        e.contains("field `name`") && e.contains("201 characters is too long") && e.contains("at most 200 characters"),
+        "{e}"
+    );
+    let text = replace_nth("dir = \"race-out\"", 0, &format!("dir = \"{long}\""));
+    assert!(refused(&dir, "dir", &text).contains("field `outputs.dir`"));
+    // 200 is allowed.
+    let file = dir.join("ok.toml");
+    let at_limit = "y".repeat(200);
+    std::fs::write(
+        &file,
+        replace_nth("name = \"The Meadows 525 m\"", 0, &format!("name = \"{at_limit}\"")),
+    )
+    .unwrap();
+    let out = bin().args(["scenario", "--check"]).arg(&file).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::remove_dir_all(dir).unwrap();
+}
