@@ -3,7 +3,8 @@
 //! summary's contact fields checked against the rows, `contact.rs`), merge
 //! refusals naming file, line, column and field, a comparison of a scenario
 //! with itself, the example design pairs, bad input, Ctrl-C (`ctrl_c.rs`),
-//! and every row of a merge checked against its batch (`merge_rows.rs`).
+//! every row of a merge checked against its batch (`merge_rows.rs`), and
+//! the intervals of a few races (`intervals.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -15,6 +16,8 @@ mod contact;
 #[cfg(unix)]
 #[path = "batch/ctrl_c.rs"]
 mod ctrl_c;
+#[path = "batch/intervals.rs"]
+mod intervals;
 #[path = "batch/merge_rows.rs"]
 mod merge_rows;
 use contact::check_contact_summary;

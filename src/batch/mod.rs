@@ -23,7 +23,8 @@ pub use quantile::{Histogram, order_statistic_ranks};
 pub use rows::{EVENTS_HEADER, RESULTS_HEADER, SECTIONS_HEADER};
 pub use stats::{Estimate, RunningMean, Z95, count_rate, count_rate_ci, garwood, mean_ci, wilson};
 pub use summary::{
-    Accumulator, BatchSummary, BoxShare, BoxSummary, Interference, SectionSummary, SeveritySummary, StyleShare,
+    Accumulator, BatchSummary, BoxShare, BoxSummary, Interference, MIN_RACES_FOR_INTERVALS, SectionSummary,
+    SeveritySummary, StyleShare,
 };
 
 use crate::error::{InputError, SimError};

@@ -146,6 +146,63 @@ pub struct BatchSummary {
     pub interfered: Interference,
     /// Bump severity, m/s.
     pub bump_severity_mps: SeveritySummary,
+    /// How the intervals were made: none (`null` ends) below
+    /// [`MIN_RACES_FOR_INTERVALS`] races, and the mean places' clipped to
+    /// the places possible.
+    pub intervals: String,
+}
+
+/// Fewer races than this give no interval: a normal interval of 1 race
+/// has zero width, of 2 it runs past the places possible.
+pub const MIN_RACES_FOR_INTERVALS: u64 = 10;
+
+impl BatchSummary {
+    /// Every interval to `null` (NaN ends) below
+    /// [`MIN_RACES_FOR_INTERVALS`] races; otherwise the mean places'
+    /// clipped to `1..=runners`. Says which in [`BatchSummary::intervals`].
+    fn bound_intervals(mut self) -> Self {
+        let runners = self.boxes.len().max(1) as f64;
+        if self.races < MIN_RACES_FOR_INTERVALS {
+            let none = |e: &mut Estimate| {
+                e.lo = f64::NAN;
+                e.hi = f64::NAN;
+            };
+            for b in &mut self.boxes {
+                none(&mut b.win_share);
+                none(&mut b.mean_place);
+            }
+            none(&mut self.winning_time_s);
+            for s in &mut self.sections {
+                for e in [
+                    &mut s.bumps_per_race,
+                    &mut s.checks_per_race,
+                    &mut s.crowds_per_race,
+                    &mut s.falls_per_race,
+                ] {
+                    none(e);
+                }
+            }
+            none(&mut self.interfered.share);
+            self.interfered.by_box.iter_mut().for_each(|b| none(&mut b.share));
+            self.interfered.by_style.iter_mut().for_each(|s| none(&mut s.share));
+            let q = &mut self.bump_severity_mps;
+            for e in [&mut q.q1, &mut q.median, &mut q.q3] {
+                none(e);
+            }
+            self.intervals = format!(
+                "none (null): {} races, fewer than the {MIN_RACES_FOR_INTERVALS} a 95 % interval needs here",
+                self.races
+            );
+        } else {
+            for b in &mut self.boxes {
+                let m = &mut b.mean_place;
+                m.lo = m.lo.clamp(1.0, runners);
+                m.hi = m.hi.clamp(1.0, runners);
+            }
+            self.intervals = format!("95 %; mean places clipped to the places possible, 1 to {runners}");
+        }
+        self
+    }
 }
 
 impl Accumulator {
@@ -294,7 +351,9 @@ impl Accumulator {
                 median: h.quantile(0.5),
                 q3: h.quantile(0.75),
             },
+            intervals: String::new(),
         }
+        .bound_intervals()
     }
 }
 

@@ -106,25 +106,32 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
     outln!("{:>4} {:>20} {:>20}", "box", "win share (95% CI)", "mean place");
     for b in &run.summary.boxes {
         outln!(
-            "{:>4} {:>6.3} [{:.3}, {:.3}] {:>6.2} [{:.2}, {:.2}]",
+            "{:>4} {:>6.3} {:<14} {:>6.2} {}",
             b.box_number,
             b.win_share.value,
-            b.win_share.lo,
-            b.win_share.hi,
+            interval(&b.win_share, 3),
             b.mean_place.value,
-            b.mean_place.lo,
-            b.mean_place.hi
+            interval(&b.mean_place, 2)
         );
     }
     let i = &run.summary.interfered.share;
     outln!(
-        "runners interfered with (bump, check, crowd or fall): {:.3} [{:.3}, {:.3}]",
+        "runners interfered with (bump, check, crowd or fall): {:.3} {}",
         i.value,
-        i.lo,
-        i.hi
+        interval(i, 3)
     );
+    outln!("intervals: {}", run.summary.intervals);
     outln!("files -> {}", out.path().display());
     Ok(())
+}
+
+/// `[lo, hi]` to `digits` decimals, or `[-]` where there is none.
+fn interval(e: &greyhound_sim::batch::Estimate, digits: usize) -> String {
+    if e.lo.is_nan() || e.hi.is_nan() {
+        "[-]".to_string()
+    } else {
+        format!("[{:.digits$}, {:.digits$}]", e.lo, e.hi)
+    }
 }
 
 /// Arguments of `greyhound-sim merge`.
