@@ -10,6 +10,7 @@
 mod camera;
 mod font;
 mod frames;
+mod frames_folder;
 mod golden;
 mod gpu;
 mod marks;
