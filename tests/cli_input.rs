@@ -289,6 +289,7 @@ fn missing_scenario_file() {
         stderr.contains("nope.toml") && stderr.contains("cannot read scenario file"),
         "{stderr}"
     );
+    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -322,6 +323,7 @@ fn output_folder_rules() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot create output folder"));
+    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -342,6 +344,7 @@ fn default_scenario_round_trips_through_print_default() {
     std::fs::write(&file, DEFAULT).unwrap();
     let out = bin().arg("scenario").arg("--check").arg(&file).output().unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -367,4 +370,5 @@ fn track_json_has_the_published_figures() {
     let obj = std::fs::read_to_string(dir.join("t/surface.obj")).unwrap();
     let faces = obj.lines().filter(|l| l.starts_with("f ")).count();
     assert_eq!(faces as u64, doc["surface_triangles"].as_u64().unwrap());
+    std::fs::remove_dir_all(dir).unwrap();
 }

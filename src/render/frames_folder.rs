@@ -37,4 +37,3 @@ pub(super) fn clear_frames(frames: &Path, video: &Path) -> Result<(), SimError> 
         _ => Ok(()),
     }
 }
-
