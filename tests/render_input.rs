@@ -202,6 +202,26 @@ fn damaged_race_folders_are_refused_naming_the_line_and_column() {
     copy(&good, &dir);
     std::fs::copy(other.join("lure.csv"), dir.join("lure.csv")).unwrap();
     assert_refused("lure-other-seed", &dir, &["lure.csv:"]);
+    // The scenario of a 6-runner race beside the 8 runners' rows.
+    let six = root.join("six");
+    let file = root.join("six.toml");
+    std::fs::write(&file, common::DEFAULT.replacen("count = 8", "count = 6", 2)).unwrap();
+    let out = bin()
+        .args(["race", "--no-plots", "--scenario"])
+        .arg(&file)
+        .arg("--out")
+        .arg(&six)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let dir = root.join("six-runners");
+    copy(&good, &dir);
+    std::fs::copy(six.join("scenario.toml"), dir.join("scenario.toml")).unwrap();
+    assert_refused(
+        "six-runners",
+        &dir,
+        &["runners.csv:8:", "box 7 is not in the race (1..=6)"],
+    );
     // An event of a box not in the race.
     let dir = root.join("event-box");
     copy(&good, &dir);
