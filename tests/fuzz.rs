@@ -1,14 +1,14 @@
-//! A seeded fuzzer over the two inputs a user hands the binary: scenario
+//! A seeded fuzzer over the inputs a user hands the binary: scenario
 //! files (the default scenario with values swapped for hostile ones, lines
-//! dropped or doubled) and race folders (cells, lines and files of a real
-//! race folder damaged). Every case runs under a time bound (a hang fails
+//! dropped or doubled), race folders (cells, lines and files of a real
+//! race folder damaged) and batch shards given to `merge`. Every case runs under a time bound (a hang fails
 //! the test) and must end as one of:
 //!
 //! - refused: exit 2 with one message naming the field (a scenario) or
 //!   `file:line` (a race folder), never a panic;
 //! - run: a race that ends complete, with no NaN or infinity in any of its
 //!   files, or `complete: false` with the fault named (exit 1);
-//! - rendered: exit 0.
+//! - rendered or merged: exit 0 (a merge's summary without NaN).
 //!
 //! The seeds are fixed, so a failure reproduces; the whole test takes well
 //! under a minute on a debug build.
@@ -293,5 +293,98 @@ fn damaged_race_folders_are_refused_naming_the_line_or_render() {
     }
     eprintln!("{refused} of 120 folders refused, {rendered} rendered");
     assert!(refused > 60, "{refused} refused, {rendered} rendered");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn damaged_shards_are_refused_naming_the_line_or_merge_complete() {
+    let dir = scratch("shards");
+    let scenario = dir.join("short.toml");
+    std::fs::write(&scenario, base()).unwrap();
+    let shard = |i: u64| {
+        let out = dir.join(format!("s{i}"));
+        let o = bin()
+            .args([
+                "batch",
+                "--races",
+                "4",
+                "--seed",
+                "3",
+                "--shard",
+                &format!("{i}/2"),
+                "--scenario",
+            ])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    };
+    let (s1, s2) = (shard(1), shard(2));
+    let mut rng = ChaCha8Rng::seed_from_u64(2016);
+    let (mut refused, mut merged) = (0, 0);
+    for case in 0..80 {
+        let folder = dir.join(format!("case-{case}"));
+        std::fs::create_dir_all(&folder).unwrap();
+        for e in std::fs::read_dir(&s1).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), folder.join(e.file_name())).unwrap();
+        }
+        // A batch folder's CSVs: any line, any cell.
+        let file = ["results.csv", "sections.csv", "events.csv"][rng.random_range(0..3)];
+        let path = folder.join(file);
+        let mut lines: Vec<String> = std::fs::read_to_string(&path)
+            .unwrap()
+            .lines()
+            .map(str::to_string)
+            .collect();
+        let i = rng.random_range(0..lines.len());
+        let how = if rng.random_range(0..4) == 0 {
+            lines.insert(i, lines[i].clone());
+            format!("{file}: line {} doubled", i + 1)
+        } else {
+            let mut cells: Vec<String> = lines[i].split(',').map(str::to_string).collect();
+            let c = rng.random_range(0..cells.len());
+            cells[c] = BAD_CELLS[rng.random_range(0..BAD_CELLS.len())].to_string();
+            lines[i] = cells.join(",");
+            format!("{file}: line {} cell {c} set to `{}`", i + 1, cells[c])
+        };
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        let out_dir = dir.join(format!("merged-{case}"));
+        let out = run_bounded(
+            bin().arg("merge").arg(&folder).arg(&s2).arg("--out").arg(&out_dir),
+            20.0,
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "case {case} ({how}): {stderr}");
+        match out.status.code() {
+            Some(2) => {
+                refused += 1;
+                assert!(
+                    stderr.contains(&format!("case-{case}/{file}")),
+                    "case {case} ({how}): {stderr}"
+                );
+                assert!(
+                    !out_dir.join("summary.json").exists(),
+                    "case {case}: written on refusal"
+                );
+            }
+            Some(0) => {
+                merged += 1;
+                let text = std::fs::read_to_string(out_dir.join("summary.json")).unwrap();
+                assert!(
+                    !text.contains("NaN") && !text.contains("inf"),
+                    "case {case} ({how}): {text}"
+                );
+                std::fs::remove_dir_all(&out_dir).unwrap();
+            }
+            other => panic!("case {case} ({how}): exit {other:?}: {stderr}"),
+        }
+        std::fs::remove_dir_all(&folder).unwrap();
+    }
+    eprintln!("{refused} of 80 damaged shards refused, {merged} merged");
+    assert!(refused > 40, "{refused} refused, {merged} merged");
     std::fs::remove_dir_all(dir).unwrap();
 }
