@@ -11,6 +11,7 @@
 
 mod compare;
 mod merge;
+mod merge_check;
 mod quantile;
 mod rows;
 mod stats;
@@ -22,7 +23,8 @@ pub use quantile::{Histogram, order_statistic_ranks};
 pub use rows::{EVENTS_HEADER, RESULTS_HEADER, SECTIONS_HEADER};
 pub use stats::{Estimate, RunningMean, Z95, count_rate, count_rate_ci, garwood, mean_ci, wilson};
 pub use summary::{
-    Accumulator, BatchSummary, BoxShare, BoxSummary, Interference, SectionSummary, SeveritySummary, StyleShare,
+    Accumulator, BatchSummary, BoxShare, BoxSummary, Interference, MIN_RACES_FOR_INTERVALS, SectionSummary,
+    SeveritySummary, StyleShare,
 };
 
 use crate::error::{InputError, SimError};
@@ -174,7 +176,7 @@ pub fn run_batch(
     by_section.commit()?;
     events.commit()?;
     write_batch_scenario(out, scenario)?;
-    let summary = acc.summary(&scenario.name, seeds.first, seeds.shard, !interrupted);
+    let summary = acc.summary(&scenario.name, seeds, !interrupted);
     summary.write(out)?;
     Ok(BatchRun {
         races: done,

@@ -7,8 +7,6 @@ use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Arguments of `greyhound-sim batch`.
 #[derive(clap::Args)]
@@ -17,13 +15,13 @@ pub struct BatchArgs {
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
     /// Number of races, 1..=100000000 (seeds S, S+1, ...).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(1, 100_000_000))]
     races: u64,
     /// First seed (default: the scenario's).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
     /// Worker threads (default: all cores), 1..=1024.
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_name = "T", value_parser = super::whole_in::<u64>(1, 1024))]
     threads: Option<u64>,
     /// Run only the I-th of K interleaved slices of the seeds (1 <= I <= K).
     #[arg(long, value_name = "I/K")]
@@ -88,16 +86,11 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         .into());
     }
     let out = OutputDir::prepare(&args.out, args.force)?;
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = Arc::clone(&stop);
-        // A second Ctrl-C while stopping is left to the default handler
-        // being unavailable: the flag is simply set again.
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
-    }
+    // SIGINT or SIGTERM: the races finished are written, then exit 130 or 143.
+    let stop = super::signals::install();
     let started = std::time::Instant::now();
     let run = with_progress(seeds.iter().count() as u64, |progress| {
-        run_batch(&scenario, seeds, threads(args.threads), &out, &stop, progress)
+        run_batch(&scenario, seeds, threads(args.threads), &out, stop, progress)
     })?;
     let secs = started.elapsed().as_secs_f64();
     outln!(
@@ -113,25 +106,32 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
     outln!("{:>4} {:>20} {:>20}", "box", "win share (95% CI)", "mean place");
     for b in &run.summary.boxes {
         outln!(
-            "{:>4} {:>6.3} [{:.3}, {:.3}] {:>6.2} [{:.2}, {:.2}]",
+            "{:>4} {:>6.3} {:<14} {:>6.2} {}",
             b.box_number,
             b.win_share.value,
-            b.win_share.lo,
-            b.win_share.hi,
+            interval(&b.win_share, 3),
             b.mean_place.value,
-            b.mean_place.lo,
-            b.mean_place.hi
+            interval(&b.mean_place, 2)
         );
     }
     let i = &run.summary.interfered.share;
     outln!(
-        "runners interfered with (bump, check, crowd or fall): {:.3} [{:.3}, {:.3}]",
+        "runners interfered with (bump, check, crowd or fall): {:.3} {}",
         i.value,
-        i.lo,
-        i.hi
+        interval(i, 3)
     );
+    outln!("intervals: {}", run.summary.intervals);
     outln!("files -> {}", out.path().display());
     Ok(())
+}
+
+/// `[lo, hi]` to `digits` decimals, or `[-]` where there is none.
+fn interval(e: &greyhound_sim::batch::Estimate, digits: usize) -> String {
+    if e.lo.is_nan() || e.hi.is_nan() {
+        "[-]".to_string()
+    } else {
+        format!("[{:.digits$}, {:.digits$}]", e.lo, e.hi)
+    }
 }
 
 /// Arguments of `greyhound-sim merge`.
@@ -180,13 +180,13 @@ pub struct CompareArgs {
     #[arg(value_name = "B.toml")]
     b: PathBuf,
     /// Races per scenario (the same seeds for both), 1..=10000000.
-    #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = super::whole_in::<u64>(1, 10_000_000))]
     races: u64,
     /// First seed (default: A's).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_name = "T", value_parser = super::whole_in::<u64>(1, 1024))]
     threads: Option<u64>,
     /// Output folder for compare.md, compare.json, compare.png.
     #[arg(long, value_name = "DIR", default_value = "compare-out")]

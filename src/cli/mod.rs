@@ -31,6 +31,7 @@ mod frames;
 mod inspect;
 mod race;
 mod render;
+mod signals;
 mod track;
 mod validate;
 
@@ -49,23 +50,31 @@ struct Cli {
     command: Command,
 }
 
+/// Commands with number flags take negative numbers as values
+/// (`--seed -1`), so the flag's own range check names the flag.
 #[derive(Subcommand)]
 enum Command {
     /// Simulate a race and write its per-tick files and summary.
+    #[command(allow_negative_numbers = true)]
     Race(race::RaceArgs),
     /// Re-simulate to a tick and print every component of the chosen entities.
+    #[command(allow_negative_numbers = true)]
     Inspect(inspect::InspectArgs),
     /// Render a replay (PNG frames, optional MP4) from a race folder.
+    #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
     /// Run N races and compare the paper's published figures with them.
+    #[command(allow_negative_numbers = true)]
     Validate(validate::ValidateArgs),
     /// Write the track as inspectable files: track.json, rails.csv, surface.obj.
     Track(track::TrackArgs),
     /// Run many races in parallel: results.csv, sections.csv, summary.json with 95% CIs.
+    #[command(allow_negative_numbers = true)]
     Batch(batch::BatchArgs),
     /// Combine batch shard folders into one.
     Merge(batch::MergeArgs),
     /// Run two scenarios on the same seeds and report paired differences.
+    #[command(allow_negative_numbers = true)]
     Compare(batch::CompareArgs),
     /// Print or check scenario files.
     Scenario(ScenarioArgs),
@@ -82,6 +91,26 @@ struct ScenarioArgs {
     check: Option<PathBuf>,
 }
 
+/// A value parser of a whole number in `lo..=hi` whose error gives the
+/// range, a negative number included (`--seed -1`: clap names the flag).
+pub(crate) fn whole_in<T>(lo: u64, hi: u64) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static
+where
+    T: TryFrom<u64>,
+{
+    move |text: &str| {
+        let allowed = format!("(allowed: a whole number in {lo}..={hi})");
+        let v: i128 = text
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{text}` is not a whole number {allowed}"))?;
+        u64::try_from(v)
+            .ok()
+            .filter(|v| (lo..=hi).contains(v))
+            .and_then(|v| T::try_from(v).ok())
+            .ok_or_else(|| format!("{v} is out of range {allowed}"))
+    }
+}
+
 /// Loads the scenario at `path`, or the embedded default.
 pub(crate) fn load_scenario(path: Option<&Path>) -> Result<Scenario, SimError> {
     Ok(match path {
@@ -93,6 +122,8 @@ pub(crate) fn load_scenario(path: Option<&Path>) -> Result<Scenario, SimError> {
 /// Parses the command line, runs the command, returns the exit code.
 pub fn run() -> i32 {
     let cli = Cli::parse();
+    // A check that ran and failed (`validate`): exit 1.
+    let mut failed = false;
     let result = match cli.command {
         Command::Race(args) => race::run(&args),
         Command::Render(args) => render::run(&args),
@@ -101,20 +132,22 @@ pub fn run() -> i32 {
         Command::Compare(args) => batch::run_compare(&args),
         Command::Inspect(args) => inspect::run(&args),
         Command::Track(args) => track::run(&args),
-        Command::Validate(args) => match validate::run(&args) {
-            Ok(true) => Ok(()),
-            Ok(false) => return 1,
-            Err(e) => Err(e),
-        },
+        Command::Validate(args) => validate::run(&args).map(|pass| {
+            if !pass {
+                failed = true;
+            }
+        }),
         Command::Scenario(args) => run_scenario(&args),
     };
-    match result {
-        Ok(()) => 0,
+    let code = match result {
+        Ok(()) => i32::from(failed),
         Err(e) => {
             eprintln!("error: {e}");
             e.exit_code()
         }
-    }
+    };
+    // A command stopped by SIGINT or SIGTERM says so in its exit code.
+    signals::exit_code().unwrap_or(code)
 }
 
 fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {

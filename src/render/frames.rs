@@ -4,6 +4,7 @@
 //! a bounded channel so memory stays flat however long the race.
 
 use super::camera::{Camera, CameraKind};
+use super::frames_folder::clear_frames;
 use super::marks::{EventMark, MARK_SECONDS};
 use super::mesh::Mesh;
 use super::renderer::FrameRenderer;
@@ -110,6 +111,21 @@ fn encode_loop(
     }
 }
 
+impl Drop for Replay {
+    /// A replay dropped unfinished (an error on the way) waits for its
+    /// encoder and removes the video's temporary file: no `.race.mp4.tmp`
+    /// is left, and no partial video is put in place.
+    fn drop(&mut self) {
+        self.encoder.tx = None;
+        if let Some(thread) = self.encoder.thread.take() {
+            let _ = thread.join();
+        }
+        if let Some((tmp, _)) = self.video_path.take() {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
 /// Renders a race, one tick at a time, into `DIR/frames/` (and
 /// `DIR/race.mp4`).
 pub struct Replay {
@@ -120,6 +136,8 @@ pub struct Replay {
     options: RenderOptions,
     previous: Option<(f64, Vec<RunnerPose>, DVec2)>,
     next_frame: u64,
+    /// No frame at or past this index: the race's own length bounds them.
+    frame_limit: u64,
     trails: Vec<VecDeque<(f64, DVec2)>>,
     /// Events still marked: kind, position (m), time (s).
     events: Vec<(EventKind, DVec2, f64)>,
@@ -157,9 +175,9 @@ impl Replay {
             &scenario.boxes,
             &scenario.lure,
         ));
-        let renderer = FrameRenderer::new(options.size.0, options.size.1, &track_mesh(&track, &layout))?;
         let frames_dir = out.path().join("frames");
-        std::fs::create_dir_all(&frames_dir).map_err(|e| SimError::io(&frames_dir, e))?;
+        clear_frames(&frames_dir, &out.path().join("race.mp4"))?;
+        let renderer = FrameRenderer::new(options.size.0, options.size.1, &track_mesh(&track, &layout))?;
         let mut missing_ffmpeg = false;
         let mut video_path = None;
         let ffmpeg = if options.video {
@@ -194,7 +212,7 @@ impl Replay {
         let size = options.size;
         let thread = std::thread::spawn(move || encode_loop(rx, frames_dir, size, ffmpeg));
         let (lo, hi) = track.rails().bounds();
-        let total = (expected_time * f64::from(options.fps)).floor() as u64 + 1;
+        let total = (expected_time.max(0.0) * f64::from(options.fps)).floor() as u64 + 1;
         let progress = std::io::stderr().is_terminal().then(|| {
             let bar = indicatif::ProgressBar::new(total);
             bar.set_style(
@@ -211,6 +229,8 @@ impl Replay {
             options,
             previous: None,
             next_frame: 0,
+            // One frame of slack for the last tick's rounding.
+            frame_limit: total + 1,
             trails: Vec::new(),
             events: Vec::new(),
             fallen: Vec::new(),
@@ -248,6 +268,13 @@ impl Replay {
             }
         }
         let fps = f64::from(self.options.fps);
+        let last = self.frame_limit as f64 / fps;
+        if !time.is_finite() || time > last {
+            return Err(SimError::Runtime(format!(
+                "race time {time} s is past the end of the race ({:.4} s): no frames drawn for it",
+                (self.frame_limit - 2) as f64 / fps
+            )));
+        }
         let (t0, before, lure0) = match self.previous.take() {
             Some(prev) => prev,
             None => (time, runners.clone(), lure),

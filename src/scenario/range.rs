@@ -90,12 +90,17 @@ impl fmt::Display for Interval {
 }
 
 /// `v` as an error message shows it: whole numbers without a decimal point,
-/// others to at most three decimals.
+/// others to at most three decimals (six below 0.1).
 pub(crate) fn fmt_num(v: f64) -> String {
     if v == v.trunc() && v.abs() < 1e9 {
         format!("{v:.0}")
     } else {
-        let s = format!("{v:.3}");
+        // Small values (a time step of 0.0005 s) keep their digits.
+        let s = if v.abs() < 0.1 {
+            format!("{v:.6}")
+        } else {
+            format!("{v:.3}")
+        };
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     }
 }
@@ -130,6 +135,24 @@ pub(crate) fn count_in(field: &str, v: usize, lo: usize, hi: usize, what: &str) 
             field,
             format!("{v} {what} is out of range"),
             format!("{lo}..={hi}"),
+        ));
+    }
+    Ok(())
+}
+
+/// The longest text a scenario's names and paths may be, in characters:
+/// a name shows in titles, plots and tables, and a 2 MB name once made a
+/// race take a minute to plot.
+pub const TEXT_LIMIT: usize = 200;
+
+/// Checks that text field `field` is at most [`TEXT_LIMIT`] characters.
+pub(crate) fn text_in(field: &str, v: &str) -> Check {
+    let n = v.chars().count();
+    if n > TEXT_LIMIT {
+        return Err(problem(
+            field,
+            format!("{n} characters is too long"),
+            format!("at most {TEXT_LIMIT} characters"),
         ));
     }
     Ok(())

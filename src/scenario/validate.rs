@@ -5,7 +5,7 @@
 //! loader can point at the field's line and column. The first problem found
 //! is reported; fields are checked in file order.
 
-use super::range::{Check, Interval, count_in, fmt_num, in_range, problem};
+use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
 use super::{Distribution, LureSpec, RunnersSpec, Scenario, TrackSpec};
 use std::f64::consts::PI;
 
@@ -16,11 +16,28 @@ pub fn oval_lap_length(track: &TrackSpec) -> f64 {
     2.0 * track.straight_length + 2.0 * (PI * track.bend_radius + track.easement_length)
 }
 
+/// The most ticks one run may take: a scenario whose `time_limit / dt`
+/// exceeds it is refused (a run of a million ticks already writes ~1 GB).
+pub const TICK_LIMIT: u64 = 1_000_000;
+
+/// The time steps that make physical sense, s: below 0.5 ms a tick moves a
+/// runner less than a centimetre (and the files grow without bound), above
+/// 50 ms it jumps past the body's own length at top speed.
+pub const DT_RANGE: (f64, f64) = (0.0005, 0.05);
+
 /// Runs every check on `s`, returning the first problem.
 pub fn validate(s: &Scenario) -> Check {
     if s.name.trim().is_empty() {
         return Err(problem("name", "must not be empty", "any non-empty text"));
     }
+    text_in("name", &s.name)?;
+    text_in("track.name", &s.track.name)?;
+    for (i, o) in s.runners.overrides.iter().enumerate() {
+        if let Some(name) = &o.name {
+            text_in(&format!("runners.overrides[{i}].name"), name)?;
+        }
+    }
+    text_in("outputs.dir", &s.outputs.dir)?;
     // The race distance depends on the track, so the track goes first.
     validate_track(&s.track)?;
     let lap = oval_lap_length(&s.track);
@@ -51,12 +68,24 @@ pub fn validate(s: &Scenario) -> Check {
     validate_runners(&s.runners, s.boxes.count)?;
     validate_lure(&s.lure)?;
     let sim = &s.simulation;
-    in_range("simulation.dt", sim.dt, Interval::open_closed(0.0, 0.05, "s"))?;
+    in_range("simulation.dt", sim.dt, Interval::closed(DT_RANGE.0, DT_RANGE.1, "s"))?;
     in_range(
         "simulation.time_limit",
         sim.time_limit,
         Interval::open_closed(0.0, 600.0, "s"),
     )?;
+    let ticks = (sim.time_limit / sim.dt).ceil();
+    if ticks > TICK_LIMIT as f64 {
+        return Err(problem(
+            "simulation.time_limit",
+            format!(
+                "time_limit / dt = {} s / {} s = {ticks:.0} ticks is over the bound of {TICK_LIMIT} ticks",
+                fmt_num(sim.time_limit),
+                sim.dt
+            ),
+            format!("time_limit / dt <= {TICK_LIMIT} ticks"),
+        ));
+    }
     in_range("simulation.run_out", sim.run_out, Interval::closed(0.0, 10.0, "s"))?;
     if s.outputs.dir.trim().is_empty() {
         return Err(problem("outputs.dir", "must not be empty", "a folder path"));
@@ -327,6 +356,15 @@ fn validate_lure(l: &LureSpec) -> Check {
             rule.speed,
             Interval::closed(0.0, 40.0, "m/s"),
         )?;
+    }
+    // The table's speeds are read relative to its fastest reachable row: a
+    // table with none above zero would drive the lure at 0 / 0 m/s.
+    if crate::sim::lure::reference_speed(&l.rules) <= 0.0 {
+        return Err(problem(
+            "lure.rules",
+            "no rule that can match has a speed above 0 m/s, so the lure could never be driven",
+            "at least one reachable rule with speed > 0 m/s",
+        ));
     }
     Ok(())
 }
