@@ -249,12 +249,20 @@ fn a_render_clears_the_frames_and_video_of_the_one_before() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         String::from_utf8_lossy(&o.stdout).into_owned()
     };
-    // The default race runs 32.15 s: floor(32.15 · fps) + 1 frames.
-    assert!(render("5").starts_with("161 frames"));
+    // floor(T · fps) + 1 frames for a race of T s (from its own summary).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let ticks = summary["ticks"].as_u64().unwrap();
+    let frames_at = |fps: u64| ticks * fps / 100 + 1;
+    assert!(render("5").starts_with(&format!("{} frames", frames_at(5))));
     std::fs::write(out.join("race.mp4"), "an old video").unwrap();
     std::fs::write(out.join("frames/.frame_000999.png.tmp"), "").unwrap();
-    assert!(render("1").starts_with("33 frames"));
-    assert_eq!(frames_in(&out).len(), 33, "161 frames of the render before left");
+    assert!(render("1").starts_with(&format!("{} frames", frames_at(1))));
+    assert_eq!(
+        frames_in(&out).len() as u64,
+        frames_at(1),
+        "the frames of the render before left"
+    );
     assert!(!out.join("race.mp4").exists(), "the video of another render left");
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -71,6 +71,14 @@ fn damaged_race_folders_are_refused_naming_the_line_and_column() {
     race(&good, 525);
     let other = root.join("other");
     race(&other, 1);
+    // The race's last tick, from its own summary (the default race's length
+    // follows the model).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(good.join("summary.json")).unwrap()).unwrap();
+    let last = summary["ticks"].as_u64().unwrap() as usize;
+    let first_is_last = format!("the first tick is {last}, not 0");
+    let cut_at = format!("tick {last}");
+    let lure_long_line = format!("lure.csv:{}:", last + 3);
     // Line 1001 of runners.csv is tick 124, box 8 (8 rows a tick, header first).
     let runners: Vec<(&str, Change, Vec<&str>)> = vec![
         (
@@ -145,12 +153,12 @@ fn damaged_race_folders_are_refused_naming_the_line_and_column() {
         (
             "ticks-reversed",
             Box::new(|l| l[1..].reverse()),
-            vec!["runners.csv:2:", "the first tick is 3215, not 0"],
+            vec!["runners.csv:2:", &first_is_last],
         ),
         (
             "half",
             Box::new(|l| l.truncate(12_865)),
-            vec!["runners.csv", "cut short", "tick 3215"],
+            vec!["runners.csv", "cut short", &cut_at],
         ),
         (
             "header-only",
@@ -187,8 +195,8 @@ fn damaged_race_folders_are_refused_naming_the_line_and_column() {
         ),
         (
             "lure-long",
-            Box::new(|l| l.push(l[3216].replace("3215,", "3216,"))),
-            vec!["lure.csv:3218:", "past runners.csv's last tick"],
+            Box::new(move |l| l.push(l[last + 1].replacen(&format!("{last},"), &format!("{},", last + 1), 1))),
+            vec![&lure_long_line, "past runners.csv's last tick"],
         ),
     ];
     for (case, change, parts) in lure {

@@ -6,9 +6,9 @@
 //! be centimetres apart, nose-to-tail ones a length apart; one circle would
 //! overstate the lateral spacing). After the Euler step, [`resolve_contacts`]
 //! tests the pairs of each heat: two capsules of one width overlap where
-//! their spines (`sim::body::spine_gap`, the segments' closest points) come
-//! closer than that width, and the line between those points is the
-//! contact normal (exact for capsules, so no iterative query). Two bodies
+//! their spines (parry's segment closest points) come closer than that
+//! width, and the line between those points is the contact normal (exact
+//! for capsules, so no iterative GJK/EPA query). Two bodies
 //! that overlap and approach along the contact normal `n̂` exchange the
 //! impulse of a collision with restitution `e` (`model.contact_restitution`):
 //!
@@ -40,10 +40,12 @@ use super::factor::velocity_factor;
 use super::field::{ByHeat, heat_slot};
 use super::integrate::Moving;
 use crate::angle::signed_angle;
-use crate::sim::body::{half_spine, spine_gap};
-use crate::sim::tolerance::DIRECTION_MIN_SPEED;
+use crate::sim::body::half_spine;
+use crate::sim::tolerance::{DIRECTION_MIN_SPEED, SPINES_CROSS};
 use bevy_ecs::prelude::*;
 use glam::DVec2;
+use parry2d::query::closest_points::closest_points_segment_segment_2d;
+use parry2d::shape::SegmentPointLocation;
 
 velocity_factor!(
     /// What contacts with other runners changed of the velocity this tick,
@@ -85,6 +87,30 @@ struct Body {
     direction: DVec2,
     /// kg.
     mass: f64,
+}
+
+/// The distance between the spines of two bodies centred `offset` apart
+/// (m, from the first to the second) along unit headings `ha`, `hb`, with
+/// spine half-length `half` (m), and the unit normal from the first toward
+/// the second: parry's segment closest points (f32, relative to the first
+/// body, so centimetre-scale offsets keep ~1e-7 m), the centres' line where
+/// the spines cross.
+fn spine_contact(offset: DVec2, ha: DVec2, hb: DVec2, half: f64) -> (f64, DVec2) {
+    let (a0, a1) = ((-ha * half).as_vec2(), (ha * half).as_vec2());
+    let (b0, b1) = ((offset - hb * half).as_vec2(), (offset + hb * half).as_vec2());
+    let (la, lb) = closest_points_segment_segment_2d((&a0, &a1), (&b0, &b1));
+    let at = |p: glam::Vec2, q: glam::Vec2, l: SegmentPointLocation| match l {
+        SegmentPointLocation::OnVertex(0) => p,
+        SegmentPointLocation::OnVertex(_) => q,
+        SegmentPointLocation::OnEdge([u, v]) => p * u + q * v,
+    };
+    let d = (at(b0, b1, lb) - at(a0, a1, la)).as_dvec2();
+    let len = d.length();
+    if len > SPINES_CROSS {
+        (len, d / len)
+    } else {
+        (len, offset.try_normalize().unwrap_or(ha.perp()))
+    }
 }
 
 /// Finds the pairs in contact after the Euler step and resolves them.
@@ -139,8 +165,7 @@ pub fn resolve_contacts(
                 // within that width: the gap and the normal are the spines'
                 // closest points' (exact, no iterative contact query).
                 // Spines that cross are pushed apart along the centres' line.
-                let apart = offset.try_normalize().unwrap_or(a.direction.perp());
-                let (spines, n) = spine_gap(offset, a.direction, b.direction, half, apart);
+                let (spines, n) = spine_contact(offset, a.direction, b.direction, half);
                 let gap = spines - m.body_width;
                 if gap >= prediction {
                     continue;

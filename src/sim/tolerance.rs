@@ -28,3 +28,7 @@ pub const RAIL_DISTANCE2_MIN: f64 = 1e-18;
 /// Allowance on the avoidance screen's reach for the rounding of the
 /// clearance's drift, m.
 pub const SCREEN_SLACK: f64 = 1e-9;
+
+/// Distance below which two bodies' spines cross (computed in f32 by
+/// parry) and their closest points give no usable contact normal, m.
+pub const SPINES_CROSS: f64 = 1e-6;
