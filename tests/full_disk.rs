@@ -88,14 +88,7 @@ fn a_full_disk_leaves_no_temporary_file() {
     let scenario = root.join("short.toml");
     std::fs::write(&scenario, DEFAULT.replacen("distance = 525.0 ", "distance = 100.0 ", 1)).unwrap();
     let good = root.join("good");
-    let out = bin()
-        .args(["race", "--no-plots", "--scenario"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&good)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
+    common::race_scenario_into(&scenario, &good);
     let size: u64 = std::fs::read_dir(&good)
         .unwrap()
         .map(|e| e.unwrap().metadata().unwrap().len())

@@ -195,11 +195,7 @@ fn damage(dir: &Path, rng: &mut ChaCha8Rng) -> String {
     let files = ["runners.csv", "lure.csv", "events.csv", "summary.json"];
     let file = files[rng.random_range(0..files.len())];
     let path = dir.join(file);
-    let mut lines: Vec<String> = std::fs::read_to_string(&path)
-        .unwrap()
-        .lines()
-        .map(str::to_string)
-        .collect();
+    let mut lines = common::lines_of(&path);
     let n = lines.len();
     let i = rng.random_range(1..n.max(2)).min(n - 1);
     let how = match rng.random_range(0..6) {
@@ -248,14 +244,7 @@ fn damaged_race_folders_are_refused_naming_the_line_or_render() {
     let good = dir.join("good");
     let scenario = dir.join("short.toml");
     std::fs::write(&scenario, base()).unwrap();
-    let out = bin()
-        .args(["race", "--no-plots", "--scenario"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&good)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    common::race_scenario_into(&scenario, &good);
     let mut rng = ChaCha8Rng::seed_from_u64(1016);
     let (mut refused, mut rendered) = (0, 0);
     for case in 0..120 {

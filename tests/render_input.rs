@@ -32,11 +32,7 @@ fn copy(from: &Path, to: &Path) {
 /// Rewrites the lines of `file` in `dir` (line 1 at index 0).
 fn edit(dir: &Path, file: &str, change: impl FnOnce(&mut Vec<String>)) {
     let path = dir.join(file);
-    let mut lines: Vec<String> = std::fs::read_to_string(&path)
-        .unwrap()
-        .lines()
-        .map(str::to_string)
-        .collect();
+    let mut lines = common::lines_of(&path);
     change(&mut lines);
     std::fs::write(&path, lines.join("\n") + "\n").unwrap();
 }
@@ -214,14 +210,7 @@ fn damaged_race_folders_are_refused_naming_the_line_and_column() {
     let six = root.join("six");
     let file = root.join("six.toml");
     std::fs::write(&file, common::DEFAULT.replacen("count = 8", "count = 6", 2)).unwrap();
-    let out = bin()
-        .args(["race", "--no-plots", "--scenario"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&six)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    common::race_scenario_into(&file, &six);
     let dir = root.join("six-runners");
     copy(&good, &dir);
     std::fs::copy(six.join("scenario.toml"), dir.join("scenario.toml")).unwrap();

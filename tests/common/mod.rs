@@ -160,3 +160,25 @@ pub fn run_bounded(cmd: &mut Command, secs: f64) -> std::process::Output {
         stderr: err.join().unwrap().unwrap(),
     }
 }
+
+/// The lines of the text file at `path` (line 1 at index 0).
+pub fn lines_of(path: &std::path::Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+/// `greyhound-sim race --no-plots --scenario <scenario> --out <out>`,
+/// asserted to succeed.
+pub fn race_scenario_into(scenario: &std::path::Path, out: &std::path::Path) {
+    let run = bin()
+        .args(["race", "--no-plots", "--scenario"])
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+}
