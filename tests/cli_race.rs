@@ -23,7 +23,10 @@ fn race_prints_the_table_and_writes_every_file() {
     assert_eq!(rows.len(), 8, "{stdout}");
     let places: Vec<u32> = rows.iter().filter_map(|w| w[0].parse().ok()).collect();
     assert_eq!(places, (1..=places.len() as u32).collect::<Vec<_>>(), "{stdout}");
-    assert!(rows[places.len()..].iter().all(|w| w[0] == "-" && w[2] == "fell"), "{stdout}");
+    assert!(
+        rows[places.len()..].iter().all(|w| w[0] == "-" && w[2] == "fell"),
+        "{stdout}"
+    );
     for name in common::RACE_FILES {
         assert!(out.join(name).is_file(), "{name} written");
     }

@@ -7,13 +7,17 @@
 //! every row must parse: each field of `results.csv`, `sections.csv` and
 //! `events.csv` is checked against its column's type, an error naming the
 //! file, line, column and field; and the folders must be of one batch, each
-//! row agreeing with it ([`super::merge_check`]). A merge that covers less than a whole batch (a
+//! row agreeing with it, and run by one build of the program (its
+//! version, commit and target CPU features: cluster nodes differ)
+//! ([`super::merge_check`]). A merge that covers less than a whole batch (a
 //! shard missing, or a shard stopped by Ctrl-C) is written but marked
 //! `complete: false`, and [`Merged::missing`] says what is missing.
 
-use super::merge_check::{Batch, batch_of, check_events, check_results, check_sections, same_batch};
+use super::merge_check::{
+    Batch, batch_of, build_of, check_events, check_results, check_sections, same_batch, same_build,
+};
 use super::rows::{EVENTS_FIELDS, Field, RESULTS_FIELDS, SECTIONS_FIELDS};
-use super::summary::{Accumulator, BatchSummary};
+use super::summary::{Accumulator, BatchSummary, Build};
 use super::{EVENTS_HEADER, RESULTS_HEADER, SCENARIO_FILE, SECTIONS_HEADER};
 use crate::error::{InputError, SimError};
 use crate::output::OutputDir;
@@ -36,6 +40,8 @@ struct Folder {
     summary: serde_json::Value,
     /// The batch it says it belongs to.
     batch: Batch,
+    /// The build that ran it.
+    build: Build,
     scenario: String,
     /// `(seed, box, line)`.
     results: Vec<(u64, u64, String)>,
@@ -125,6 +131,7 @@ fn load(dir: &Path) -> Result<Folder, SimError> {
     let summary: serde_json::Value = serde_json::from_str(&read(dir, "summary.json")?)
         .map_err(|e| InputError::file(format!("{summary_path}:{}:{}", e.line(), e.column()), e.to_string()))?;
     let batch = batch_of(dir, &summary)?;
+    let build = build_of(dir, &summary)?;
     let scenario = read(dir, SCENARIO_FILE)?;
     let runners = parse_str(&scenario, &dir.join(SCENARIO_FILE).display().to_string())?
         .runners
@@ -162,6 +169,7 @@ fn load(dir: &Path) -> Result<Folder, SimError> {
     Ok(Folder {
         summary,
         batch,
+        build,
         scenario,
         results,
         sections,
@@ -225,6 +233,8 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
     }
     let batches: Vec<Batch> = folders.iter().map(|f| f.batch).collect();
     same_batch(dirs, &batches)?;
+    let builds: Vec<Build> = folders.iter().map(|f| f.build.clone()).collect();
+    same_build(dirs, &builds)?;
     let mut owner: BTreeMap<u64, usize> = BTreeMap::new();
     for (i, f) in folders.iter().enumerate() {
         for &(seed, _, _) in &f.results {
@@ -283,7 +293,9 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
         shard: None,
         ..first.batch.seeds
     };
-    let summary = acc.summary(scenario_name, seeds, missing.is_empty());
+    let mut summary = acc.summary(scenario_name, seeds, missing.is_empty());
+    // The races are the shards' (one build, checked above), not this merge's.
+    summary.build = first.build.clone();
     out.write_with("results.csv", |w| {
         writeln!(w, "{RESULTS_HEADER}")?;
         results.iter().try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))

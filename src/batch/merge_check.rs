@@ -1,6 +1,7 @@
 //! What `merge` checks of each folder beyond the types of its fields: the
 //! batch it says it belongs to (`summary.json`: first seed, races of the
-//! whole batch, shard I/K) agreeing with the other folders', and its rows
+//! whole batch, shard I/K) and the build that ran it (`build`: version,
+//! commit, target CPU features) agreeing with the other folders', and its rows
 //! agreeing with that batch and with the scenario: boxes and places of the
 //! race (a place `1..=N`, or empty with an empty time for a runner that did
 //! not finish), as many rows per seed as the scenario has runners, one row
@@ -9,7 +10,7 @@
 //! stopped). Every refusal is an [`InputError`] (exit 2) naming the file,
 //! line:column and field, or both folders and the field.
 
-use super::Seeds;
+use super::{Build, Seeds};
 use crate::error::{InputError, SimError};
 use crate::track::SECTION_NAMES;
 use std::path::Path;
@@ -91,6 +92,46 @@ pub(super) fn same_batch(dirs: &[&Path], batches: &[Batch]) -> Result<(), SimErr
                     d0.join("summary.json").display()
                 ),
                 "folders of one batch: the same first_seed, races_requested and shard count K in every folder",
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// The build recorded in the folder `dir`'s `summary.json` (`build`).
+pub(super) fn build_of(dir: &Path, summary: &serde_json::Value) -> Result<Build, SimError> {
+    serde_json::from_value(summary["build"].clone()).map_err(|e| {
+        InputError::field(
+            dir.join("summary.json").display().to_string(),
+            "build",
+            format!(
+                "is {} ({e}), not what a batch of this version writes",
+                summary.get("build").map_or("missing".into(), |v| v.to_string())
+            ),
+            "an object with the strings version, commit, target and target_features",
+        )
+        .into()
+    })
+}
+
+/// Every folder run by the same build as the first: the same version,
+/// commit, target and target CPU features (cluster nodes may hold
+/// different builds of the program, whose races need not agree).
+pub(super) fn same_build(dirs: &[&Path], builds: &[Build]) -> Result<(), SimError> {
+    let (Some(d0), Some(b0)) = (dirs.first(), builds.first()) else {
+        return Ok(());
+    };
+    for (dir, b) in dirs.iter().zip(builds).skip(1) {
+        if let Some(((field, a), (_, here))) = b0.fields().into_iter().zip(b.fields()).find(|((_, a), (_, b))| a != b) {
+            return Err(InputError::field(
+                dir.join("summary.json").display().to_string(),
+                format!("build.{field}"),
+                format!(
+                    "`{here}` here but `{a}` in {}: shards run by different builds",
+                    d0.join("summary.json").display()
+                ),
+                "folders of one build: the same version, commit, target and target_features in every folder (rerun the odd shards with one build)",
             )
             .into());
         }

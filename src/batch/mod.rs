@@ -23,7 +23,7 @@ pub use quantile::{Histogram, order_statistic_ranks};
 pub use rows::{EVENTS_HEADER, RESULTS_HEADER, SECTIONS_HEADER};
 pub use stats::{Estimate, RunningMean, Z95, count_rate, count_rate_ci, garwood, mean_ci, wilson};
 pub use summary::{
-    Accumulator, BatchSummary, BoxShare, BoxSummary, Interference, MIN_RACES_FOR_INTERVALS, SectionSummary,
+    Accumulator, BatchSummary, BoxShare, BoxSummary, Build, Interference, MIN_RACES_FOR_INTERVALS, SectionSummary,
     SeveritySummary, StyleShare,
 };
 

@@ -8,7 +8,7 @@ use super::stats::{Estimate, RunningMean, count_rate, wilson};
 use crate::error::SimError;
 use crate::output::OutputDir;
 use crate::scenario::RunningStyle;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Hits out of trials, for a share.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -119,6 +119,44 @@ pub struct SeveritySummary {
     pub q3: Estimate,
 }
 
+/// The program that ran a batch's races: shards of one study must come
+/// from one build (cluster nodes differ), which `merge` checks.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Build {
+    /// `greyhound-sim`'s version (`Cargo.toml`).
+    pub version: String,
+    /// The git commit it was built from (`git rev-parse HEAD` at build
+    /// time), or `unknown` when built outside a git checkout.
+    pub commit: String,
+    /// The target triple.
+    pub target: String,
+    /// The target CPU features it was compiled for, comma-separated
+    /// (`CARGO_CFG_TARGET_FEATURE`: `-C target-cpu` and `-C target-feature`).
+    pub target_features: String,
+}
+
+impl Build {
+    /// This program's build (recorded by `build.rs`).
+    pub fn current() -> Self {
+        Self {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            commit: env!("GREYHOUND_BUILD_COMMIT").to_string(),
+            target: env!("GREYHOUND_BUILD_TARGET").to_string(),
+            target_features: env!("GREYHOUND_BUILD_FEATURES").to_string(),
+        }
+    }
+
+    /// The fields, named, in the order written.
+    pub fn fields(&self) -> [(&'static str, &str); 4] {
+        [
+            ("version", &self.version),
+            ("commit", &self.commit),
+            ("target", &self.target),
+            ("target_features", &self.target_features),
+        ]
+    }
+}
+
 /// The batch summary.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BatchSummary {
@@ -136,6 +174,8 @@ pub struct BatchSummary {
     pub shard: Option<(u64, u64)>,
     /// False when stopped early (Ctrl-C); `races` says how many ran.
     pub complete: bool,
+    /// The program that ran the races (a merge: the shards' build).
+    pub build: Build,
     /// Per box.
     pub boxes: Vec<BoxSummary>,
     /// Mean winning time, s.
@@ -304,6 +344,7 @@ impl Accumulator {
             first_seed,
             shard,
             complete,
+            build: Build::current(),
             boxes: (0..self.wins.len())
                 .map(|i| BoxSummary {
                     box_number: i + 1,

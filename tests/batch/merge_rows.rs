@@ -1,5 +1,5 @@
 //! `merge` checks every row against the folder's batch and scenario, and
-//! refuses folders of different batches: each a case the merge once
+//! refuses folders of different batches or builds: each a case the merge once
 //! accepted with `complete: true` (a winner silently dropped, a gap or a
 //! mix of seeds).
 
@@ -195,6 +195,52 @@ fn merge_checks_every_row_and_the_batch_of_every_folder() {
             "{name}: {err}"
         );
     }
+    // Shards run by different builds (cluster nodes with another commit or
+    // CPU flags): each build field named, with both folders.
+    let build: serde_json::Value =
+        serde_json::from_str::<serde_json::Value>(&read(&s1.join("summary.json"))).unwrap()["build"].clone();
+    assert_eq!(build["version"], env!("CARGO_PKG_VERSION"));
+    let commit = build["commit"].as_str().unwrap();
+    assert!(
+        commit == "unknown" || (commit.len() == 40 && commit.chars().all(|c| c.is_ascii_hexdigit())),
+        "{build}"
+    );
+    #[cfg(target_arch = "x86_64")]
+    assert!(
+        build["target_features"]
+            .as_str()
+            .unwrap()
+            .split(',')
+            .any(|f| f == "sse2"),
+        "{build}"
+    );
+    for field in ["commit", "target_features", "version"] {
+        let other = dir.join(format!("build-{field}"));
+        broken(&s2, &other, "summary.json", |l| {
+            let mut v: serde_json::Value = serde_json::from_str(&l.join("\n")).unwrap();
+            v["build"][field] = "something-else".into();
+            *l = vec![serde_json::to_string_pretty(&v).unwrap()];
+        });
+        let err = refused(&[&s1, &other], &out);
+        assert!(
+            err.contains(&format!("build-{field}/summary.json"))
+                && err.contains("s1/summary.json")
+                && err.contains(&format!("field `build.{field}`"))
+                && err.contains("different builds"),
+            "{field}: {err}"
+        );
+    }
+    let other = dir.join("build-missing");
+    broken(&s2, &other, "summary.json", |l| {
+        let mut v: serde_json::Value = serde_json::from_str(&l.join("\n")).unwrap();
+        v.as_object_mut().unwrap().remove("build");
+        *l = vec![serde_json::to_string_pretty(&v).unwrap()];
+    });
+    let err = refused(&[&s1, &other], &out);
+    assert!(
+        err.contains("build-missing/summary.json") && err.contains("field `build`"),
+        "{err}"
+    );
     // The two shards of one batch still merge, complete.
     ok(bin()
         .arg("merge")
@@ -206,5 +252,6 @@ fn merge_checks_every_row_and_the_batch_of_every_folder() {
         .unwrap());
     let merged: serde_json::Value = serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
     assert_eq!((&merged["races"], &merged["complete"]), (&6.into(), &true.into()));
+    assert_eq!(merged["build"], build, "the merge records the shards' build");
     std::fs::remove_dir_all(dir).unwrap();
 }
