@@ -231,6 +231,7 @@ fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() 
     let summary: serde_json::Value = serde_json::from_str(&read(&dir.join("partial/summary.json"))).unwrap();
     assert_eq!(summary["races"], 4);
     assert_eq!(summary["complete"], false);
+    assert_eq!(summary["missing"], serde_json::json!(["shard 3/3 not given"]));
     std::fs::remove_dir_all(dir).unwrap();
 }
 

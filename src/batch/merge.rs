@@ -296,6 +296,7 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
     let mut summary = acc.summary(scenario_name, seeds, missing.is_empty());
     // The races are the shards' (one build, checked above), not this merge's.
     summary.build = first.build.clone();
+    summary.missing.clone_from(&missing);
     out.write_with("results.csv", |w| {
         writeln!(w, "{RESULTS_HEADER}")?;
         results.iter().try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))

@@ -174,6 +174,11 @@ pub struct BatchSummary {
     pub shard: Option<(u64, u64)>,
     /// False when stopped early (Ctrl-C); `races` says how many ran.
     pub complete: bool,
+    /// Why a merge is not the whole batch (a shard not given, a shard
+    /// stopped early); left out when there is nothing to say (every batch,
+    /// and a complete merge).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub missing: Vec<String>,
     /// The program that ran the races (a merge: the shards' build).
     pub build: Build,
     /// Per box.
@@ -344,6 +349,7 @@ impl Accumulator {
             first_seed,
             shard,
             complete,
+            missing: Vec::new(),
             build: Build::current(),
             boxes: (0..self.wins.len())
                 .map(|i| BoxSummary {
