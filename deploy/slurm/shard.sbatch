@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# One shard of a greyhound-sim batch study, as one task of a Slurm job array.
+#
+#   sbatch --array=1-K shard.sbatch SCENARIO RACES K OUT
+#
+# Task I (SLURM_ARRAY_TASK_ID, 1-based) runs `greyhound-sim batch --shard I/K`
+# into OUT/shard-I/. K is an argument, not SLURM_ARRAY_TASK_COUNT: that is 1
+# when one failed task is re-run alone (`sbatch --array=I ... same args`).
+# SCENARIO is a scenario file, or `-` for the embedded default. The program
+# is $GREYHOUND_SIM (default: greyhound-sim on PATH); it must be the same
+# build on every node (merge refuses shards of different builds).
+# Exits with the program's status, so a failed shard fails its array task
+# and a merge submitted with --dependency=afterok never runs.
+#SBATCH --job-name=greyhound-shard
+#SBATCH --cpus-per-task=1
+set -euo pipefail
+if [ $# -ne 4 ]; then
+    echo "usage: sbatch --array=1-K shard.sbatch SCENARIO RACES K OUT" >&2
+    exit 2
+fi
+scenario=$1 races=$2 shards=$3 out=$4
+i=${SLURM_ARRAY_TASK_ID:?"not a job array task (submit with sbatch --array=1-$shards)"}
+args=(batch --races "$races" --shard "$i/$shards" --threads "${SLURM_CPUS_PER_TASK:-1}" --out "$out/shard-$i" --force)
+if [ "$scenario" != "-" ]; then
+    args+=(--scenario "$scenario")
+fi
+echo "shard $i/$shards on $(hostname): ${GREYHOUND_SIM:-greyhound-sim} ${args[*]}"
+exec "${GREYHOUND_SIM:-greyhound-sim}" "${args[@]}"
