@@ -17,8 +17,18 @@ mod bench;
 use std::process::{Command, ExitCode};
 
 /// Debian packages the test suite needs: a Vulkan software adapter for the
-/// renderer, ffmpeg for video output, and Chromium for the report test.
-const SYSTEM_PACKAGES: [&str; 4] = ["mesa-vulkan-drivers", "libvulkan1", "ffmpeg", "chromium"];
+/// renderer, ffmpeg for video output, Chromium for the report test, and a
+/// single-node Slurm with munge for `tests/slurm_cluster.rs`.
+const SYSTEM_PACKAGES: [&str; 8] = [
+    "mesa-vulkan-drivers",
+    "libvulkan1",
+    "ffmpeg",
+    "chromium",
+    "slurmctld",
+    "slurmd",
+    "slurm-client",
+    "munge",
+];
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
