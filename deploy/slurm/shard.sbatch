@@ -19,7 +19,11 @@ if [ $# -ne 4 ]; then
     exit 2
 fi
 scenario=$1 races=$2 shards=$3 out=$4
-i=${SLURM_ARRAY_TASK_ID:?"not a job array task (submit with sbatch --array=1-$shards)"}
+if [ -z "${SLURM_ARRAY_TASK_ID:-}" ]; then
+    echo "shard.sbatch: not a job array task (submit with sbatch --array=1-$shards)" >&2
+    exit 2
+fi
+i=$SLURM_ARRAY_TASK_ID
 args=(batch --races "$races" --shard "$i/$shards" --threads "${SLURM_CPUS_PER_TASK:-1}" --out "$out/shard-$i" --force)
 if [ "$scenario" != "-" ]; then
     args+=(--scenario "$scenario")
