@@ -45,4 +45,4 @@ merge=${merge%%;*}
 echo "array $array"
 echo "merge $merge"
 echo "# a failed shard I: sbatch --array=I --output=$out/logs/shard-%a.out $here/shard.sbatch $scenario $races $shards $out"
-echo "# then (the merge above is held, DependencyNeverSatisfied): scancel $merge; sbatch --output=$out/logs/merge.out $here/merge.sbatch $out $shards"
+echo "# then (the merge above is held, DependencyNeverSatisfied): scancel $merge; sbatch --dependency=afterok:RERUN --output=$out/logs/merge.out $here/merge.sbatch $out $shards"
