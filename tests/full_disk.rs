@@ -98,7 +98,7 @@ fn a_full_disk_leaves_no_temporary_file() {
         let e = e.unwrap();
         std::fs::copy(e.path(), disk.0.join(e.file_name())).unwrap();
     }
-    for extra in [&[][..], &["--video"]] {
+    for extra in [&[][..], &["--video", "--frames"]] {
         let out = bin()
             .arg("render")
             .arg(&disk.0)

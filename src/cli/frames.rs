@@ -1,11 +1,18 @@
-//! The frame options shared by `race --frames` and `render`.
+//! The frame options shared by `race` and `render`: what to write (the
+//! PNG frames, the video or both), and how.
 
 use greyhound_sim::error::{InputError, SimError};
-use greyhound_sim::render::{CameraKind, FFMPEG_PACKAGE, RenderOptions, have_ffmpeg};
+use greyhound_sim::render::{CameraKind, FFMPEG_PACKAGE, PngCompression, RenderOptions, have_ffmpeg};
 
-/// `--fps`, `--size`, `--camera`, `--video`.
+/// `--frames`, `--video`, `--fps`, `--size`, `--camera`, `--png-compression`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct FrameArgs {
+    /// Write the PNG frames, DIR/frames/frame_NNNNNN.png (`render` writes them without it too, unless --video).
+    #[arg(long)]
+    pub frames: bool,
+    /// Write DIR/race.mp4 (H.264, yuv420p) by piping frames to ffmpeg; without --frames, no PNG is written.
+    #[arg(long)]
+    pub video: bool,
     /// Frames per second of race time, 1..=1000.
     #[arg(long, value_name = "N", default_value_t = 50, value_parser = super::whole_in::<u32>(1, 1000))]
     pub fps: u32,
@@ -15,9 +22,9 @@ pub struct FrameArgs {
     /// Camera: `overview` (the whole track) or `follow` (the pack, ~60 m across).
     #[arg(long, value_enum, default_value_t = CameraArg::Overview)]
     pub camera: CameraArg,
-    /// Also write race.mp4 (H.264, yuv420p) by piping frames to ffmpeg.
-    #[arg(long)]
-    pub video: bool,
+    /// PNG compression: `fast` (a few ms a frame) or `best` (smaller files, several times slower).
+    #[arg(long, value_enum, value_name = "LEVEL", default_value_t = CompressionArg::Fast)]
+    pub png_compression: CompressionArg,
 }
 
 /// Camera choice on the command line.
@@ -27,6 +34,15 @@ pub enum CameraArg {
     Overview,
     /// Follow the pack.
     Follow,
+}
+
+/// PNG compression on the command line.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CompressionArg {
+    /// Fast deflate.
+    Fast,
+    /// Best deflate.
+    Best,
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -47,29 +63,56 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
     Ok((parse(w)?, parse(h)?))
 }
 
+/// What a command renders, and the error to report once it is done.
+pub struct FramePlan {
+    /// The render, `None` when there is nothing left to render (a video
+    /// alone without ffmpeg).
+    pub options: Option<RenderOptions>,
+    /// A missing ffmpeg: the message says what was and was not written.
+    pub error: Option<SimError>,
+}
+
 impl FrameArgs {
-    /// The render options, with the video dropped when ffmpeg is missing;
-    /// the second value is the error to report once the frames are written.
-    pub fn options(&self) -> (RenderOptions, Option<SimError>) {
+    /// Whether any output is asked for by flags (`race` renders only then).
+    pub fn asked(&self) -> bool {
+        self.frames || self.video
+    }
+
+    /// The render: PNGs with `--frames` (or by default, `pngs_by_default`,
+    /// unless `--video`), the video with `--video` unless ffmpeg is missing
+    /// (then the error says so, and what was written).
+    pub fn plan(&self, pngs_by_default: bool) -> FramePlan {
+        let pngs = self.frames || (pngs_by_default && !self.video);
         let missing = self.video && !have_ffmpeg();
-        let options = RenderOptions {
+        let video = self.video && !missing;
+        let options = (pngs || video).then_some(RenderOptions {
             fps: self.fps,
             size: self.size,
             camera: match self.camera {
                 CameraArg::Overview => CameraKind::Overview,
                 CameraArg::Follow => CameraKind::Follow,
             },
-            video: self.video && !missing,
-        };
+            pngs,
+            video,
+            png_compression: match self.png_compression {
+                CompressionArg::Fast => PngCompression::Fast,
+                CompressionArg::Best => PngCompression::Best,
+            },
+        });
         let error = missing.then(|| {
+            let written = if pngs {
+                "the PNG frames were"
+            } else {
+                "no frames were either (--video alone writes no PNG; add --frames for them)"
+            };
             SimError::Input(InputError::file(
                 "--video",
                 format!(
-                    "ffmpeg is not on the PATH, so race.mp4 was not written (the frames were); \
+                    "ffmpeg is not on the PATH, so race.mp4 was not written; {written}; \
                      install the Debian package `{FFMPEG_PACKAGE}`"
                 ),
             ))
         });
-        (options, error)
+        FramePlan { options, error }
     }
 }

@@ -30,18 +30,13 @@ pub struct RaceArgs {
     /// The runner highlighted in plots/yaw_rate.png (default: the winner).
     #[arg(long, value_name = "N", value_parser = super::whole_in::<usize>(1, 12))]
     focus_box: Option<usize>,
-    /// Render frames while simulating, into DIR/frames/ (and DIR/race.mp4 with --video).
-    #[arg(long)]
-    frames: bool,
+    /// Rendering while simulating: --frames for the PNGs, --video for race.mp4 (no PNG), both for both.
     #[command(flatten)]
     frame_args: FrameArgs,
 }
 
 /// Runs the command.
 pub fn run(args: &RaceArgs) -> Result<(), SimError> {
-    if args.frame_args.video && !args.frames {
-        return Err(InputError::file("--video", "needs --frames (or use `greyhound-sim render DIR --video`)").into());
-    }
     let mut scenario = load_scenario(args.scenario.as_deref())?;
     if let Some(b) = args.focus_box
         && !(1..=scenario.runners.count).contains(&b)
@@ -57,7 +52,14 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     if let Some(seed) = args.seed {
         scenario.simulation.seed = seed;
     }
-    if args.frames {
+    // Rendered only when asked for: --frames, --video or both.
+    let (render, video_error) = if args.frame_args.asked() {
+        let plan = args.frame_args.plan(false);
+        (plan.options, plan.error)
+    } else {
+        (None, None)
+    };
+    if render.is_some() {
         // No adapter: say so before anything is written.
         greyhound_sim::render::gpu()?;
     }
@@ -68,10 +70,7 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     clear_race_outputs(&out)?;
     write_scenario(&out, &scenario)?;
     let mut race = Race::new(&scenario);
-    let mut video_error = None;
-    if args.frames {
-        let (options, error) = args.frame_args.options();
-        video_error = error;
+    if let Some(options) = render {
         let replay = Replay::new(&out, &scenario, options, scenario.simulation.time_limit)?;
         race.add_recorder(Box::new(FrameRecorder::new(replay)))?;
     }

@@ -1,5 +1,6 @@
 //! `greyhound-sim render DIR`: render a replay from a race folder's own
-//! files, without re-simulating.
+//! files, without re-simulating: the PNG frames, with `--video` the MP4
+//! instead, with both flags both.
 
 use super::frames::FrameArgs;
 use greyhound_sim::error::{InputError, SimError};
@@ -21,11 +22,17 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     if !args.dir.is_dir() {
         return Err(InputError::file(args.dir.display().to_string(), "no such race folder").into());
     }
-    let (options, video_error) = args.frames.options();
+    let plan = args.frames.plan(true);
+    // A video alone without ffmpeg: nothing to render, nothing written.
+    let Some(options) = plan.options else {
+        return plan.error.map_or(Ok(()), Err);
+    };
     let frames = replay_folder(&args.dir, options)?;
-    outln!("{frames} frames -> {}", args.dir.join("frames").display());
-    if options.video {
-        outln!("video -> {}", args.dir.join("race.mp4").display());
+    if options.pngs {
+        outln!("{frames} frames -> {}", args.dir.join("frames").display());
     }
-    video_error.map_or(Ok(()), Err)
+    if options.video {
+        outln!("{frames} frames -> {}", args.dir.join("race.mp4").display());
+    }
+    plan.error.map_or(Ok(()), Err)
 }

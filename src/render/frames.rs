@@ -1,24 +1,25 @@
 //! The frame pipeline: sample the race every `1/fps` s of race time
 //! (interpolating between ticks), render, read back, and encode on another
-//! thread (PNG files, and raw frames piped to `ffmpeg` for a video), through
-//! a bounded channel so memory stays flat however long the race.
+//! thread ([`super::encode`]: PNG files, raw frames piped to `ffmpeg` for a
+//! video, or both), through a bounded channel so memory stays flat however
+//! long the race.
 
 use super::camera::{Camera, CameraKind};
+use super::encode::{EncodeJob, Encoded, FFMPEG_PACKAGE, PngCompression, encode_loop, have_ffmpeg, spawn_ffmpeg};
 use super::frames_folder::clear_frames;
 use super::marks::{EventMark, MARK_SECONDS};
 use super::mesh::Mesh;
 use super::renderer::FrameRenderer;
 use super::scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
 use crate::error::{InputError, SimError};
-use crate::output::{AtomicFile, OutputDir};
+use crate::output::OutputDir;
 use crate::scenario::Scenario;
 use crate::sim::components::{CongestionEvent, EventKind};
 use crate::track::{RaceLayout, Track};
 use glam::DVec2;
 use std::collections::VecDeque;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
@@ -32,8 +33,12 @@ pub struct RenderOptions {
     pub size: (u32, u32),
     /// Camera.
     pub camera: CameraKind,
-    /// Also write `race.mp4`.
+    /// Write the PNG frames into `frames/`.
+    pub pngs: bool,
+    /// Write `race.mp4`.
     pub video: bool,
+    /// How hard the PNGs are compressed.
+    pub png_compression: PngCompression,
 }
 
 impl Default for RenderOptions {
@@ -42,73 +47,18 @@ impl Default for RenderOptions {
             fps: 50,
             size: (1280, 720),
             camera: CameraKind::Overview,
+            pngs: true,
             video: false,
+            png_compression: PngCompression::Fast,
         }
     }
-}
-
-/// The Debian package that provides `ffmpeg`.
-pub const FFMPEG_PACKAGE: &str = "ffmpeg";
-
-/// Whether `ffmpeg` is on the PATH.
-pub fn have_ffmpeg() -> bool {
-    Command::new("ffmpeg")
-        .arg("-version")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success())
 }
 
 struct Encoder {
     tx: Option<SyncSender<(u64, Vec<u8>)>>,
-    thread: Option<JoinHandle<Result<u64, SimError>>>,
-}
-
-fn encode_loop(
-    rx: Receiver<(u64, Vec<u8>)>,
-    frames_dir: PathBuf,
-    size: (u32, u32),
-    mut ffmpeg: Option<(Child, ChildStdin)>,
-) -> Result<u64, SimError> {
-    let mut count = 0;
-    let mut failure = None;
-    for (index, pixels) in rx {
-        if failure.is_some() {
-            continue;
-        }
-        let path = frames_dir.join(format!("frame_{index:06}.png"));
-        let result = (|| {
-            let mut file = AtomicFile::create(&path)?;
-            let encoder = image::codecs::png::PngEncoder::new(file.writer());
-            image::ImageEncoder::write_image(encoder, &pixels, size.0, size.1, image::ExtendedColorType::Rgba8)
-                .map_err(|e| SimError::Runtime(format!("{}: PNG encoding failed: {e}", path.display())))?;
-            file.commit()?;
-            if let Some((_, stdin)) = ffmpeg.as_mut() {
-                stdin
-                    .write_all(&pixels)
-                    .map_err(|e| SimError::Runtime(format!("ffmpeg stopped taking frames: {e}")))?;
-            }
-            Ok::<(), SimError>(())
-        })();
-        match result {
-            Ok(()) => count += 1,
-            Err(e) => failure = Some(e),
-        }
-    }
-    if let Some((mut child, stdin)) = ffmpeg.take() {
-        drop(stdin);
-        let status = child
-            .wait()
-            .map_err(|e| SimError::Runtime(format!("ffmpeg did not finish: {e}")))?;
-        if !status.success() && failure.is_none() {
-            failure = Some(SimError::Runtime(format!("ffmpeg failed ({status})")));
-        }
-    }
-    match failure {
-        Some(e) => Err(e),
-        None => Ok(count),
-    }
+    /// Buffers written by the encoder, back for the next frames.
+    recycle: Receiver<Vec<u8>>,
+    thread: Option<JoinHandle<Result<Encoded, SimError>>>,
 }
 
 impl Drop for Replay {
@@ -126,8 +76,8 @@ impl Drop for Replay {
     }
 }
 
-/// Renders a race, one tick at a time, into `DIR/frames/` (and
-/// `DIR/race.mp4`).
+/// Renders a race, one tick at a time, into `DIR/frames/`, `DIR/race.mp4`
+/// or both ([`RenderOptions`]).
 pub struct Replay {
     renderer: FrameRenderer,
     camera: Camera,
@@ -143,6 +93,8 @@ pub struct Replay {
     events: Vec<(EventKind, DVec2, f64)>,
     /// Whether each runner has fallen (box order).
     fallen: Vec<bool>,
+    /// The picture of the frame being drawn, reused from frame to frame.
+    state: FrameState,
     mesh: Mesh,
     encoder: Encoder,
     video_path: Option<(PathBuf, PathBuf)>,
@@ -151,8 +103,9 @@ pub struct Replay {
 }
 
 impl Replay {
-    /// Prepares the renderer for `scenario`'s track; frames go to
-    /// `out/frames/`. `expected_time` (s) sizes the progress bar.
+    /// Prepares the renderer for `scenario`'s track; PNGs go to
+    /// `out/frames/`, the video to `out/race.mp4`. `expected_time` (s)
+    /// sizes the progress bar.
     pub fn new(
         out: &OutputDir,
         scenario: &Scenario,
@@ -176,31 +129,18 @@ impl Replay {
             &scenario.lure,
         ));
         let frames_dir = out.path().join("frames");
-        clear_frames(&frames_dir, &out.path().join("race.mp4"))?;
+        clear_frames(&frames_dir, &out.path().join("race.mp4"), options.pngs)?;
+        let (lo, hi) = track.rails().bounds();
+        let camera = Camera::new(options.camera, options.size, (lo, hi));
         let renderer = FrameRenderer::new(options.size.0, options.size.1, &track_mesh(&track, &layout))?;
         let mut missing_ffmpeg = false;
         let mut video_path = None;
         let ffmpeg = if options.video {
             if have_ffmpeg() {
                 let tmp = out.path().join(".race.mp4.tmp");
-                let (w, h) = options.size;
-                let mut child = Command::new("ffmpeg")
-                    .args(["-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba", "-s"])
-                    .arg(format!("{w}x{h}"))
-                    .arg("-r")
-                    .arg(options.fps.to_string())
-                    .args(["-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"])
-                    .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-r"])
-                    .arg(options.fps.to_string())
-                    .args(["-f", "mp4"])
-                    .arg(&tmp)
-                    .stdin(Stdio::piped())
-                    .stdout(Stdio::null())
-                    .spawn()
-                    .map_err(|e| SimError::Runtime(format!("cannot start ffmpeg: {e}")))?;
-                let stdin = child.stdin.take().expect("piped stdin");
+                let ffmpeg = spawn_ffmpeg(&tmp, options.size, options.fps)?;
                 video_path = Some((tmp, out.path().join("race.mp4")));
-                Some((child, stdin))
+                Some(ffmpeg)
             } else {
                 missing_ffmpeg = true;
                 None
@@ -209,9 +149,14 @@ impl Replay {
             None
         };
         let (tx, rx) = sync_channel(2);
-        let size = options.size;
-        let thread = std::thread::spawn(move || encode_loop(rx, frames_dir, size, ffmpeg));
-        let (lo, hi) = track.rails().bounds();
+        let (recycle_tx, recycle) = sync_channel(4);
+        let job = EncodeJob {
+            frames_dir: options.pngs.then_some(frames_dir),
+            size: options.size,
+            compression: options.png_compression,
+            ffmpeg,
+        };
+        let thread = std::thread::spawn(move || encode_loop(rx, recycle_tx, job));
         let total = (expected_time.max(0.0) * f64::from(options.fps)).floor() as u64 + 1;
         let progress = std::io::stderr().is_terminal().then(|| {
             let bar = indicatif::ProgressBar::new(total);
@@ -223,7 +168,7 @@ impl Replay {
         });
         Ok(Self {
             renderer,
-            camera: Camera::new(options.camera, options.size, (lo, hi)),
+            camera,
             layout,
             rugs: Rugs::new(&scenario.render),
             options,
@@ -234,9 +179,11 @@ impl Replay {
             trails: Vec::new(),
             events: Vec::new(),
             fallen: Vec::new(),
+            state: FrameState::default(),
             mesh: Mesh::default(),
             encoder: Encoder {
                 tx: Some(tx),
+                recycle,
                 thread: Some(thread),
             },
             video_path,
@@ -289,17 +236,16 @@ impl Replay {
             } else {
                 1.0
             };
-            let poses: Vec<RunnerPose> = before
-                .iter()
-                .zip(&runners)
-                .map(|(a, b)| RunnerPose {
-                    box_number: b.box_number,
-                    position: a.position.lerp(b.position, w),
-                    heading: a.heading + (b.heading - a.heading) * w,
-                    speed: a.speed + (b.speed - a.speed) * w,
-                    distance: a.distance + (b.distance - a.distance) * w,
-                })
-                .collect();
+            // Into the frame's own list: no allocation per frame.
+            let mut poses = std::mem::take(&mut self.state.runners);
+            poses.clear();
+            poses.extend(before.iter().zip(&runners).map(|(a, b)| RunnerPose {
+                box_number: b.box_number,
+                position: a.position.lerp(b.position, w),
+                heading: a.heading + (b.heading - a.heading) * w,
+                speed: a.speed + (b.speed - a.speed) * w,
+                distance: a.distance + (b.distance - a.distance) * w,
+            }));
             self.render_frame(tf, poses, lure0.lerp(lure, w))?;
         }
         self.previous = Some((time, runners, lure));
@@ -320,33 +266,35 @@ impl Replay {
         self.events.retain(|(.., t)| time - t <= MARK_SECONDS);
         let centroid = runners.iter().map(|r| r.position).sum::<DVec2>() / runners.len().max(1) as f64;
         let view = self.camera.view(centroid, 1.0 / f64::from(self.options.fps));
-        let state = FrameState {
-            time,
-            runners,
-            lure,
-            trails: self
-                .trails
-                .iter()
-                .map(|t| t.iter().map(|(_, p)| *p).collect())
-                .collect(),
-            fallen: self.fallen.clone(),
-            // A tick's events reach the frames interpolated up to it (less
-            // than a tick early): they show there as new (age 0), and a
-            // fallen runner greys on the same frame as its fall's mark.
-            marks: self
-                .events
-                .iter()
-                .map(|&(kind, position, t)| EventMark {
-                    kind,
-                    position,
-                    age: (time - t).max(0.0),
-                })
-                .collect(),
-        };
+        // The frame's picture, refilled in place (its lists keep their
+        // allocations from frame to frame).
+        let state = &mut self.state;
+        state.time = time;
+        state.runners = runners;
+        state.lure = lure;
+        state.trails.resize_with(self.trails.len(), Vec::new);
+        for (drawn, trail) in state.trails.iter_mut().zip(&self.trails) {
+            drawn.clear();
+            drawn.extend(trail.iter().map(|(_, p)| *p));
+        }
+        state.fallen.clone_from(&self.fallen);
+        // A tick's events reach the frames interpolated up to it (less
+        // than a tick early): they show there as new (age 0), and a
+        // fallen runner greys on the same frame as its fall's mark.
+        state.marks.clear();
+        state
+            .marks
+            .extend(self.events.iter().map(|&(kind, position, t)| EventMark {
+                kind,
+                position,
+                age: (time - t).max(0.0),
+            }));
         self.mesh.clear();
-        frame_mesh(&mut self.mesh, &state, &self.layout, &self.rugs, &view);
+        frame_mesh(&mut self.mesh, &self.state, &self.layout, &self.rugs, &view);
         let index = self.next_frame;
         self.next_frame += 1;
+        // The renderer does not take buffers back yet.
+        while self.encoder.recycle.try_recv().is_ok() {}
         if let Some(pixels) = self.renderer.submit(&view, &self.mesh)? {
             self.send(index - 1, pixels)?;
         }
@@ -366,7 +314,9 @@ impl Replay {
     }
 
     /// Flushes the last frame, waits for the encoder, moves the video into
-    /// place. Returns the number of frames written.
+    /// place. Returns the number of frames written (PNG, video or both).
+    /// A video that failed or could not start is an error that says what
+    /// was written all the same.
     pub fn finish(&mut self) -> Result<u64, SimError> {
         if let Some(pixels) = self.renderer.flush()?
             && let Some(tx) = self.encoder.tx.as_ref()
@@ -374,24 +324,37 @@ impl Replay {
             let _ = tx.send((self.next_frame - 1, pixels));
         }
         self.encoder.tx = None;
-        let count = match self.encoder.thread.take() {
+        let encoded = match self.encoder.thread.take() {
             Some(t) => t
                 .join()
                 .map_err(|_| SimError::Runtime("the frame encoder panicked".into()))??,
-            None => 0,
+            None => Encoded {
+                frames: 0,
+                video_error: None,
+            },
         };
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
         }
+        if let Some(e) = encoded.video_error {
+            // Dropping the replay removes the temporary video.
+            return Err(e);
+        }
         if let Some((tmp, path)) = self.video_path.take() {
             std::fs::rename(&tmp, &path).map_err(|e| SimError::io(&path, e))?;
         }
+        let count = encoded.frames;
         if self.missing_ffmpeg {
             self.missing_ffmpeg = false;
+            let written = if self.options.pngs {
+                format!("the {count} PNG frames were")
+            } else {
+                "no frames were either (--video alone writes no PNG)".into()
+            };
             return Err(InputError::file(
                 "--video",
                 format!(
-                    "ffmpeg is not on the PATH, so no race.mp4 was written ({count} frames were); \
+                    "ffmpeg is not on the PATH, so race.mp4 was not written; {written}; \
                      install the Debian package `{FFMPEG_PACKAGE}`"
                 ),
             )

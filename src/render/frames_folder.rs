@@ -9,8 +9,9 @@ use std::path::Path;
 /// Makes `frames` an empty folder of frames: the frames and `video` of an
 /// earlier render removed, so a folder never mixes two renders. A `frames`
 /// that is not a folder is refused (exit 2); only the files greyhound-sim
-/// writes there are removed.
-pub(super) fn clear_frames(frames: &Path, video: &Path) -> Result<(), SimError> {
+/// writes there are removed. Without `pngs` (a video alone) no folder is
+/// created, and one left empty is removed.
+pub(super) fn clear_frames(frames: &Path, video: &Path, pngs: bool) -> Result<(), SimError> {
     let label = frames.display().to_string();
     if frames.exists() && !frames.is_dir() {
         return Err(InputError::file(label, "exists and is not a folder: cannot write the frames there").into());
@@ -18,8 +19,12 @@ pub(super) fn clear_frames(frames: &Path, video: &Path) -> Result<(), SimError> 
     if video.is_dir() {
         return Err(InputError::file(video.display().to_string(), "is a folder: cannot write the video there").into());
     }
-    std::fs::create_dir_all(frames)
-        .map_err(|e| InputError::file(&label, format!("cannot create the frames folder: {e}")))?;
+    if pngs {
+        std::fs::create_dir_all(frames)
+            .map_err(|e| InputError::file(&label, format!("cannot create the frames folder: {e}")))?;
+    } else if !frames.exists() {
+        return remove_video(video);
+    }
     let ours = |name: &str| {
         let name = name
             .strip_prefix('.')
@@ -32,6 +37,14 @@ pub(super) fn clear_frames(frames: &Path, video: &Path) -> Result<(), SimError> 
             std::fs::remove_file(&path).map_err(|e| SimError::io(&path, e))?;
         }
     }
+    if !pngs {
+        // Only if empty: a folder holding other files stays.
+        let _ = std::fs::remove_dir(frames);
+    }
+    remove_video(video)
+}
+
+fn remove_video(video: &Path) -> Result<(), SimError> {
     match std::fs::remove_file(video) {
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(SimError::io(video, e)),
         _ => Ok(()),

@@ -1,6 +1,6 @@
 //! Headless replay rendering: top-down frames of a race drawn with an
 //! offscreen `wgpu` render pass (WGSL in `shaders/`), read back and written
-//! as a PNG sequence and, on request, an H.264 MP4 through `ffmpeg`.
+//! as a PNG sequence, an H.264 MP4 through `ffmpeg`, or both.
 //!
 //! The renderer only ever sees a [`FrameState`]: an immutable picture
 //! extracted from the simulation's per-tick snapshot (by [`FrameRecorder`])
@@ -8,6 +8,7 @@
 //! cannot change a race's results.
 
 mod camera;
+mod encode;
 mod font;
 mod frames;
 mod frames_folder;
@@ -20,7 +21,8 @@ mod replay_files;
 mod scene;
 
 pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, View};
-pub use frames::{FFMPEG_PACKAGE, RenderOptions, Replay, have_ffmpeg};
+pub use encode::{FFMPEG_PACKAGE, PngCompression, X264_PRESET, have_ffmpeg};
+pub use frames::{RenderOptions, Replay};
 pub use golden::{GOLDEN_SIZE, golden_frame};
 pub use gpu::{ADAPTER_PACKAGES, Gpu, gpu};
 pub use marks::{EventMark, MARK_SECONDS, event_colour};

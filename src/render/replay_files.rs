@@ -33,7 +33,7 @@ fn pose(row: &RunnerRecord) -> RunnerPose {
     }
 }
 
-/// Renders the race in `dir` into `dir/frames/` (and `dir/race.mp4`).
+/// Renders the race in `dir` into `dir/frames/`, `dir/race.mp4` or both.
 /// Returns the number of frames written.
 pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError> {
     let scenario = read_scenario(dir)?;

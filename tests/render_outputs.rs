@@ -1,0 +1,262 @@
+//! What each combination of the replay flags writes: `race --frames` the
+//! PNGs, `race --video` only `race.mp4` (H.264, yuv420p, `+faststart`),
+//! both flags both, and the same for `render DIR` (PNGs by default); the
+//! message when ffmpeg is missing or fails (what was and was not written);
+//! `--png-compression`; bad flag values; a 1920×1080 frame.
+//!
+//! These tests need a graphics adapter (Mesa's llvmpipe is enough) and
+//! ffmpeg with ffprobe (`cargo xtask test` installs both).
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+mod common;
+use common::{bin, scratch};
+
+/// A small, quick render: 64×36 at 2 frames per second.
+const SMALL: [&str; 4] = ["--fps", "2", "--size", "64x36"];
+
+fn ok(o: &Output) -> String {
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{stderr}");
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn race(out: &Path, extra: &[&str]) -> Output {
+    bin()
+        .args(["race", "--no-plots", "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn render(dir: &Path, extra: &[&str]) -> Output {
+    bin().arg("render").arg(dir).args(extra).output().unwrap()
+}
+
+/// The PNG files in `dir/frames/` (none when the folder is absent).
+fn pngs(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir.join("frames")) else {
+        return Vec::new();
+    };
+    let mut v: Vec<PathBuf> = entries
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Frames of a race of `dir` at `fps`: floor(T · fps) + 1.
+fn expected_frames(dir: &Path, fps: u64) -> usize {
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    (summary["ticks"].as_u64().unwrap() * fps / 100 + 1) as usize
+}
+
+/// Checks `dir/race.mp4`: H.264, yuv420p, `frames` frames, the `moov`
+/// atom before `mdat` (`+faststart`).
+fn assert_video(dir: &Path, frames: usize) {
+    let path = dir.join("race.mp4");
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let at = |atom: &[u8]| bytes.windows(4).position(|w| w == atom).unwrap();
+    assert!(at(b"moov") < at(b"mdat"), "moov after mdat: not +faststart");
+    let probe = std::process::Command::new("ffprobe")
+        .args(["-v", "error", "-select_streams", "v:0", "-count_frames"])
+        .args([
+            "-show_entries",
+            "stream=codec_name,pix_fmt,nb_read_frames",
+            "-of",
+            "csv=p=0",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let line = String::from_utf8_lossy(&probe.stdout).trim().to_string();
+    assert_eq!(line, format!("h264,yuv420p,{frames}"), "{}", path.display());
+}
+
+#[test]
+fn each_flag_combination_writes_what_it_names() {
+    let root = scratch("combos");
+    let plain = root.join("plain");
+    ok(&race(&plain, &[]));
+    let n = expected_frames(&plain, 2);
+    for (name, flags, want_pngs, want_video) in [
+        ("frames", &["--frames"][..], true, false),
+        ("video", &["--video"], false, true),
+        ("both", &["--frames", "--video"], true, true),
+    ] {
+        let out = root.join(name);
+        ok(&race(&out, &[flags, &SMALL[..]].concat()));
+        assert_eq!(pngs(&out).len(), if want_pngs { n } else { 0 }, "race {flags:?}");
+        assert_eq!(out.join("race.mp4").exists(), want_video, "race {flags:?}");
+        if want_video {
+            assert_video(&out, n);
+        }
+        // Rendering never changes the race's own files.
+        for file in ["runners.csv", "lure.csv", "race.csv", "events.csv", "summary.json"] {
+            let same = std::fs::read(plain.join(file)).unwrap() == std::fs::read(out.join(file)).unwrap();
+            assert!(same, "{file} differs with race {flags:?}");
+        }
+    }
+    // `render DIR` on one folder, one combination after the other: each
+    // render leaves exactly its own outputs.
+    for (flags, want_pngs, want_video) in [
+        (&[][..], true, false),
+        (&["--video"], false, true),
+        (&["--video", "--frames"], true, true),
+        (&["--frames"], true, false),
+        (&["--video"], false, true),
+    ] {
+        let stdout = ok(&render(&plain, &[flags, &SMALL[..]].concat()));
+        assert_eq!(pngs(&plain).len(), if want_pngs { n } else { 0 }, "render {flags:?}");
+        assert_eq!(plain.join("race.mp4").exists(), want_video, "render {flags:?}");
+        assert_eq!(stdout.contains("race.mp4"), want_video, "{stdout}");
+        if want_video {
+            assert_video(&plain, n);
+        }
+    }
+    assert!(!plain.join("frames").exists(), "an empty frames folder left by --video");
+    std::fs::remove_dir_all(root).unwrap();
+}
+
+/// A folder holding a fake `ffmpeg` that answers `-version` and then fails
+/// at once without reading a frame.
+fn failing_ffmpeg(root: &Path) -> PathBuf {
+    let bin_dir = root.join("fake-bin");
+    std::fs::create_dir_all(&bin_dir).unwrap();
+    let path = bin_dir.join("ffmpeg");
+    std::fs::write(&path, "#!/bin/sh\nif [ \"$1\" = -version ]; then exit 0; fi\nexit 3\n").unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    bin_dir
+}
+
+#[test]
+fn a_missing_or_failing_ffmpeg_says_what_was_and_was_not_written() {
+    let root = scratch("ffmpeg");
+    let dir = root.join("race");
+    ok(&race(&dir, &[]));
+    let n = expected_frames(&dir, 2);
+    let empty = root.join("empty-path");
+    std::fs::create_dir_all(&empty).unwrap();
+    let fake = failing_ffmpeg(&root);
+    for (path, code, why) in [(&empty, 2, "not on the PATH"), (&fake, 1, "ffmpeg failed")] {
+        // --video alone: neither the video nor any frame.
+        let o = bin()
+            .arg("render")
+            .arg(&dir)
+            .args(["--video"])
+            .args(SMALL)
+            .env("PATH", path)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "{stderr}");
+        assert!(
+            stderr.contains(why) && stderr.contains("race.mp4 was not written"),
+            "{stderr}"
+        );
+        assert!(stderr.contains("no frames were"), "{stderr}");
+        assert!(pngs(&dir).is_empty() && !dir.join("race.mp4").exists());
+        assert!(!dir.join(".race.mp4.tmp").exists(), "the temporary video left");
+        // --video --frames: every PNG, no video, and the message says so.
+        let o = bin()
+            .arg("render")
+            .arg(&dir)
+            .args(["--video", "--frames"])
+            .args(SMALL)
+            .env("PATH", path)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "{stderr}");
+        assert!(
+            stderr.contains("race.mp4 was not written") && stderr.contains("PNG frames were"),
+            "{stderr}"
+        );
+        assert_eq!(pngs(&dir).len(), n, "{stderr}");
+        assert!(!dir.join("race.mp4").exists() && !dir.join(".race.mp4.tmp").exists());
+    }
+    // race --video without ffmpeg: the race's files, then the error.
+    let out = root.join("race-video");
+    let o = bin()
+        .args(["race", "--no-plots", "--video", "--out"])
+        .arg(&out)
+        .args(SMALL)
+        .env("PATH", &empty)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("Debian package `ffmpeg`") && stderr.contains("no frames were"),
+        "{stderr}"
+    );
+    assert!(out.join("runners.csv").exists() && pngs(&out).is_empty());
+    std::fs::remove_dir_all(root).unwrap();
+}
+
+#[test]
+fn png_compression_best_is_smaller_and_bad_values_name_the_flag() {
+    let root = scratch("compression");
+    let dir = root.join("race");
+    ok(&race(&dir, &[]));
+    let size_with = |level: &str| -> (u64, Vec<Vec<u8>>) {
+        ok(&render(
+            &dir,
+            &["--fps", "1", "--size", "320x180", "--png-compression", level],
+        ));
+        let files = pngs(&dir);
+        let bytes = files.iter().map(|p| std::fs::metadata(p).unwrap().len()).sum();
+        let pixels = [0, files.len() / 2]
+            .iter()
+            .map(|&k| image::open(&files[k]).unwrap().to_rgba8().into_raw())
+            .collect();
+        (bytes, pixels)
+    };
+    let (fast, fast_px) = size_with("fast");
+    let (best, best_px) = size_with("best");
+    assert!(best < fast, "best {best} B, fast {fast} B");
+    assert!(fast_px == best_px, "lossless either way: the same pixels");
+    for (flags, flag, range) in [
+        (&["--png-compression", "medium"][..], "--png-compression", "fast, best"),
+        (&["--camera", "sideways"], "--camera", "overview, follow"),
+        (&["--size", "8x8"], "--size", "16..=8192"),
+        (&["--size", "1280x9000"], "--size", "16..=8192"),
+        (&["--fps", "1001"], "--fps", "1..=1000"),
+    ] {
+        for o in [
+            render(&dir, flags),
+            race(&root.join("x"), &[&["--video"][..], flags].concat()),
+        ] {
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{flags:?}: {stderr}");
+            assert!(stderr.contains(flag) && stderr.contains(range), "{flags:?}: {stderr}");
+        }
+    }
+    assert!(!root.join("x").exists(), "a refused flag wrote nothing");
+    std::fs::remove_dir_all(root).unwrap();
+}
+
+#[test]
+fn full_hd_frames_render() {
+    let root = scratch("fullhd");
+    let dir = root.join("race");
+    ok(&race(&dir, &[]));
+    ok(&render(
+        &dir,
+        &["--fps", "1", "--size", "1920x1080", "--frames", "--video"],
+    ));
+    let files = pngs(&dir);
+    assert_eq!(files.len(), expected_frames(&dir, 1));
+    let img = image::open(&files[files.len() / 2]).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (1920, 1080));
+    assert_video(&dir, files.len());
+    std::fs::remove_dir_all(root).unwrap();
+}
