@@ -132,12 +132,29 @@ impl AtomicFile {
     /// Flushes, syncs and renames the file into place.
     /// On failure (a full disk at the last flush, a rename refused) the
     /// temporary file is removed too.
-    pub fn commit(mut self) -> Result<(), SimError> {
+    pub fn commit(self) -> Result<(), SimError> {
+        self.commit_with(true)
+    }
+
+    /// As [`AtomicFile::commit`] without the sync: never a partial file
+    /// under the final name, but not on disk before the kernel writes it
+    /// (for files written by the thousand, such as replay frames).
+    pub fn commit_unsynced(self) -> Result<(), SimError> {
+        self.commit_with(false)
+    }
+
+    fn commit_with(mut self, sync: bool) -> Result<(), SimError> {
         let writer = self.writer.take().expect("commit once");
         let result = writer
             .into_inner()
             .map_err(|e| SimError::io(&self.tmp, e.into_error()))
-            .and_then(|file| file.sync_all().map_err(|e| SimError::io(&self.tmp, e)))
+            .and_then(|file| {
+                if sync {
+                    file.sync_all().map_err(|e| SimError::io(&self.tmp, e))
+                } else {
+                    Ok(())
+                }
+            })
             .and_then(|()| fs::rename(&self.tmp, &self.path).map_err(|e| SimError::io(&self.path, e)));
         if result.is_err() {
             let _ = fs::remove_file(&self.tmp);

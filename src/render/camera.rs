@@ -80,29 +80,38 @@ impl Camera {
         f64::from(self.pixels.0) / f64::from(self.pixels.1)
     }
 
+    /// The one view of a camera that does not move (the overview), so the
+    /// renderer can draw the static track once.
+    pub fn fixed_view(&self) -> Option<View> {
+        (self.kind == CameraKind::Overview).then(|| self.overview())
+    }
+
+    fn overview(&self) -> View {
+        let aspect = self.aspect();
+        let (lo, hi) = self.bounds;
+        // A band above the track for the heads-up text.
+        let mut centre = 0.5 * (lo + hi);
+        let mut half = 0.5 * (hi - lo) * 1.04;
+        half.y *= 1.12;
+        centre.y += 0.08 * half.y;
+        if half.x / half.y < aspect {
+            half.x = half.y * aspect;
+        } else {
+            half.y = half.x / aspect;
+        }
+        View {
+            centre,
+            half_extent: half,
+            pixels: self.pixels,
+        }
+    }
+
     /// The view for the next frame, `dt` s after the previous one, looking
     /// at the pack centroid `target` (m).
     pub fn view(&mut self, target: DVec2, dt: f64) -> View {
         let aspect = self.aspect();
         match self.kind {
-            CameraKind::Overview => {
-                let (lo, hi) = self.bounds;
-                // A band above the track for the heads-up text.
-                let mut centre = 0.5 * (lo + hi);
-                let mut half = 0.5 * (hi - lo) * 1.04;
-                half.y *= 1.12;
-                centre.y += 0.08 * half.y;
-                if half.x / half.y < aspect {
-                    half.x = half.y * aspect;
-                } else {
-                    half.y = half.x / aspect;
-                }
-                View {
-                    centre,
-                    half_extent: half,
-                    pixels: self.pixels,
-                }
-            }
+            CameraKind::Overview => self.overview(),
             CameraKind::Follow => {
                 let centre = match self.centre {
                     None => target,

@@ -100,7 +100,9 @@ fn write_png(path: &Path, pixels: &[u8], size: (u32, u32), compression: PngCompr
     let encoder = PngEncoder::new_with_quality(file.writer(), c, f);
     image::ImageEncoder::write_image(encoder, pixels, size.0, size.1, image::ExtendedColorType::Rgba8)
         .map_err(|e| SimError::Runtime(format!("{}: PNG encoding failed: {e}", path.display())))?;
-    file.commit()
+    // Frames are derived files, written by the thousand: renamed into
+    // place (never a partial frame) but not synced one by one.
+    file.commit_unsynced()
 }
 
 /// Waits for ffmpeg; `Err` says why the video was not made.

@@ -132,7 +132,12 @@ impl Replay {
         clear_frames(&frames_dir, &out.path().join("race.mp4"), options.pngs)?;
         let (lo, hi) = track.rails().bounds();
         let camera = Camera::new(options.camera, options.size, (lo, hi));
-        let renderer = FrameRenderer::new(options.size.0, options.size.1, &track_mesh(&track, &layout))?;
+        let renderer = FrameRenderer::new(
+            options.size.0,
+            options.size.1,
+            &track_mesh(&track, &layout),
+            camera.fixed_view().as_ref(),
+        )?;
         let mut missing_ffmpeg = false;
         let mut video_path = None;
         let ffmpeg = if options.video {
@@ -293,8 +298,9 @@ impl Replay {
         frame_mesh(&mut self.mesh, &self.state, &self.layout, &self.rugs, &view);
         let index = self.next_frame;
         self.next_frame += 1;
-        // The renderer does not take buffers back yet.
-        while self.encoder.recycle.try_recv().is_ok() {}
+        while let Ok(buffer) = self.encoder.recycle.try_recv() {
+            self.renderer.recycle(buffer);
+        }
         if let Some(pixels) = self.renderer.submit(&view, &self.mesh)? {
             self.send(index - 1, pixels)?;
         }

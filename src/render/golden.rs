@@ -74,7 +74,12 @@ pub fn golden_frame() -> Result<Vec<u8>, SimError> {
     let (lo, hi) = track.rails().bounds();
     let mut camera = Camera::new(CameraKind::Overview, GOLDEN_SIZE, (lo, hi));
     let view = camera.view(DVec2::ZERO, 0.02);
-    let mut renderer = FrameRenderer::new(GOLDEN_SIZE.0, GOLDEN_SIZE.1, &track_mesh(&track, &layout))?;
+    let mut renderer = FrameRenderer::new(
+        GOLDEN_SIZE.0,
+        GOLDEN_SIZE.1,
+        &track_mesh(&track, &layout),
+        camera.fixed_view().as_ref(),
+    )?;
     let mut mesh = Mesh::default();
     frame_mesh(&mut mesh, &state, &layout, &Rugs::new(&scenario.render), &view);
     renderer.submit(&view, &mesh)?;

@@ -16,6 +16,7 @@ mod golden;
 mod gpu;
 mod marks;
 mod mesh;
+mod pipeline;
 mod renderer;
 mod replay_files;
 mod scene;
