@@ -6,12 +6,14 @@
 //!    per race; target <= 10 ms), left out with `--skip-criterion` (it takes
 //!    minutes);
 //! 2. a timed release run of `greyhound-sim race` with all its per-tick files;
-//! 3. `greyhound-sim batch` of N default races (`--races N`, default 1,000)
+//! 3. the replay at 1280×720 (`render_bench.rs`): `render DIR` as PNGs and
+//!    as `--video`, frames/s end to end (target >= 100 each) and peak memory;
+//! 4. `greyhound-sim batch` of N default races (`--races N`, default 1,000)
 //!    on one thread and on every core: races/s, the projected wall time of
 //!    10,000 races (target <= 60 s), the scaling from one thread to all
 //!    (target within 10 % of linear) and the peak resident memory (target
 //!    < 200 MB), read from `/proc/<pid>/status` while the batch runs;
-//! 4. with `--baseline EXE` (another build of `greyhound-sim`, e.g. from an
+//! 5. with `--baseline EXE` (another build of `greyhound-sim`, e.g. from an
 //!    older commit): the same batch of N on every core, [`ROUNDS`] rounds
 //!    each, alternately with the baseline and the current
 //!    `target/release/greyhound-sim` (so drift in the machine's speed hits
@@ -121,9 +123,14 @@ pub fn run(args: &[String], cargo: impl Fn(&[&str]) -> Result<(), String>) -> Re
         cargo(&["bench", "--bench", "race_525"])?;
     }
     cargo(&["build", "--release", "--bin", "greyhound-sim"])?;
-    let exe = Path::new("target/release/greyhound-sim");
+    // Where cargo put it: CARGO_TARGET_DIR when set, else `target/`.
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| PathBuf::from("target"), PathBuf::from);
+    let exe_path = target.join("release/greyhound-sim");
+    let exe = exe_path.as_path();
     let dir = std::env::temp_dir().join("greyhound-sim-xtask-bench");
     timed_race(exe, &dir)?;
+    crate::render_bench::run(exe, &dir)?;
+    let _ = std::fs::remove_dir_all(&dir);
 
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let one = timed_batch(exe, &dir, races, 1)?;
@@ -413,7 +420,7 @@ fn clock_ticks_per_s() -> f64 {
 }
 
 /// The `VmHWM` line of a `/proc/<pid>/status` text, kB.
-fn vm_hwm_kb(status: &str) -> Option<u64> {
+pub(crate) fn vm_hwm_kb(status: &str) -> Option<u64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     line.split_whitespace().nth(1)?.parse().ok()
 }

@@ -13,6 +13,7 @@
 //!   of `greyhound-sim` (see `bench.rs`).
 
 mod bench;
+mod render_bench;
 
 use std::process::{Command, ExitCode};
 
@@ -38,7 +39,7 @@ fn main() -> ExitCode {
         Some("golden") => cargo(&["run", "--example", "write_golden", "--", "tests/golden/frame.png"]),
         Some("-h" | "--help") | None => {
             println!(
-                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] [--baseline EXE] [--skip-criterion]\n         criterion race_525 (unless --skip-criterion), a timed release race with files, batch throughput,\n         scaling and memory against the targets; with --baseline EXE (another greyhound-sim build) also\n         3 alternating rounds of the all-core batch of each build (median wall, races/s, CPU per race,\n         current/baseline) and, with valgrind on PATH, their instruction counts\n  golden regenerate the golden-image reference tests/golden/frame.png"
+                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] [--baseline EXE] [--skip-criterion]\n         criterion race_525 (unless --skip-criterion), a timed release race with files, the replay's frames/s\n         (PNG and --video at 1280x720), batch throughput,\n         scaling and memory against the targets; with --baseline EXE (another greyhound-sim build) also\n         3 alternating rounds of the all-core batch of each build (median wall, races/s, CPU per race,\n         current/baseline) and, with valgrind on PATH, their instruction counts\n  golden regenerate the golden-image reference tests/golden/frame.png"
             );
             Ok(())
         }

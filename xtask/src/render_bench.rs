@@ -1,0 +1,102 @@
+//! The replay part of `cargo xtask bench`: `greyhound-sim render DIR` of
+//! the default race at 1280×720, 50 fps, end to end (process start to
+//! exit), as PNGs and, with ffmpeg on PATH, as `--video` alone; frames/s
+//! against the replay issue's targets (>= 100 frames/s both, i.e. twice
+//! real time for the video) and the peak resident memory (< 200 MB).
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Frames/s target of both replays.
+const TARGET_FPS: f64 = 100.0;
+/// Frames per second of race time rendered.
+const FPS: f64 = 50.0;
+/// Peak memory target, MB.
+const TARGET_PEAK_MB: f64 = 200.0;
+
+/// One timed render: frames written, wall seconds, peak MB.
+struct RenderTiming {
+    frames: u64,
+    wall_s: f64,
+    peak_mb: f64,
+}
+
+fn timed_render(exe: &Path, dir: &Path, extra: &[&str]) -> Result<RenderTiming, String> {
+    let start = Instant::now();
+    let mut child = Command::new(exe)
+        .arg("render")
+        .arg(dir)
+        .args(["--size", "1280x720", "--fps", "50"])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak_kb = 0u64;
+    let status = loop {
+        if let Some(kb) = std::fs::read_to_string(&status_file)
+            .ok()
+            .and_then(|s| crate::bench::vm_hwm_kb(&s))
+        {
+            peak_kb = peak_kb.max(kb);
+        }
+        if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
+            break status;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let wall_s = start.elapsed().as_secs_f64();
+    let mut stdout = String::new();
+    if let Some(mut out) = child.stdout.take() {
+        std::io::Read::read_to_string(&mut out, &mut stdout).map_err(|e| e.to_string())?;
+    }
+    if !status.success() {
+        return Err(format!("render {extra:?} failed ({status})"));
+    }
+    // "1607 frames -> DIR/..."
+    let frames = stdout
+        .split_whitespace()
+        .next()
+        .and_then(|n| n.parse().ok())
+        .ok_or_else(|| format!("render {extra:?}: no frame count in `{stdout}`"))?;
+    Ok(RenderTiming {
+        frames,
+        wall_s,
+        peak_mb: peak_kb as f64 / 1024.0,
+    })
+}
+
+/// Races the default race into `dir` and times its replays.
+pub fn run(exe: &Path, dir: &Path) -> Result<(), String> {
+    let status = Command::new(exe)
+        .args(["race", "--force", "--no-plots", "--out"])
+        .arg(dir)
+        .stdout(Stdio::null())
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    if !status.success() {
+        return Err(format!("the race for the replay bench failed ({status})"));
+    }
+    let mut runs = vec![("PNG", &[][..])];
+    if crate::have("ffmpeg") {
+        runs.push(("--video", &["--video"][..]));
+    } else {
+        println!("xtask bench: ffmpeg is not on PATH: no video replay timed");
+    }
+    for (name, extra) in runs {
+        let t = timed_render(exe, dir, extra)?;
+        let rate = t.frames as f64 / t.wall_s;
+        let verdict = |ok: bool| if ok { "met" } else { "MISSED" };
+        println!(
+            "xtask bench: replay {name} 1280x720: {} frames in {:.2} s, {rate:.1} frames/s ({:.2}x real time at {FPS} fps; target >= {TARGET_FPS} frames/s): {}; peak {:.1} MB (target < {TARGET_PEAK_MB} MB): {}",
+            t.frames,
+            t.wall_s,
+            rate / FPS,
+            verdict(rate >= TARGET_FPS),
+            t.peak_mb,
+            verdict(t.peak_mb < TARGET_PEAK_MB)
+        );
+    }
+    Ok(())
+}
