@@ -27,8 +27,10 @@ pub enum PngCompression {
 /// The Debian package that provides `ffmpeg`.
 pub const FFMPEG_PACKAGE: &str = "ffmpeg";
 
-/// x264's preset: fast enough for twice real time at 1280×720 on 2 cores.
-pub const X264_PRESET: &str = "veryfast";
+/// x264's preset. `ultrafast` keeps `--video` above twice real time at
+/// 1280×720 on 2 busy cores (115-126 frames/s, 2.2 MB for the default
+/// race); `veryfast` made a 4× smaller file at 67-92 frames/s there.
+pub const X264_PRESET: &str = "ultrafast";
 
 /// Whether `ffmpeg` is on the PATH.
 pub fn have_ffmpeg() -> bool {
