@@ -33,27 +33,6 @@ struct Lane {
     n: f64,
     /// Distance run, m.
     distance: f64,
-    /// The inner edge of its room (m) and the runner making it, if any.
-    inside: (f64, Option<usize>),
-    /// The outer edge of its room (m) and the runner making it, if any.
-    outside: (f64, Option<usize>),
-}
-
-impl Lane {
-    /// Narrows this runner's room by `other`'s body, half width `half` (m).
-    fn bound_by(&mut self, other: &Lane, half: f64) {
-        if other.n <= self.n {
-            let edge = other.n + half;
-            if edge > self.inside.0 {
-                self.inside = (edge, Some(other.box_number));
-            }
-        } else {
-            let edge = other.n - half;
-            if edge < self.outside.0 {
-                self.outside = (edge, Some(other.box_number));
-            }
-        }
-    }
 }
 
 /// Finds the crowded runners and logs each new crowding episode.
@@ -76,37 +55,34 @@ pub fn detect_crowding(
             box_number: b.0,
             n: p.rail_offset,
             distance: p.distance,
-            inside: (0.0, None),
-            outside: (width, None),
         }),
         |l| (l.heat, l.box_number),
     );
     crowds.clear();
     let half = 0.5 * m.body_width;
-    // Each level pair narrows both rooms, visited once; every runner still
-    // meets the others in box order, so ties resolve as box order says.
-    field.each_heat_mut(|group| {
-        for i in 0..group.len() {
-            let (head, tail) = group.split_at_mut(i + 1);
-            let a = &mut head[i];
-            for b in tail {
-                if (b.distance - a.distance).abs() >= m.body_length {
-                    continue;
-                }
-                a.bound_by(b, half);
-                b.bound_by(a, half);
-            }
-        }
-    });
     for (h, b, p, running, mut cong) in &mut runners {
         if !running || p.finish_time.is_some() {
             continue;
         }
-        let lanes = field.heat(h.0);
-        let Ok(at) = lanes.binary_search_by_key(&b.0, |l| l.box_number) else {
-            continue;
-        };
-        let Lane { inside, outside, .. } = lanes[at];
+        // The edges of the room: (edge, the runner making it).
+        let mut inside = (0.0_f64, None);
+        let mut outside = (width, None);
+        for o in field.heat(h.0) {
+            if o.box_number == b.0 || (o.distance - p.distance).abs() >= m.body_length {
+                continue;
+            }
+            if o.n <= p.rail_offset {
+                let edge = o.n + half;
+                if edge > inside.0 {
+                    inside = (edge, Some(o.box_number));
+                }
+            } else {
+                let edge = o.n - half;
+                if edge < outside.0 {
+                    outside = (edge, Some(o.box_number));
+                }
+            }
+        }
         let room = outside.0 - inside.0;
         let needed = m.body_width;
         if room >= needed {

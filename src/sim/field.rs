@@ -100,16 +100,6 @@ impl<T> ByHeat<T> {
     }
 }
 
-impl<T> ByHeat<T> {
-    /// Calls `f` on every heat's entries, in heat order, to update them in
-    /// place (heats without runners skipped).
-    pub fn each_heat_mut(&mut self, mut f: impl FnMut(&mut [T])) {
-        for r in self.ranges.iter().filter(|r| !r.is_empty()) {
-            f(&mut self.entries[r.clone()]);
-        }
-    }
-}
-
 /// The slot of heat `heat` in a per-heat list, grown with `empty` as
 /// needed (heats are small indices, so a list beats a map).
 pub fn heat_slot<T: Clone>(list: &mut Vec<T>, heat: usize, empty: T) -> &mut T {
