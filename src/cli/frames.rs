@@ -19,7 +19,7 @@ pub struct FrameArgs {
     /// Frame size in pixels, WIDTHxHEIGHT (each 16..=8192).
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     pub size: (u32, u32),
-    /// Camera: `overview` (the whole track) or `follow` (the pack, ~60 m across).
+    /// Camera: `overview` (the whole track), `follow` (the field's centroid, 60 m across) or `pack` (the field's bounding box with an 8 m margin, 36-160 m across).
     #[arg(long, value_enum, default_value_t = CameraArg::Overview)]
     pub camera: CameraArg,
     /// PNG compression: `fast` (a few ms a frame) or `best` (smaller files, several times slower).
@@ -32,8 +32,10 @@ pub struct FrameArgs {
 pub enum CameraArg {
     /// The whole track.
     Overview,
-    /// Follow the pack.
+    /// Follow the field's centroid, 60 m across.
     Follow,
+    /// Zoom to the field's bounding box.
+    Pack,
 }
 
 /// PNG compression on the command line.
@@ -91,6 +93,7 @@ impl FrameArgs {
             camera: match self.camera {
                 CameraArg::Overview => CameraKind::Overview,
                 CameraArg::Follow => CameraKind::Follow,
+                CameraArg::Pack => CameraKind::Pack,
             },
             pngs,
             video,

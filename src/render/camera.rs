@@ -1,7 +1,11 @@
 //! Cameras: `overview` fits the whole track in the frame; `follow` tracks
-//! the pack's centroid with a view about 60 m across, smoothed by a
-//! critically damped spring so it never jumps.
+//! the field's centroid with a view 60 m across; `pack` frames the field's
+//! bounding box with a margin ([`PACK_MARGIN`]), between
+//! [`PACK_MIN_WIDTH`] and [`PACK_MAX_WIDTH`] across. The moving cameras'
+//! centre (and the pack's width) follow critically damped springs, so the
+//! view never jumps.
 
+use super::renderer::Backdrop;
 use glam::DVec2;
 
 /// Which camera.
@@ -9,8 +13,10 @@ use glam::DVec2;
 pub enum CameraKind {
     /// The whole track.
     Overview,
-    /// The pack, ~60 m across.
+    /// The field's centroid, 60 m across.
     Follow,
+    /// The field's bounding box with a margin.
+    Pack,
 }
 
 /// A view rectangle in world metres.
@@ -46,12 +52,55 @@ impl View {
     pub fn top_left(&self) -> DVec2 {
         self.centre + DVec2::new(-self.half_extent.x, self.half_extent.y)
     }
+    /// The world point (m) at pixel `px` (x right, y down from the frame's
+    /// top-left corner; pixel `(i, j)` covers `[i, i+1] × [j, j+1]`).
+    pub fn world_of_px(&self, px: DVec2) -> DVec2 {
+        let size = self.pixel_size();
+        self.top_left() + self.right() * (px.x * size) - self.up() * (px.y * size)
+    }
+    /// The pixel position of world point `p` (m); the inverse of
+    /// [`View::world_of_px`].
+    pub fn px_of_world(&self, p: DVec2) -> DVec2 {
+        let d = (p - self.top_left()) / self.pixel_size();
+        DVec2::new(d.dot(self.right()), -d.dot(self.up()))
+    }
+    /// Frame width and height, px.
+    pub fn frame_px(&self) -> DVec2 {
+        DVec2::new(f64::from(self.pixels.0), f64::from(self.pixels.1))
+    }
 }
 
 /// Width of the follow view, m.
 pub const FOLLOW_WIDTH: f64 = 60.0;
-/// Natural period of the follow spring, s.
+/// Natural period of the cameras' springs, s.
 const FOLLOW_PERIOD: f64 = 1.5;
+/// Farthest the moving cameras aim ahead of the field, m (a field at
+/// 20 m/s needs 9.5 m).
+const LEAD_MAX: f64 = 12.0;
+/// A target moving faster than this jumped (m/s): no runner is as fast.
+const FIELD_SPEED_MAX: f64 = 30.0;
+/// Margin round the field's bounding box in the pack view, m.
+pub const PACK_MARGIN: f64 = 8.0;
+/// Narrowest pack view, m (a field of one runner, or a tight bunch).
+pub const PACK_MIN_WIDTH: f64 = 36.0;
+/// Widest pack view, m (beyond it the overview shows more).
+pub const PACK_MAX_WIDTH: f64 = 160.0;
+
+/// A critically damped spring of natural period [`FOLLOW_PERIOD`]: `value`
+/// toward `target` over `dt` s, stepped exactly (with `e = x − target`,
+/// `e(t) = (e₀ + (v₀ + ω e₀) t) e^{−ωt}`), so it stays stable at any frame
+/// rate, 1 fps included.
+fn spring<T>(value: T, velocity: &mut T, target: T, dt: f64) -> T
+where
+    T: Copy + std::ops::Sub<Output = T> + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
+    let w = std::f64::consts::TAU / FOLLOW_PERIOD;
+    let e0 = value - target;
+    let b = *velocity + e0 * w;
+    let decay = (-w * dt).exp();
+    *velocity = (*velocity + b * (-w * dt)) * decay;
+    target + (e0 + b * dt) * decay
+}
 
 /// A camera that produces one view per frame.
 #[derive(Debug, Clone)]
@@ -61,6 +110,11 @@ pub struct Camera {
     bounds: (DVec2, DVec2),
     centre: Option<DVec2>,
     velocity: DVec2,
+    /// The pack view's width, m, and its rate, m/s.
+    width: f64,
+    width_rate: f64,
+    /// The previous frame's target, m.
+    last_target: Option<DVec2>,
 }
 
 impl Camera {
@@ -73,17 +127,19 @@ impl Camera {
             bounds,
             centre: None,
             velocity: DVec2::ZERO,
+            width: FOLLOW_WIDTH,
+            width_rate: 0.0,
+            last_target: None,
         }
+    }
+
+    /// Which camera this is.
+    pub fn kind(&self) -> CameraKind {
+        self.kind
     }
 
     fn aspect(&self) -> f64 {
         f64::from(self.pixels.0) / f64::from(self.pixels.1)
-    }
-
-    /// The one view of a camera that does not move (the overview), so the
-    /// renderer can draw the static track once.
-    pub fn fixed_view(&self) -> Option<View> {
-        (self.kind == CameraKind::Overview).then(|| self.overview())
     }
 
     fn overview(&self) -> View {
@@ -106,31 +162,84 @@ impl Camera {
         }
     }
 
-    /// The view for the next frame, `dt` s after the previous one, looking
-    /// at the pack centroid `target` (m).
-    pub fn view(&mut self, target: DVec2, dt: f64) -> View {
+    /// The view for the next frame, `dt` s after the previous one, of the
+    /// runners still standing at `field` (m; the whole field when none is).
+    pub fn view(&mut self, field: &[DVec2], dt: f64) -> View {
         let aspect = self.aspect();
-        match self.kind {
-            CameraKind::Overview => self.overview(),
+        let (target, width) = match self.kind {
+            CameraKind::Overview => return self.overview(),
             CameraKind::Follow => {
-                let centre = match self.centre {
-                    None => target,
-                    Some(c) => {
-                        // Critically damped spring toward the target.
-                        let w = std::f64::consts::TAU / FOLLOW_PERIOD;
-                        let accel = w * w * (target - c) - 2.0 * w * self.velocity;
-                        self.velocity += accel * dt;
-                        c + self.velocity * dt
-                    }
-                };
-                self.centre = Some(centre);
-                let half = DVec2::new(0.5 * FOLLOW_WIDTH, 0.5 * FOLLOW_WIDTH / aspect);
-                View {
-                    centre,
-                    half_extent: half,
-                    pixels: self.pixels,
+                let centroid = field.iter().sum::<DVec2>() / field.len().max(1) as f64;
+                (centroid, FOLLOW_WIDTH)
+            }
+            CameraKind::Pack => {
+                let lo = field.iter().copied().reduce(DVec2::min).unwrap_or(DVec2::ZERO);
+                let hi = field.iter().copied().reduce(DVec2::max).unwrap_or(DVec2::ZERO);
+                let span = hi - lo + DVec2::splat(2.0 * PACK_MARGIN);
+                // Wide enough for the box's width and, at the frame's
+                // aspect, its height.
+                let width = span.x.max(span.y * aspect).clamp(PACK_MIN_WIDTH, PACK_MAX_WIDTH);
+                (0.5 * (lo + hi), width)
+            }
+        };
+        // A spring chasing a target that moves at `v` trails it by
+        // `2v/ω`: aim that far ahead (the target's own velocity from the
+        // last frame, the lead at most LEAD_MAX, so a jump of the target,
+        // e.g. a runner falling out of the field, is not thrown forward).
+        let lead = match self.last_target {
+            Some(last) if dt > 0.0 => {
+                let w = std::f64::consts::TAU / FOLLOW_PERIOD;
+                let v = (target - last) / dt;
+                // Faster than any runner: the target jumped, no lead.
+                if v.length() > FIELD_SPEED_MAX {
+                    DVec2::ZERO
+                } else {
+                    (v * (2.0 / w)).clamp_length_max(LEAD_MAX)
                 }
             }
+            _ => DVec2::ZERO,
+        };
+        self.last_target = Some(target);
+        let centre = match self.centre {
+            None => {
+                self.width = width;
+                target
+            }
+            Some(c) => {
+                self.width = spring(self.width, &mut self.width_rate, width, dt);
+                spring(c, &mut self.velocity, target + lead, dt)
+            }
+        };
+        self.centre = Some(centre);
+        View {
+            centre,
+            half_extent: DVec2::new(0.5 * self.width, 0.5 * self.width / aspect),
+            pixels: self.pixels,
+        }
+    }
+
+    /// What the renderer draws the track as: one fixed view, or a picture
+    /// of the whole track (its bounds with a 2 m margin) at the follow
+    /// view's scale. The pack view, which zooms in closer, magnifies it
+    /// (up to 60/36 = 1.7× at its narrowest) rather than hold a picture
+    /// 2.8 times the size.
+    pub fn backdrop(&self) -> Backdrop {
+        let (lo, hi) = self.bounds;
+        let margin = DVec2::splat(2.0);
+        let bounds = (lo - margin, hi + margin);
+        let px_per_m = f64::from(self.pixels.0) / FOLLOW_WIDTH;
+        match self.kind {
+            CameraKind::Overview => Backdrop::Fixed(self.overview()),
+            CameraKind::Follow => Backdrop::Moving {
+                bounds,
+                px_per_m,
+                same_scale: true,
+            },
+            CameraKind::Pack => Backdrop::Moving {
+                bounds,
+                px_per_m,
+                same_scale: false,
+            },
         }
     }
 }
@@ -149,20 +258,54 @@ mod tests {
             (DVec2::splat(-100.0), DVec2::splat(100.0)),
         );
         let dt = 0.02;
-        let first = cam.view(DVec2::ZERO, dt);
+        let first = cam.view(&[DVec2::ZERO], dt);
         assert_eq!(first.centre, DVec2::ZERO);
         assert!((2.0 * first.half_extent.x - FOLLOW_WIDTH).abs() < 1e-9);
         let target = DVec2::new(20.0, 0.0);
         let mut last = first.centre;
         let mut max_step: f64 = 0.0;
         for _ in 0..250 {
-            let v = cam.view(target, dt);
+            let v = cam.view(&[target], dt);
             max_step = max_step.max(v.centre.distance(last));
             last = v.centre;
         }
         // Never more than 1 m per frame (50 m/s), no overshoot, settled after 5 s.
         assert!(max_step < 1.0, "step {max_step}");
         assert!(last.x <= 20.0 + 1e-6 && (last.x - 20.0).abs() < 0.05, "{last}");
+        // At 1 frame a second (ω·dt = 4.2, where Euler steps diverge) the
+        // spring, stepped exactly, stays with a field running 18 m/s.
+        let mut slow = Camera::new(
+            CameraKind::Follow,
+            (1280, 720),
+            (DVec2::splat(-1000.0), DVec2::splat(1000.0)),
+        );
+        let gaps: Vec<f64> = (0..30)
+            .map(|i| {
+                let target = DVec2::new(18.0 * i as f64, 0.0);
+                slow.view(&[target], 1.0).centre.distance(target)
+            })
+            .collect();
+        assert!(gaps[5..].iter().all(|g| *g < 10.0), "{gaps:?}");
+    }
+
+    #[test]
+    fn follow_keeps_up_with_a_field_running_at_race_speed() {
+        let mut cam = Camera::new(
+            CameraKind::Follow,
+            (1280, 720),
+            (DVec2::splat(-500.0), DVec2::splat(500.0)),
+        );
+        let (dt, v) = (0.02, DVec2::new(18.0, 4.0));
+        let mut worst: f64 = 0.0;
+        for i in 0..400 {
+            let target = v * (i as f64 * dt);
+            let c = cam.view(&[target], dt).centre;
+            if i > 150 {
+                worst = worst.max(c.distance(target));
+            }
+        }
+        // Without the lead it would trail by 2v/ω = 8.8 m.
+        assert!(worst < 0.5, "{worst} m behind");
     }
 
     #[test]
@@ -172,8 +315,47 @@ mod tests {
             (1280, 720),
             (DVec2::new(-100.0, -60.0), DVec2::new(100.0, 60.0)),
         );
-        let v = cam.view(DVec2::ZERO, 0.02);
+        let v = cam.view(&[DVec2::ZERO], 0.02);
         assert!(v.half_extent.x >= 100.0 && v.half_extent.y >= 60.0);
         assert!((v.half_extent.x / v.half_extent.y - 1280.0 / 720.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn pack_frames_the_field_with_its_margin_and_eases_its_zoom() {
+        let mut cam = Camera::new(
+            CameraKind::Pack,
+            (1280, 720),
+            (DVec2::splat(-200.0), DVec2::splat(200.0)),
+        );
+        // A field strung out over 40 m along x, 6 m across.
+        let field: Vec<DVec2> = (0..8)
+            .map(|i| DVec2::new(5.0 * i as f64, (i % 3) as f64 * 3.0))
+            .collect();
+        let v = cam.view(&field, 0.02);
+        assert_eq!(v.centre, DVec2::new(17.5, 3.0));
+        assert!((2.0 * v.half_extent.x - (35.0 + 2.0 * PACK_MARGIN)).abs() < 1e-9);
+        // Every runner inside, at least the margin from the frame's edge.
+        for p in &field {
+            let d = (*p - v.centre).abs();
+            assert!(d.x <= v.half_extent.x - PACK_MARGIN + 1e-9 && d.y <= v.half_extent.y - 1.0);
+        }
+        // The field closes up to one point: the view narrows smoothly to
+        // the narrowest width, never by more than 2 % a frame.
+        let bunch = [DVec2::new(17.5, 3.0)];
+        let mut last = 2.0 * v.half_extent.x;
+        for _ in 0..400 {
+            let w = 2.0 * cam.view(&bunch, 0.02).half_extent.x;
+            assert!(w <= last + 1e-9 && last - w < 0.02 * last, "{last} -> {w}");
+            last = w;
+        }
+        assert!((last - PACK_MIN_WIDTH).abs() < 0.05, "{last}");
+        // A strung-out field wider than the widest view is cut to it.
+        let spread = [DVec2::new(-150.0, 0.0), DVec2::new(150.0, 0.0)];
+        let mut wide = Camera::new(
+            CameraKind::Pack,
+            (1280, 720),
+            (DVec2::splat(-200.0), DVec2::splat(200.0)),
+        );
+        assert_eq!(2.0 * wide.view(&spread, 0.02).half_extent.x, PACK_MAX_WIDTH);
     }
 }

@@ -10,7 +10,8 @@ use super::frames_folder::clear_frames;
 use super::marks::{EventMark, MARK_SECONDS};
 use super::mesh::Mesh;
 use super::renderer::FrameRenderer;
-use super::scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
+use super::scene::{FrameState, RunnerPose, Scene, frame_mesh, track_mesh};
+use super::standings::Standings;
 use crate::error::{InputError, SimError};
 use crate::output::OutputDir;
 use crate::scenario::Scenario;
@@ -20,7 +21,6 @@ use glam::DVec2;
 use std::collections::VecDeque;
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
@@ -81,16 +81,18 @@ impl Drop for Replay {
 pub struct Replay {
     renderer: FrameRenderer,
     camera: Camera,
-    layout: Arc<RaceLayout>,
-    rugs: Rugs,
+    scene: Scene,
+    standings: Standings,
+    /// Trail length, s.
+    trail_seconds: f64,
     options: RenderOptions,
     previous: Option<(f64, Vec<RunnerPose>, DVec2)>,
     next_frame: u64,
     /// No frame at or past this index: the race's own length bounds them.
     frame_limit: u64,
     trails: Vec<VecDeque<(f64, DVec2)>>,
-    /// Events still marked: kind, position (m), time (s).
-    events: Vec<(EventKind, DVec2, f64)>,
+    /// Events still marked, each with its time (s).
+    events: Vec<(EventMark, f64)>,
     /// Whether each runner has fallen (box order).
     fallen: Vec<bool>,
     /// The picture of the frame being drawn, reused from frame to frame.
@@ -122,22 +124,20 @@ impl Replay {
             .into());
         }
         let track = Track::new(&scenario.track);
-        let layout = Arc::new(RaceLayout::new(
-            &track,
-            scenario.race.distance,
-            &scenario.boxes,
-            &scenario.lure,
-        ));
+        let layout = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
         let frames_dir = out.path().join("frames");
         clear_frames(&frames_dir, &out.path().join("race.mp4"), options.pngs)?;
         let (lo, hi) = track.rails().bounds();
         let camera = Camera::new(options.camera, options.size, (lo, hi));
+        let scene = Scene::new(&track, layout, &scenario.render, options.size.1, options.camera);
         let renderer = FrameRenderer::new(
             options.size.0,
             options.size.1,
-            &track_mesh(&track, &layout),
-            camera.fixed_view().as_ref(),
+            &track_mesh(&track, &scene.layout),
+            &camera.backdrop(),
+            &scene.atlas,
         )?;
+        let standings = Standings::new(&track, &scene.layout, scenario.model.body_length);
         let mut missing_ffmpeg = false;
         let mut video_path = None;
         let ffmpeg = if options.video {
@@ -174,8 +174,9 @@ impl Replay {
         Ok(Self {
             renderer,
             camera,
-            layout,
-            rugs: Rugs::new(&scenario.render),
+            scene,
+            standings,
+            trail_seconds: scenario.render.trail_seconds,
             options,
             previous: None,
             next_frame: 0,
@@ -212,7 +213,13 @@ impl Replay {
             self.fallen.resize(runners.len(), false);
         }
         for e in new_events {
-            self.events.push((e.kind, e.position, time));
+            let mark = EventMark {
+                kind: e.kind,
+                position: e.position,
+                age: 0.0,
+                boxes: (e.box_a, e.box_b),
+            };
+            self.events.push((mark, time));
             if e.kind == EventKind::Fall
                 && let Some(fallen) = self.fallen.get_mut(e.box_a.wrapping_sub(1))
             {
@@ -261,16 +268,28 @@ impl Replay {
         if self.trails.len() != runners.len() {
             self.trails = vec![VecDeque::new(); runners.len()];
         }
-        let keep = self.rugs.trail_seconds;
+        let keep = self.trail_seconds;
         for (trail, pose) in self.trails.iter_mut().zip(&runners) {
             trail.push_back((time, pose.position));
             while trail.front().is_some_and(|(t, _)| *t < time - keep) {
                 trail.pop_front();
             }
         }
-        self.events.retain(|(.., t)| time - t <= MARK_SECONDS);
-        let centroid = runners.iter().map(|r| r.position).sum::<DVec2>() / runners.len().max(1) as f64;
-        let view = self.camera.view(centroid, 1.0 / f64::from(self.options.fps));
+        self.events.retain(|(_, t)| time - t <= MARK_SECONDS);
+        // The moving cameras look at the runners still standing.
+        let mut field: Vec<DVec2> = runners
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !self.fallen.get(*i).copied().unwrap_or(false))
+            .map(|(_, r)| r.position)
+            .collect();
+        if field.is_empty() {
+            field.extend(runners.iter().map(|r| r.position));
+        }
+        let view = self
+            .renderer
+            .snap(self.camera.view(&field, 1.0 / f64::from(self.options.fps)));
+        let board = self.standings.update(time, &runners, &self.fallen);
         // The frame's picture, refilled in place (its lists keep their
         // allocations from frame to frame).
         let state = &mut self.state;
@@ -283,19 +302,17 @@ impl Replay {
             drawn.extend(trail.iter().map(|(_, p)| *p));
         }
         state.fallen.clone_from(&self.fallen);
+        state.board.clone_from(board);
         // A tick's events reach the frames interpolated up to it (less
         // than a tick early): they show there as new (age 0), and a
         // fallen runner greys on the same frame as its fall's mark.
         state.marks.clear();
-        state
-            .marks
-            .extend(self.events.iter().map(|&(kind, position, t)| EventMark {
-                kind,
-                position,
-                age: (time - t).max(0.0),
-            }));
+        state.marks.extend(self.events.iter().map(|&(mark, t)| EventMark {
+            age: (time - t).max(0.0),
+            ..mark
+        }));
         self.mesh.clear();
-        frame_mesh(&mut self.mesh, &self.state, &self.layout, &self.rugs, &view);
+        frame_mesh(&mut self.mesh, &self.state, &self.scene, &view);
         let index = self.next_frame;
         self.next_frame += 1;
         while let Ok(buffer) = self.encoder.recycle.try_recv() {

@@ -1,14 +1,15 @@
 //! A fixed race state for the golden-image test: the default track, eight
 //! runners at fixed places on the first bend with trails (box 6 fallen),
-//! the lure and one mark of each congestion kind, seen by the overview
-//! camera. Used by `tests/render.rs` and
+//! the lure, one mark of each congestion kind with its label, the board
+//! with a split and the heads-up line, seen by the overview camera. Used by `tests/render.rs` and
 //! regenerated only by `cargo xtask golden`.
 
 use super::camera::{Camera, CameraKind};
 use super::marks::EventMark;
 use super::mesh::Mesh;
 use super::renderer::FrameRenderer;
-use super::scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
+use super::scene::{FrameState, RunnerPose, Scene, frame_mesh, track_mesh};
+use super::standings::{Split, Standings};
 use crate::error::SimError;
 use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
 use crate::sim::components::EventKind;
@@ -16,7 +17,7 @@ use crate::track::{RaceLayout, Track, TrackCoord};
 use glam::DVec2;
 
 /// Size of the golden frame, px (width not a multiple of 64 on purpose).
-pub const GOLDEN_SIZE: (u32, u32) = (300, 170);
+pub const GOLDEN_SIZE: (u32, u32) = (648, 366);
 
 /// Renders the golden frame: tight RGBA8 rows, top first.
 pub fn golden_frame() -> Result<Vec<u8>, SimError> {
@@ -49,7 +50,7 @@ pub fn golden_frame() -> Result<Vec<u8>, SimError> {
                 .collect()
         })
         .collect();
-    let state = FrameState {
+    let mut state = FrameState {
         time: 6.5,
         lure: line.to_world(TrackCoord { s: 132.0, n: -0.3 }),
         fallen: (1..=8).map(|b| b == 6).collect(),
@@ -66,22 +67,35 @@ pub fn golden_frame() -> Result<Vec<u8>, SimError> {
             kind,
             position: runners[i].position,
             age,
+            boxes: (i + 1, (kind == EventKind::Bump).then_some(i + 2)),
         })
         .collect(),
+        board: Default::default(),
         runners,
         trails,
     };
+    // The board as it stands, with the first split (box 1, the leader).
+    let mut standings = Standings::new(&track, &layout, scenario.model.body_length);
+    let mut board = standings.update(state.time, &state.runners, &state.fallen).clone();
+    board.splits.push(Split {
+        name: "First bend",
+        time: 5.41,
+        box_number: 1,
+    });
+    state.board = board;
     let (lo, hi) = track.rails().bounds();
     let mut camera = Camera::new(CameraKind::Overview, GOLDEN_SIZE, (lo, hi));
-    let view = camera.view(DVec2::ZERO, 0.02);
+    let view = camera.view(&[], 0.02);
+    let scene = Scene::new(&track, layout, &scenario.render, GOLDEN_SIZE.1, CameraKind::Overview);
     let mut renderer = FrameRenderer::new(
         GOLDEN_SIZE.0,
         GOLDEN_SIZE.1,
-        &track_mesh(&track, &layout),
-        camera.fixed_view().as_ref(),
+        &track_mesh(&track, &scene.layout),
+        &camera.backdrop(),
+        &scene.atlas,
     )?;
     let mut mesh = Mesh::default();
-    frame_mesh(&mut mesh, &state, &layout, &Rugs::new(&scenario.render), &view);
+    frame_mesh(&mut mesh, &state, &scene, &view);
     renderer.submit(&view, &mesh)?;
     renderer
         .flush()?

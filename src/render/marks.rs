@@ -1,7 +1,8 @@
 //! The replay's congestion marks: where each event happened, a shape per
 //! kind (a ring for a bump, a triangle for a check, brackets for a crowd,
 //! a cross for a fall) in the kind's colour, fading out over
-//! [`MARK_SECONDS`]. The colours are shared with `congestion.png`, so a
+//! [`MARK_SECONDS`], with a short label ([`EventMark::label`], placed by
+//! [`super::labels`]). The colours are shared with `congestion.png`, so a
 //! kind reads the same in the plot and in the replay.
 
 use super::camera::View;
@@ -38,11 +39,29 @@ pub struct EventMark {
     pub position: DVec2,
     /// Time since it happened, s (0 to [`MARK_SECONDS`]).
     pub age: f64,
+    /// The runner it happened to and the other one of a bump or a crowd.
+    pub boxes: (usize, Option<usize>),
+}
+
+impl EventMark {
+    /// The mark's short label: the kind and the runners, `Bump 2–5`.
+    pub fn label(&self) -> String {
+        let name = match self.kind {
+            EventKind::Bump => "Bump",
+            EventKind::Check => "Check",
+            EventKind::Crowd => "Crowd",
+            EventKind::Fall => "Fall",
+        };
+        match self.boxes {
+            (a, Some(b)) if self.kind == EventKind::Bump => format!("{name} {a}–{b}"),
+            (a, _) => format!("{name} {a}"),
+        }
+    }
 }
 
 /// Opacity of a mark `age` s old: near full for most of its life, then
 /// fading, gone at [`MARK_SECONDS`].
-fn opacity(age: f64) -> f32 {
+pub(super) fn opacity(age: f64) -> f32 {
     let f = (age / MARK_SECONDS).clamp(0.0, 1.0);
     (1.0 - f * f) as f32
 }
@@ -118,6 +137,7 @@ mod tests {
                     kind,
                     position: at,
                     age: 0.0,
+                    boxes: (1, None),
                 },
                 &view(),
             );
@@ -155,7 +175,18 @@ mod tests {
             kind: EventKind::Fall,
             position: DVec2::ZERO,
             age: 0.0,
+            boxes: (4, None),
         };
+        assert_eq!(mark.label(), "Fall 4");
+        assert_eq!(
+            EventMark {
+                kind: EventKind::Bump,
+                boxes: (2, Some(5)),
+                ..mark
+            }
+            .label(),
+            "Bump 2–5"
+        );
         draw_mark(&mut m, &mark, &small);
         let reach = m
             .vertices

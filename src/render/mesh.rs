@@ -1,5 +1,8 @@
 //! CPU tessellation of flat 2D shapes into coloured triangles (world
-//! metres, straight-alpha RGBA), for the shape shader.
+//! metres, straight-alpha RGBA), for the shape shader. Every vertex also
+//! carries a texture coordinate: flat shapes point at the atlas's solid
+//! white block ([`SOLID_UV`]), text glyphs at their coverage, and a moving
+//! view's track picture at its own texture.
 
 use bytemuck::{Pod, Zeroable};
 use glam::DVec2;
@@ -12,7 +15,14 @@ pub struct Vertex {
     pub position: [f32; 2],
     /// RGBA, 0-1.
     pub colour: [f32; 4],
+    /// Texture coordinate (0-1 across the bound texture); the colour is
+    /// multiplied by the texel there.
+    pub uv: [f32; 2],
 }
+
+/// Where flat shapes sample the text atlas: the middle of its solid white
+/// block (see [`super::text::Atlas`]), so they keep their own colour.
+pub const SOLID_UV: [f32; 2] = super::text::solid_uv();
 
 /// RGBA colour, 0-1.
 pub type Rgba = [f32; 4];
@@ -38,6 +48,7 @@ fn v(p: DVec2, colour: Rgba) -> Vertex {
     Vertex {
         position: [p.x as f32, p.y as f32],
         colour,
+        uv: SOLID_UV,
     }
 }
 
@@ -62,6 +73,23 @@ impl Mesh {
     pub fn quad_shaded(&mut self, p: [DVec2; 4], c: [Rgba; 4]) {
         self.vertices.extend([v(p[0], c[0]), v(p[1], c[1]), v(p[2], c[2])]);
         self.vertices.extend([v(p[0], c[0]), v(p[2], c[2]), v(p[3], c[3])]);
+    }
+
+    /// An axis-aligned textured rectangle: world corners `lo` (bottom
+    /// left) and `hi` (top right), texture corners `uv_lo` (at `lo`'s top
+    /// left in texture space, v down) to `uv_hi`, tinted `colour`.
+    pub fn textured_rect(&mut self, lo: DVec2, hi: DVec2, uv_lo: [f32; 2], uv_hi: [f32; 2], colour: Rgba) {
+        let corner = |x: f64, y: f64, u: f32, w: f32| Vertex {
+            position: [x as f32, y as f32],
+            colour,
+            uv: [u, w],
+        };
+        // Texture v runs down the screen, world y up.
+        let tl = corner(lo.x, hi.y, uv_lo[0], uv_lo[1]);
+        let tr = corner(hi.x, hi.y, uv_hi[0], uv_lo[1]);
+        let br = corner(hi.x, lo.y, uv_hi[0], uv_hi[1]);
+        let bl = corner(lo.x, lo.y, uv_lo[0], uv_hi[1]);
+        self.vertices.extend([tl, tr, br, tl, br, bl]);
     }
 
     /// A line segment of width `w` (m).

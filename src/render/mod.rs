@@ -9,28 +9,33 @@
 
 mod camera;
 mod encode;
-mod font;
 mod frames;
 mod frames_folder;
 mod golden;
 mod gpu;
+mod labels;
 mod marks;
 mod mesh;
+mod overlay;
 mod pipeline;
 mod renderer;
 mod replay_files;
 mod scene;
+mod standings;
+mod text;
 
-pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, View};
+pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, PACK_MARGIN, PACK_MAX_WIDTH, PACK_MIN_WIDTH, View};
 pub use encode::{FFMPEG_PACKAGE, PngCompression, X264_PRESET, have_ffmpeg};
 pub use frames::{RenderOptions, Replay};
 pub use golden::{GOLDEN_SIZE, golden_frame};
 pub use gpu::{ADAPTER_PACKAGES, Gpu, gpu};
 pub use marks::{EventMark, MARK_SECONDS, event_colour};
 pub use mesh::{Mesh, Vertex};
-pub use renderer::{FrameRenderer, padded_row_bytes, unpad_rows};
+pub use renderer::{Backdrop, FrameRenderer, PICTURE_MAX_SIDE, padded_row_bytes, unpad_rows};
 pub use replay_files::replay_folder;
-pub use scene::{FrameState, Rugs, RunnerPose, frame_mesh, track_mesh};
+pub use scene::{FrameState, Rugs, RunnerPose, Scene, frame_mesh, track_mesh};
+pub use standings::{Board, BoardRow, RowStatus, Split, Standings};
+pub use text::{ATLAS_SIDE, Atlas, GlyphBox, TextSize};
 
 use crate::error::SimError;
 use crate::sim::{Recorder, TickSnapshot};

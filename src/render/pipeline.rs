@@ -1,5 +1,6 @@
-//! The shape shader's render pipelines (one per sample count) and the
-//! camera uniform they read.
+//! The shape shader's render pipelines (one per sample count), the camera
+//! uniform they read (group 0) and the picture they sample (group 1: the
+//! text atlas, or a moving view's track picture), with one linear sampler.
 
 use super::mesh::Vertex;
 
@@ -18,6 +19,9 @@ pub(super) struct Pipelines {
     pub msaa: wgpu::RenderPipeline,
     /// Drawing into a single-sampled target.
     pub single: wgpu::RenderPipeline,
+    /// Layout of a picture's bind group (group 1).
+    picture_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
 }
 
 impl Pipelines {
@@ -54,16 +58,43 @@ impl Pipelines {
                 resource: camera.as_entire_binding(),
             }],
         });
+        let picture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("picture"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("picture"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("shapes"),
-            bind_group_layouts: &[Some(&layout)],
+            bind_group_layouts: &[Some(&layout), Some(&picture_layout)],
             immediate_size: 0,
         });
         let pipeline = |samples: u32| {
             let vertex_layout = wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<Vertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4],
+                attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4, 2 => Float32x2],
             };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("shapes"),
@@ -99,6 +130,27 @@ impl Pipelines {
             bind_group,
             msaa: pipeline(msaa_samples),
             single: pipeline(1),
+            picture_layout,
+            sampler,
         }
+    }
+
+    /// The group-1 bind group sampling `texture` (RGBA8, not multisampled).
+    pub fn picture(&self, device: &wgpu::Device, texture: &wgpu::Texture) -> wgpu::BindGroup {
+        let view = texture.create_view(&Default::default());
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("picture"),
+            layout: &self.picture_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        })
     }
 }

@@ -1,13 +1,19 @@
 //! What a frame shows, as triangles: the static track (surface shaded by
 //! camber, rail, fence, finish post, 50 m marks) built once, and per frame
-//! the boxes (until they open), the lure, the runners with their rugs,
-//! numbers and trails (a fallen runner greyed), the congestion marks
-//! ([`super::marks`]) and the heads-up text.
+//! the boxes (until they open), the lure, each runner as a body along its
+//! heading in its rug (a fallen runner greyed) with its trail, the
+//! congestion marks ([`super::marks`]), the runners' number tags and the
+//! incidents' labels ([`super::labels`]), and the broadcast panels
+//! ([`super::overlay`]: heads-up line, running-order board, the moving
+//! cameras' map).
 
-use super::camera::View;
-use super::font::{GLYPH, draw_text, text_cells};
-use super::marks::{EventMark, draw_mark};
+use super::camera::{CameraKind, View};
+use super::labels::{Placer, PxRect, tag};
+use super::marks::{EventMark, draw_mark, opacity};
 use super::mesh::{Mesh, Rgba, rgb};
+use super::overlay::{MiniTrack, board, heads_up, minimap};
+use super::standings::Board;
+use super::text::Atlas;
 use crate::scenario::{RenderSpec, RugPattern, parse_colour};
 use crate::track::{RaceLayout, RailKind, Track, TrackCoord};
 use glam::DVec2;
@@ -45,6 +51,38 @@ pub struct FrameState {
     pub fallen: Vec<bool>,
     /// Congestion events to mark (every kind), oldest first.
     pub marks: Vec<EventMark>,
+    /// The running order, splits and distance to go.
+    pub board: Board,
+}
+
+/// What every frame of one replay shares: the race's layout, the rugs,
+/// the text atlas, the map (moving cameras) and where the board goes.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// Start, finish and boxes.
+    pub layout: RaceLayout,
+    /// Rug colours.
+    pub rugs: Rugs,
+    /// The text's glyphs.
+    pub atlas: Atlas,
+    /// The track's map, drawn by the moving cameras.
+    pub minimap: Option<MiniTrack>,
+    /// The board centred (the overview's infield) or in the corner.
+    pub board_centred: bool,
+}
+
+impl Scene {
+    /// For frames `frame_height` px high of `track` through `camera`.
+    pub fn new(track: &Track, layout: RaceLayout, render: &RenderSpec, frame_height: u32, camera: CameraKind) -> Self {
+        let overview = camera == CameraKind::Overview;
+        Self {
+            layout,
+            rugs: Rugs::new(render),
+            atlas: Atlas::new(frame_height),
+            minimap: (!overview).then(|| MiniTrack::new(track)),
+            board_centred: overview,
+        }
+    }
 }
 
 /// Track-side colours.
@@ -53,8 +91,6 @@ const RAIL: [u8; 3] = [0xf2, 0xf2, 0xf2];
 const FENCE: [u8; 3] = [0x9e, 0x9e, 0x9e];
 const MARK: [u8; 3] = [0xff, 0xff, 0xff];
 const LURE: [u8; 3] = [0xff, 0xeb, 0x3b];
-const HUD: [u8; 3] = [0xff, 0xff, 0xff];
-const HUD_BACK: [u8; 3] = [0x10, 0x10, 0x10];
 const BOX: [u8; 3] = [0x5d, 0x40, 0x37];
 
 /// Surface colour at banking angle `theta` (rad): sand, darker where steeper.
@@ -140,7 +176,8 @@ impl Rugs {
         }
     }
 
-    fn of(&self, box_number: usize) -> (Rgba, Rgba, RugPattern, Rgba) {
+    /// Rug colour, second colour, pattern and number colour of a box.
+    pub fn of(&self, box_number: usize) -> (Rgba, Rgba, RugPattern, Rgba) {
         self.rugs[(box_number.max(1) - 1) % self.rugs.len()]
     }
 }
@@ -161,7 +198,8 @@ const DOG: Rgba = [0.45, 0.33, 0.25, 1.0];
 const BODY: (f64, f64) = (1.0, 0.34);
 
 /// Adds the moving part of a frame to `m`.
-pub fn frame_mesh(m: &mut Mesh, state: &FrameState, layout: &RaceLayout, rugs: &Rugs, view: &View) {
+pub fn frame_mesh(m: &mut Mesh, state: &FrameState, scene: &Scene, view: &View) {
+    let (layout, rugs, atlas) = (&scene.layout, &scene.rugs, &scene.atlas);
     // Boxes, until they open at t = 0 (drawn on the opening frame only).
     if state.time <= 0.0 {
         for b in &layout.boxes {
@@ -180,7 +218,7 @@ pub fn frame_mesh(m: &mut Mesh, state: &FrameState, layout: &RaceLayout, rugs: &
     }
     // The lure.
     m.ellipse(state.lure, DVec2::X, 0.35, 0.35, 12, rgb(LURE, 1.0));
-    // Runners: a body ellipse along the heading, rug on top, number; a
+    // Runners: a body ellipse along the heading, rug on top; a
     // fallen runner all greyed (drawn first, under the field).
     let fallen = |i: usize| state.fallen.get(i).copied().unwrap_or(false);
     let order = (0..state.runners.len())
@@ -189,8 +227,8 @@ pub fn frame_mesh(m: &mut Mesh, state: &FrameState, layout: &RaceLayout, rugs: &
     for i in order {
         let pose = &state.runners[i];
         let tone = |c: Rgba| if fallen(i) { greyed(c) } else { c };
-        let (colour, second, pattern, number) = rugs.of(pose.box_number);
-        let (colour, second, number) = (tone(colour), tone(second), tone(number));
+        let (colour, second, pattern, _) = rugs.of(pose.box_number);
+        let (colour, second) = (tone(colour), tone(second));
         let dir = DVec2::from_angle(pose.heading);
         let across = dir.perp();
         m.ellipse(pose.position, dir, 0.5 * BODY.0, 0.5 * BODY.1, 16, tone(DOG));
@@ -219,69 +257,86 @@ pub fn frame_mesh(m: &mut Mesh, state: &FrameState, layout: &RaceLayout, rugs: &
                 }
             }
         }
-        // The number, upright on screen, beside the dog.
-        let text = pose.box_number.to_string();
-        let cell = view.text_cell(0.67);
-        let origin =
-            pose.position + view.up() * (0.6 + 7.0 * cell) - view.right() * (0.5 * text_cells(&text) as f64 * cell);
-        let w = text_cells(&text) as f64 * cell;
-        let back0 = origin - view.right() * cell + view.up() * cell;
-        let back = [
-            back0,
-            back0 + view.right() * (w + cell),
-            back0 + view.right() * (w + cell) - view.up() * ((GLYPH.1 + 2) as f64 * cell),
-            back0 - view.up() * ((GLYPH.1 + 2) as f64 * cell),
-        ];
-        m.quad(back[0], back[1], back[2], back[3], colour);
-        draw_text(m, &text, origin, cell, view.right(), view.up(), number);
     }
     // Congestion marks over the runners, so a mark is never hidden.
     for mark in &state.marks {
         draw_mark(m, mark, view);
     }
-    hud(m, state, view);
+    // The panels (on top of everything, so drawn last: into their own
+    // mesh first, for their places).
+    let mut panels = Mesh::default();
+    let mut rects = vec![
+        heads_up(&mut panels, view, atlas, state),
+        board(&mut panels, view, atlas, rugs, state, scene.board_centred),
+    ];
+    if let Some(map) = &scene.minimap {
+        rects.push(minimap(&mut panels, view, map, rugs, state));
+    }
+    labels(m, state, scene, view, &rects);
+    m.vertices.extend(panels.vertices);
 }
 
-/// The heads-up overlay: race time, the leader's box and speed, and the
-/// kind of the newest event marked.
-fn hud(m: &mut Mesh, state: &FrameState, view: &View) {
-    // A fallen runner leads no one, however far it got.
-    let running = state
-        .runners
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| !state.fallen.get(*i).copied().unwrap_or(false));
-    let leader = running.fold(None::<&RunnerPose>, |best, (_, r)| match best {
-        Some(b) if b.distance >= r.distance => Some(b),
-        _ => Some(r),
-    });
-    let mut text = format!("T {:6.2} S", state.time.max(0.0));
-    if let Some(l) = leader {
-        text.push_str(&format!("   LEADER {}  {:4.1} M/S", l.box_number, l.speed));
+/// The runners' number tags (the leader's placed first) and the
+/// incidents' labels (the newest first), clear of each other, of the
+/// runners' bodies and of the panels.
+fn labels(m: &mut Mesh, state: &FrameState, scene: &Scene, view: &View, panels: &[PxRect]) {
+    let mut placer = Placer::new(view.frame_px(), panels);
+    let body = DVec2::splat(BODY.0 / view.pixel_size());
+    for pose in &state.runners {
+        placer.block(PxRect::centred(view.px_of_world(pose.position), body));
     }
-    if let Some(newest) = state.marks.iter().min_by(|a, b| a.age.total_cmp(&b.age)) {
-        text.push_str("   ");
-        text.push_str(&newest.kind.name().to_uppercase());
+    let fallen = |b: usize| {
+        state
+            .runners
+            .iter()
+            .position(|r| r.box_number == b)
+            .and_then(|i| state.fallen.get(i).copied())
+            .unwrap_or(false)
+    };
+    for row in &state.board.rows {
+        let Some(pose) = state.runners.iter().find(|r| r.box_number == row.box_number) else {
+            continue;
+        };
+        let (colour, _, _, number) = scene.rugs.of(pose.box_number);
+        let (back, ink) = if fallen(pose.box_number) {
+            (greyed(colour), greyed(number))
+        } else {
+            (colour, number)
+        };
+        let anchor = view.px_of_world(pose.position);
+        tag(
+            m,
+            view,
+            &scene.atlas,
+            &mut placer,
+            anchor,
+            &pose.box_number.to_string(),
+            back,
+            ink,
+        );
     }
-    let cell = view.text_cell(1.0);
-    let origin = view.top_left() + view.right() * (4.0 * cell) - view.up() * (4.0 * cell);
-    let w = (text_cells(&text) + 2) as f64 * cell;
-    let h = (GLYPH.1 + 2) as f64 * cell;
-    let b0 = origin - view.right() * cell + view.up() * cell;
-    m.quad(
-        b0,
-        b0 + view.right() * w,
-        b0 + view.right() * w - view.up() * h,
-        b0 - view.up() * h,
-        rgb(HUD_BACK, 0.7),
-    );
-    draw_text(m, &text, origin, cell, view.right(), view.up(), rgb(HUD, 1.0));
+    let mut newest: Vec<&EventMark> = state.marks.iter().collect();
+    newest.sort_by(|a, b| a.age.total_cmp(&b.age));
+    for mark in newest {
+        let a = opacity(mark.age);
+        let c = rgb(super::marks::event_colour(mark.kind), a);
+        let anchor = view.px_of_world(mark.position);
+        tag(
+            m,
+            view,
+            &scene.atlas,
+            &mut placer,
+            anchor,
+            &mark.label(),
+            c,
+            [1.0, 1.0, 1.0, a],
+        );
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::marks::event_colour;
-    use super::super::mesh::Vertex;
     use super::*;
     use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
     use crate::sim::components::EventKind;
@@ -309,17 +364,22 @@ mod tests {
                 kind,
                 position: DVec2::new(0.0, 1.5),
                 age: 0.3,
+                boxes: (2, None),
             }],
+            board: Board::default(),
         };
-        let rugs = Rugs::new(&scenario.render);
-        let view = View {
+        let scene = Scene::new(&track, layout, &scenario.render, 360, CameraKind::Overview);
+        let mut m = Mesh::default();
+        frame_mesh(&mut m, &state, &scene, &view());
+        (m, scene.rugs)
+    }
+
+    fn view() -> View {
+        View {
             centre: DVec2::ZERO,
             half_extent: DVec2::new(30.0, 17.0),
             pixels: (640, 360),
-        };
-        let mut m = Mesh::default();
-        frame_mesh(&mut m, &state, &layout, &rugs, &view);
-        (m, rugs)
+        }
     }
 
     fn has(m: &Mesh, c: Rgba) -> bool {
@@ -337,15 +397,25 @@ mod tests {
         assert!(has(&m, rugs.of(1).0) && has(&m, DOG) && has(&m, greyed(DOG)));
         let g = greyed(rug2);
         assert!((g[0] - g[1]).abs() < 0.25 && (g[1] - g[2]).abs() < 0.25 && g[3] < 1.0);
-        // The fall's cross at the event, in its colour, faded a little at 0.3 s.
+        // The fall's cross at the event, in its colour, faded a little at
+        // 0.3 s: every vertex of the mark is in the frame.
+        let mark = EventMark {
+            kind: EventKind::Fall,
+            position: DVec2::new(0.0, 1.5),
+            age: 0.3,
+            boxes: (2, None),
+        };
+        let mut alone = Mesh::default();
+        draw_mark(&mut alone, &mark, &view());
         let cross = rgb(event_colour(EventKind::Fall), 1.0);
-        let at = |v: &Vertex| DVec2::new(f64::from(v.position[0]), f64::from(v.position[1]));
-        let marked: Vec<_> = m
-            .vertices
-            .iter()
-            .filter(|v| v.colour[..3] == cross[..3] && at(v).distance(DVec2::new(0.0, 1.5)) < 2.0)
-            .collect();
-        assert_eq!(marked.len(), 12, "two strokes");
+        assert_eq!(alone.vertices.len(), 12, "two strokes");
+        assert!(
+            alone
+                .vertices
+                .iter()
+                .all(|v| m.vertices.contains(v) && v.colour[..3] == cross[..3])
+        );
+        let marked = &alone.vertices;
         assert!(marked.iter().all(|v| v.colour[3] > 0.9 && v.colour[3] < 1.0));
     }
 }
