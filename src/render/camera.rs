@@ -5,7 +5,7 @@
 //! centre (and the pack's width) follow critically damped springs, so the
 //! view never jumps.
 
-use super::renderer::Backdrop;
+use super::backdrop::Backdrop;
 use glam::DVec2;
 
 /// Which camera.

@@ -7,6 +7,7 @@
 //! or read from a race folder's files ([`replay_folder`]), so rendering
 //! cannot change a race's results.
 
+mod backdrop;
 mod camera;
 mod encode;
 mod frames;
@@ -24,6 +25,7 @@ mod scene;
 mod standings;
 mod text;
 
+pub use backdrop::{Backdrop, PICTURE_MAX_SIDE};
 pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, PACK_MARGIN, PACK_MAX_WIDTH, PACK_MIN_WIDTH, View};
 pub use encode::{FFMPEG_PACKAGE, PngCompression, X264_PRESET, have_ffmpeg};
 pub use frames::{RenderOptions, Replay};
@@ -31,7 +33,7 @@ pub use golden::{GOLDEN_SIZE, golden_frame};
 pub use gpu::{ADAPTER_PACKAGES, Gpu, gpu};
 pub use marks::{EventMark, MARK_SECONDS, event_colour};
 pub use mesh::{Mesh, Vertex};
-pub use renderer::{Backdrop, FrameRenderer, PICTURE_MAX_SIDE, padded_row_bytes, unpad_rows};
+pub use renderer::{FrameRenderer, padded_row_bytes, unpad_rows};
 pub use replay_files::replay_folder;
 pub use scene::{FrameState, Rugs, RunnerPose, Scene, frame_mesh, track_mesh};
 pub use standings::{Board, BoardRow, RowStatus, Split, Standings};
