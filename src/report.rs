@@ -1,8 +1,9 @@
-//! `report.html`: one self-contained page for a race (plots embedded as
-//! data URIs, no network): the result table (each runner's style, its
-//! congestion counts and whether it fell), the summary figures, the
-//! validation rows for this race and the congestion events of every kind
-//! with their severity.
+//! `report.html`: one page for a race (plots embedded as data URIs, no
+//! network): the replay, when the folder has a `race.mp4`, as a `<video>`
+//! of that relative path (the page's one outside file, next to it); the
+//! result table (each runner's style, its congestion counts and whether it
+//! fell), the summary figures, the validation rows for this race and the
+//! congestion events of every kind with their severity.
 
 use crate::error::SimError;
 use crate::figures::RaceFigures;
@@ -24,7 +25,12 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Writes `dir/report.html` from the race folder `dir` (after its plots).
+/// The replay video a report embeds, next to `report.html`.
+pub const VIDEO_FILE: &str = "race.mp4";
+
+/// Writes `dir/report.html` from the race folder `dir` (after its plots,
+/// and after `race.mp4` where there is one: the page embeds the video
+/// only when it exists as the report is written).
 pub fn write_report(dir: &Path) -> Result<(), SimError> {
     let folder = RaceFolder::read(dir)?;
     let summary = &folder.summary;
@@ -44,6 +50,15 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
         summary["ticks"],
         summary["winner_time_s"].as_f64().unwrap_or(f64::NAN)
     );
+    if dir.join(VIDEO_FILE).is_file() {
+        // Relative: the page and the video move together, and nothing is
+        // fetched from a network.
+        let _ = writeln!(
+            h,
+            "<h2>Replay</h2>\n<video id=\"replay\" controls preload=\"auto\" src=\"{VIDEO_FILE}\" \
+             style=\"max-width:100%;display:block;margin:1em 0\"></video>"
+        );
+    }
     result_table(&mut h, summary);
     h.push_str("</table>\n<h2>Published figures, this race</h2>\n<table><tr><th>figure</th><th>published</th><th>source</th><th>this race</th><th>tolerance</th><th>result</th></tr>\n");
     for r in &rows {
@@ -77,13 +92,18 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
         );
     }
     // Lets a headless browser check the page: how many images decoded and
-    // how many script errors happened, as attributes of <body>.
+    // how many script errors happened, and the video's readyState and
+    // duration (s) or its media error, as attributes of <body>.
     h.push_str(
         "<script>window.__errors=0;window.addEventListener('error',function(){window.__errors++;});\
+         var v=document.getElementById('replay');function videoState(){if(!v){return;}var b=document.body;\
+         b.setAttribute('data-video-ready-state',v.readyState);b.setAttribute('data-video-duration',v.duration);\
+         if(v.error){b.setAttribute('data-video-error',v.error.code+' '+v.error.message);}}\
+         if(v){v.addEventListener('loadeddata',videoState);v.addEventListener('error',videoState);videoState();}\
          window.addEventListener('load',function(){var ok=0;var imgs=document.images;\
          for(var i=0;i<imgs.length;i++){if(imgs[i].complete&&imgs[i].naturalWidth>0){ok++;}}\
          document.body.setAttribute('data-images-loaded',ok);document.body.setAttribute('data-images',imgs.length);\
-         document.body.setAttribute('data-errors',window.__errors);});</script>\n",
+         document.body.setAttribute('data-errors',window.__errors);videoState();});</script>\n",
     );
     h.push_str("</body></html>\n");
     let out = OutputDir::prepare(dir, true)?;

@@ -87,6 +87,8 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
             return Ok(());
         }
         greyhound_sim::plots::write_plots(out.path(), args.focus_box)?;
+        // After the race, so after race.mp4 is in place (the replay's
+        // recorder finishes in `run_files`): the report embeds it.
         greyhound_sim::report::write_report(out.path())
     });
     // A fault or a failed plot: no result table (a missing ffmpeg: the
