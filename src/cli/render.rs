@@ -1,10 +1,12 @@
 //! `greyhound-sim render DIR`: render a replay from a race folder's own
 //! files, without re-simulating: the PNG frames, with `--video` the MP4
-//! instead, with both flags both.
+//! instead, with both flags both; a `report.html` there is rewritten to
+//! embed the new video (or none).
 
 use super::frames::FrameArgs;
 use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::render::replay_folder;
+use greyhound_sim::report::write_report;
 use std::path::PathBuf;
 
 /// Arguments of `greyhound-sim render`.
@@ -27,7 +29,17 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     let Some(options) = plan.options else {
         return plan.error.map_or(Ok(()), Err);
     };
-    let frames = replay_folder(&args.dir, options)?;
+    let rendered = replay_folder(&args.dir, options);
+    // The render wrote or removed race.mp4 (even when it failed): a
+    // report.html of the folder is rewritten to match, embedding the
+    // video only if it is there. The render's own error comes first.
+    let report = if args.dir.join("report.html").is_file() {
+        write_report(&args.dir)
+    } else {
+        Ok(())
+    };
+    let frames = rendered?;
+    report?;
     if options.pngs {
         outln!("{frames} frames -> {}", args.dir.join("frames").display());
     }
