@@ -3,7 +3,6 @@
 //! Chromium with all its images and no script errors.
 
 use std::path::Path;
-use std::process::Command;
 
 mod common;
 use common::{bin, scratch};
@@ -74,34 +73,17 @@ fn the_report_opens_in_headless_chromium_with_every_image() {
         "self-contained: no network"
     );
     assert_eq!(html.matches("data:image/png;base64,").count(), 10);
-    let chromium = ["chromium", "chromium-browser"]
-        .into_iter()
-        .find(|c| {
-            Command::new(c)
-                .arg("--version")
-                .output()
-                .is_ok_and(|o| o.status.success())
-        })
-        .expect(
-            "Chromium is needed for this test: Debian package `chromium` (installed by `cargo xtask test` as root)",
-        );
-    let profile = dir.join("profile");
-    let o = Command::new(chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--virtual-time-budget=10000",
-            "--dump-dom",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("file://{}", dir.join("report.html").display()))
-        .output()
-        .unwrap();
-    let dom = String::from_utf8_lossy(&o.stdout);
+    // No race.mp4 in the folder: no video element (tests/report_video.rs
+    // has the report with one).
+    assert!(!html.contains("<video"), "a video element without race.mp4");
+    let dom = common::chromium_dom(&dir.join("report.html"), &dir.join("profile"));
     assert!(dom.contains("data-images=\"10\""), "{}", &dom[..dom.len().min(400)]);
     assert!(dom.contains("data-images-loaded=\"10\""), "all images decoded");
     assert!(dom.contains("data-errors=\"0\""), "no script errors");
+    assert!(
+        !dom.contains("data-video-ready-state=\""),
+        "no video state without a video"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -182,3 +182,33 @@ pub fn race_scenario_into(scenario: &std::path::Path, out: &std::path::Path) {
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
 }
+
+/// The DOM of `page` after headless Chromium has loaded it and run its
+/// scripts (10 s of virtual time), its profile in `profile`. Chromium
+/// missing is a failure naming its Debian package.
+pub fn chromium_dom(page: &std::path::Path, profile: &std::path::Path) -> String {
+    let chromium = ["chromium", "chromium-browser"]
+        .into_iter()
+        .find(|c| {
+            Command::new(c)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+        .expect(
+            "Chromium is needed for this test: Debian package `chromium` (installed by `cargo xtask test` as root)",
+        );
+    let o = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--virtual-time-budget=10000",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
