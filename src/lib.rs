@@ -20,7 +20,8 @@
 //! - [`render`]: headless replay frames (offscreen `wgpu`), PNG sequences
 //!   and MP4 video;
 //! - [`plots`]: the paper's figures of one race as PNG plots;
-//! - [`report`]: the self-contained `report.html` of a race;
+//! - [`report`]: the self-contained `report.html` of a race (its replay,
+//!   `race.mp4`, beside it);
 //! - [`output`]: output folders and atomic file writes;
 //! - [`export`]: the track as inspectable files (`track.json`, `rails.csv`,
 //!   `surface.obj`);
