@@ -3,6 +3,7 @@
 
 use super::Scenario;
 use super::range::Problem;
+use super::survey::SurveyError;
 use super::validate::validate;
 use crate::error::InputError;
 use std::path::Path;
@@ -36,8 +37,19 @@ pub fn crowded_start() -> Scenario {
 }
 
 /// Parses and validates scenario `text`; `file` names it in errors.
+///
+/// A `[track.survey]`'s files are read, checked and fitted here, relative
+/// paths against the folder of `file` taken as a path.
 pub fn parse_str(text: &str, file: &str) -> Result<Scenario, InputError> {
-    let scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, file, &e))?;
+    let mut scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, file, &e))?;
+    if scenario.track.survey.is_some() {
+        super::validate::validate_survey_inputs(&scenario.track).map_err(|p| locate_problem(text, file, p))?;
+        let base = Path::new(file).parent().unwrap_or(Path::new(""));
+        super::survey::load(&mut scenario.track, base).map_err(|e| match e {
+            SurveyError::Field(p) => locate_problem(text, file, p),
+            SurveyError::File(e) => e,
+        })?;
+    }
     validate(&scenario).map_err(|p| locate_problem(text, file, p))?;
     Ok(scenario)
 }

@@ -21,6 +21,9 @@ mod model;
 mod range;
 mod render;
 mod runners;
+mod survey;
+mod survey_check;
+mod survey_csv;
 mod validate;
 
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
@@ -28,7 +31,8 @@ pub use model::ModelSpec;
 pub use range::TEXT_LIMIT;
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runners::{RunnerCharacter, resolve_runners};
-pub use validate::{DT_RANGE, TICK_LIMIT};
+pub use survey::{LoadedSurvey, SurveySpec, unused_track_fields};
+pub use validate::{DT_RANGE, TICK_LIMIT, oval_lap_length};
 
 use serde::{Deserialize, Serialize};
 
@@ -70,13 +74,19 @@ pub struct RaceSpec {
     pub distance: f64,
 }
 
-/// Plan view, camber and surface of an oval track with two equal bends.
+/// Plan view, camber and surface of the track: an oval (two bends joined by
+/// two straights of `straight_length`), or a surveyed inside rail.
 ///
 /// The plan view is built as a chain of segments along the running line
 /// (`running_line_offset` off the inside rail, where published bend radii are
 /// measured): home straight, first bend, back straight, second bend. Each bend
 /// may start and end with a clothoid easement whose curvature rises linearly
-/// from 0 to `1 / bend_radius` over `easement_length`.
+/// from 0 to `1 / bend_radius` over `easement_length`. With `second_bend`
+/// the second bend has its own radius, easement and camber (an egg-shaped
+/// track: the straights are the bends' common tangents, equal in length and
+/// no longer parallel). With `survey` the plan view (and, with a camber
+/// file, the camber) comes from the survey files and the plan-view fields
+/// are not used.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrackSpec {
@@ -116,6 +126,49 @@ pub struct TrackSpec {
     /// (hardness and friction multipliers 1).
     #[serde(default)]
     pub surface_zones: Vec<SurfaceZoneSpec>,
+    /// The second bend's own radius, easement and camber (default: the
+    /// first bend's `bend_radius`, `easement_length` and `camber_bend`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub second_bend: Option<BendSpec>,
+    /// A surveyed inside rail (and camber) instead of the oval's plan view.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub survey: Option<SurveySpec>,
+}
+
+impl TrackSpec {
+    /// The second bend as built: its own fields where given, else the
+    /// first bend's. Returns `(radius m, easement length m, camber %)`.
+    pub fn second_bend(&self) -> (f64, f64, f64) {
+        let b = self.second_bend.as_ref();
+        (
+            b.and_then(|b| b.radius).unwrap_or(self.bend_radius),
+            b.and_then(|b| b.easement_length).unwrap_or(self.easement_length),
+            b.and_then(|b| b.camber).unwrap_or(self.camber_bend),
+        )
+    }
+
+    /// Whether the two bends differ in radius or easement, so the plan view
+    /// is the egg-shaped layout rather than the symmetric oval.
+    pub fn is_asymmetric(&self) -> bool {
+        let (r, le, _) = self.second_bend();
+        r != self.bend_radius || le != self.easement_length
+    }
+}
+
+/// The second bend of an asymmetric track; each field left out takes the
+/// first bend's value.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BendSpec {
+    /// Radius of the circular part at the running line, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// Length of the clothoid easement at each end of the bend, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub easement_length: Option<f64>,
+    /// Cross-fall on the bend, %.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camber: Option<f64>,
 }
 
 fn default_rail_spacing() -> f64 {

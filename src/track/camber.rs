@@ -6,7 +6,7 @@
 //! 8 % → 4.574°, 4 % → 2.291°. On the oval, bends (with their easements) carry
 //! the bend camber; each straight carries the straight camber in its middle
 //! and blends linearly to the bend camber over the transition length at each
-//! end.
+//! end. A surveyed camber file gives the samples directly.
 
 use super::layout::{Section, SectionKind};
 use crate::scenario::TrackSpec;
@@ -19,26 +19,66 @@ pub struct CamberProfile {
 }
 
 impl CamberProfile {
-    /// The oval's profile from its sections.
+    /// The oval's profile from its sections: each bend at its own camber
+    /// (the second bend's from `second_bend`, else `camber_bend`), each
+    /// straight at `camber_straight` in its middle, blending linearly over
+    /// `camber_transition_length` to the camber of the bend before it and of
+    /// the bend after it.
     pub fn oval(t: &TrackSpec, sections: &[Section]) -> Self {
-        let (bend, straight) = (t.camber_bend / 100.0, t.camber_straight / 100.0);
+        let straight = t.camber_straight / 100.0;
+        let bends = [t.camber_bend / 100.0, t.second_bend().2 / 100.0];
+        // The bend before section `i` and after it, in chain order (the
+        // home straight follows the second bend).
+        let bend_of = |i: usize| {
+            let k = sections[..i].iter().filter(|s| s.kind == SectionKind::Bend).count();
+            bends[k.min(1)]
+        };
         let lt = t.camber_transition_length;
         let mut knots = Vec::new();
-        for sec in sections {
+        for (i, sec) in sections.iter().enumerate() {
             match sec.kind {
                 SectionKind::Bend => {
-                    knots.push((sec.start, bend));
-                    knots.push((sec.end(), bend));
+                    let c = bend_of(i);
+                    knots.push((sec.start, c));
+                    knots.push((sec.end(), c));
                 }
                 SectionKind::Straight => {
-                    knots.push((sec.start, bend));
+                    let before = if i == 0 { bends[1] } else { bend_of(i - 1) };
+                    let after = bend_of(i);
+                    knots.push((sec.start, before));
                     knots.push((sec.start + lt, straight));
                     knots.push((sec.end() - lt, straight));
-                    knots.push((sec.end(), bend));
+                    knots.push((sec.end(), after));
                 }
             }
         }
         Self { knots }
+    }
+
+    /// A profile from `(s, camber)` samples (m, fraction) with `s`
+    /// increasing in `[0, lap)`: linear between samples, and across the
+    /// lap's start from the last sample to the first.
+    pub fn from_samples(samples: &[(f64, f64)], lap: f64) -> Self {
+        let (first, last) = (samples[0], samples[samples.len() - 1]);
+        let span = first.0 + lap - last.0;
+        let at_zero = if span > 0.0 {
+            last.1 + (first.1 - last.1) * (lap - last.0) / span
+        } else {
+            first.1
+        };
+        let mut knots = Vec::with_capacity(samples.len() + 2);
+        if first.0 > 0.0 {
+            knots.push((0.0, at_zero));
+        }
+        knots.extend_from_slice(samples);
+        knots.push((lap, at_zero));
+        Self { knots }
+    }
+
+    /// The knots `(s, camber)` (m, fraction), increasing in `s` from 0 to
+    /// the lap; two knots may share an `s` where sections meet.
+    pub fn knots(&self) -> &[(f64, f64)] {
+        &self.knots
     }
 
     /// Camber at `s` (m, within one lap), as a fraction.

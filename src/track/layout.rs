@@ -61,6 +61,12 @@ pub const SECOND_BEND: &str = "second_bend";
 /// [`Track::sections`](super::Track::sections)).
 pub const SECTION_NAMES: [&str; 4] = [HOME_STRAIGHT, FIRST_BEND, BACK_STRAIGHT, SECOND_BEND];
 
+/// The plan view of `t` from its `[track]` fields: the symmetric oval, or
+/// the egg when the two bends differ in radius or easement.
+pub fn plan(t: &TrackSpec) -> (Vec<Segment>, Vec<Section>) {
+    if t.is_asymmetric() { super::egg::egg(t) } else { oval(t) }
+}
+
 /// Builds the segment chain and the sections of the oval described by `t`.
 pub fn oval(t: &TrackSpec) -> (Vec<Segment>, Vec<Section>) {
     let r = t.bend_radius;

@@ -1,12 +1,18 @@
 //! The track model: plan view, sections, camber, 3D surface, rails, surface
 //! zones, and the race layout on it.
 //!
-//! Built once from a [`TrackSpec`] and read-only afterwards. Conversions
+//! Built once from a [`TrackSpec`] and read-only afterwards: the plan view
+//! is the oval or egg of its fields (`layout`, `egg`), or the running line
+//! fitted to a surveyed rail (`fit`, sections by `bends`), loaded with the
+//! scenario. Conversions
 //! between world points `(x, y)` (m) and track coordinates `(s, n)` (m along
 //! the running line, m out from the inside rail) go through
 //! [`RunningLine`]; see `ARCHITECTURE.md` for how the pieces fit.
 
+mod bends;
 mod camber;
+mod egg;
+mod fit;
 mod grid;
 mod layout;
 mod line;
@@ -16,6 +22,8 @@ mod start;
 mod surface;
 
 pub use camber::CamberProfile;
+pub use egg::{egg_lap_length, egg_turnings};
+pub use fit::{SurveyFit, fit_rail};
 pub use grid::UniformGrid;
 pub use layout::{BACK_STRAIGHT, FIRST_BEND, HOME_STRAIGHT, SECOND_BEND, SECTION_NAMES, Section, SectionKind};
 pub use line::{PROJECTION_MARGIN, Pose, RunningLine, TrackCoord};
@@ -25,6 +33,20 @@ pub use start::{RaceLayout, StartBox};
 pub use surface::{Surface, SurfaceHit};
 
 use crate::scenario::{SurfaceZoneSpec, TrackSpec};
+
+/// Lap length at the running line of `t`'s plan view, m: the fitted lap of
+/// a loaded survey, else the oval's or egg's (`None` when the egg does not
+/// close).
+pub fn plan_lap_length(t: &TrackSpec) -> Option<f64> {
+    if let Some(loaded) = t.survey.as_ref().and_then(|s| s.loaded.as_ref()) {
+        return Some(loaded.fit.lap());
+    }
+    if t.is_asymmetric() {
+        egg::egg_lap_length(t)
+    } else {
+        Some(crate::scenario::oval_lap_length(t))
+    }
+}
 use glam::DVec2;
 
 /// Surface hardness and friction multipliers at a point (1 = nominal).
@@ -59,11 +81,23 @@ pub struct Track {
 }
 
 impl Track {
-    /// Builds the oval track described by a validated `spec`.
+    /// Builds the track described by a validated `spec` (one with a survey
+    /// loaded by [`crate::scenario::parse_str`] or `load_file`).
     pub fn new(spec: &TrackSpec) -> Self {
-        let (segments, sections) = layout::oval(spec);
+        let survey = spec.survey.as_ref().map(|s| {
+            s.loaded
+                .as_ref()
+                .expect("a scenario's survey is loaded with the scenario")
+        });
+        let (segments, sections) = match survey {
+            Some(loaded) => (loaded.fit.segments.clone(), loaded.fit.sections.clone()),
+            None => layout::plan(spec),
+        };
         let line = RunningLine::new(segments, spec.running_line_offset, spec.width);
-        let camber = CamberProfile::oval(spec, &sections);
+        let camber = match survey.and_then(|l| l.camber.as_ref()) {
+            Some(samples) => CamberProfile::from_samples(samples, line.lap()),
+            None => CamberProfile::oval(spec, &sections),
+        };
         let surface = Surface::new(&line, spec.width, &camber, spec.surface_max_edge);
         let rails = Rails::new(&line, spec.width, spec.rail_spacing);
         Self {

@@ -1,0 +1,100 @@
+//! Reading the survey's CSV files: named columns of real numbers, each value
+//! kept with its file line, every failure an [`InputError`] naming the file,
+//! line:column, the column and what is wrong.
+
+use crate::error::InputError;
+use std::path::Path;
+
+/// One data row: its 1-based line in the file and the requested columns'
+/// values, in the order asked for.
+pub(super) struct Row {
+    /// 1-based line of the row in the file (the header is line 1).
+    pub line: usize,
+    /// The values of the requested columns.
+    pub values: Vec<f64>,
+}
+
+/// Reads the columns named in `columns` (name, unit) from the CSV file at
+/// `path` (named `label` in errors); with `only = Some((column, value))`,
+/// rows whose `column` is not `value` are skipped (a `rails.csv` export
+/// holds both rails) when that column exists. Lines starting with `#` are
+/// comments.
+pub(super) fn read_columns(
+    path: &Path,
+    label: &str,
+    columns: &[(&str, &str)],
+    only: Option<(&str, &str)>,
+) -> Result<Vec<Row>, InputError> {
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
+        .map_err(|e| InputError::file(label, format!("cannot read survey file: {e}")))?;
+    let headers = reader.headers().map_err(|e| csv_error(label, &e))?.clone();
+    let find = |name: &str| headers.iter().position(|h| h.trim().eq_ignore_ascii_case(name));
+    let mut index = Vec::with_capacity(columns.len());
+    for (name, unit) in columns {
+        let Some(i) = find(name) else {
+            let names: Vec<&str> = columns.iter().map(|c| c.0).collect();
+            return Err(InputError::field(
+                label,
+                *name,
+                format!(
+                    "no column `{name}` in the header `{}`",
+                    headers.iter().collect::<Vec<_>>().join(",")
+                ),
+                format!("a header row naming the columns {} ({unit})", names.join(",")),
+            )
+            .at(1, 1));
+        };
+        index.push(i);
+    }
+    let only = only.and_then(|(column, value)| find(column).map(|i| (i, value)));
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| csv_error(label, &e))?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
+        if let Some((i, value)) = only
+            && record.get(i).map(str::trim) != Some(value)
+        {
+            continue;
+        }
+        let mut values = Vec::with_capacity(index.len());
+        for (&i, (name, unit)) in index.iter().zip(columns) {
+            let text = record.get(i).unwrap_or("");
+            // Column of the field: exact for unquoted fields.
+            let column = 1
+                + (0..i)
+                    .map(|k| record.get(k).map_or(0, |f| f.chars().count()) + 1)
+                    .sum::<usize>();
+            let bad = |what: String| {
+                InputError::field(
+                    label,
+                    *name,
+                    format!("row {line}: {what}"),
+                    format!("a finite number, {unit}"),
+                )
+                .at(line, column)
+            };
+            let v: f64 = text
+                .trim()
+                .parse()
+                .map_err(|_| bad(format!("`{}` is not a number", text.trim())))?;
+            if !v.is_finite() {
+                return Err(bad(format!("`{}` is not a finite number", text.trim())));
+            }
+            values.push(v);
+        }
+        rows.push(Row { line, values });
+    }
+    Ok(rows)
+}
+
+/// A CSV-level error (a row with the wrong number of fields, bad UTF-8) at
+/// its line.
+fn csv_error(label: &str, e: &csv::Error) -> InputError {
+    let err = InputError::file(label, format!("unreadable CSV: {e}"));
+    match e.position() {
+        Some(p) => err.at(p.line() as usize, 1),
+        None => err,
+    }
+}

@@ -1,0 +1,436 @@
+//! A smooth running line fitted to a surveyed inside rail.
+//!
+//! The rail is a closed polygon `P₀ … P_{N−1}` in the racing direction
+//! (anticlockwise), `P₀` at the start of the home straight. Its curvature is
+//! concentrated at the vertices: the turning angle `τᵢ` (rad) between the
+//! chords into and out of `Pᵢ`, at rail arc length `xᵢ` (m). The fitted rail
+//! curvature is that distribution smoothed with a periodic Gaussian of
+//! standard deviation `σ` (`smoothing`, m):
+//! `κ(x) = Σᵢ τᵢ·G_σ(x − xᵢ)` (1/m), evaluated on a grid of
+//! [`GRID_STEP`]; it is continuous, keeps the total turning (2π), and puts the
+//! half-height of a step in curvature where the step was (the kernel is
+//! symmetric). A smoothed step deviates from the sharp corner by about
+//! `σ² / (2R)` (0.09 m for σ = 3 m, R = 52 m).
+//!
+//! The running line is the parallel curve `d` (running-line offset, m)
+//! outside the rail: arc length `s = x + d·(ψ(x) − ψ(0))` and curvature
+//! `κ / (1 + d·κ)`, exactly. Its curvature profile is then cut into pieces
+//! with curvature linear in `s` (Douglas–Peucker to within [`KNOT_TOLERANCE`]);
+//! runs of pieces whose ends differ by at most that tolerance become
+//! constant, at the run's mean curvature `Δψ / Δs` (so they keep their
+//! turning), and zero when that mean is below it: straights and arcs, which
+//! project in closed form, with clothoids only where the curvature changes.
+//! The chain is closed exactly (end point on the start point, end heading
+//! 2π on) by a least-change Gauss–Newton correction of five parameters: a
+//! scale of every curvature, two curvature changes of the constant curved
+//! runs (proportional to the cosine and sine of their heading), and the
+//! lengths of the two longest constant pieces whose directions differ most.
+//! Last, the closed chain is placed by the rigid motion that best fits its
+//! rail to the surveyed points (least squares, weighted by chord length).
+
+use super::layout::Section;
+use super::line::{RunningLine, TrackCoord};
+use super::segment::{Segment, SegmentKind};
+use glam::{DMat3, DVec2, DVec3};
+use std::f64::consts::TAU;
+
+/// Rail arc length between the samples of the smoothed curvature, m.
+pub const GRID_STEP: f64 = 0.25;
+/// The Gaussian is cut at this many standard deviations.
+const KERNEL_REACH: f64 = 4.0;
+/// Largest curvature error of the piecewise-linear profile, 1/m (a radius
+/// of 5 km): over a 20 m easement it moves the line by under 1 cm.
+pub const KNOT_TOLERANCE: f64 = 2e-4;
+
+/// The fitted running line of a survey.
+#[derive(Debug, Clone)]
+pub struct SurveyFit {
+    /// The closed segment chain along the running line, from `s = 0`.
+    pub segments: Vec<Segment>,
+    /// The named sections found from the curvature.
+    pub sections: Vec<Section>,
+    /// Largest distance of a surveyed point from the fitted rail, m.
+    pub deviation_max: f64,
+    /// Root mean square of those distances, m.
+    pub deviation_rms: f64,
+}
+
+impl SurveyFit {
+    /// Lap length at the running line, m.
+    pub fn lap(&self) -> f64 {
+        let last = &self.segments[self.segments.len() - 1];
+        last.s0 + last.length
+    }
+}
+
+/// The piecewise-linear curvature profile: knot `j` has value `values[j]`
+/// (1/m); piece `p` runs from knot `p` to knot `p + 1` over `lengths[p]`
+/// (m). The last knot is the first one a lap on. `knot_run[j]` is the
+/// constant run knot `j` belongs to, and `runs[r]` that run's mid-heading
+/// (rad).
+#[derive(Debug, Clone)]
+struct Profile {
+    lengths: Vec<f64>,
+    values: Vec<f64>,
+    knot_run: Vec<Option<usize>>,
+    piece_run: Vec<Option<usize>>,
+    runs: Vec<f64>,
+    /// Mid-heading of each piece, rad.
+    headings: Vec<f64>,
+}
+
+/// Fits the running line `offset` m outside the closed, anticlockwise rail
+/// polygon `rail` (m), smoothing its curvature over `smoothing` m. Errors say
+/// what about the rail's shape prevents a track.
+pub fn fit_rail(rail: &[DVec2], offset: f64, smoothing: f64) -> Result<SurveyFit, String> {
+    let n = rail.len();
+    let chords: Vec<DVec2> = (0..n).map(|i| rail[(i + 1) % n] - rail[i]).collect();
+    let mut x = vec![0.0; n + 1];
+    for i in 0..n {
+        x[i + 1] = x[i] + chords[i].length();
+    }
+    let total = x[n];
+    let turn: Vec<f64> = (0..n)
+        .map(|i| {
+            let (a, b) = (chords[(i + n - 1) % n], chords[i]);
+            a.perp_dot(b).atan2(a.dot(b))
+        })
+        .collect();
+    let turning: f64 = turn.iter().sum();
+    if (turning - TAU).abs() > 1e-6 {
+        return Err(format!(
+            "the rail turns {:.3} times round, not once anticlockwise",
+            turning / TAU
+        ));
+    }
+    // The smoothed rail curvature on the grid, scaled to turn exactly 2π.
+    let m = (total / GRID_STEP).ceil() as usize;
+    let h = total / m as f64;
+    let mut kappa = vec![0.0; m];
+    let reach = (KERNEL_REACH * smoothing / h).ceil() as i64;
+    let norm = 1.0 / (smoothing * TAU.sqrt());
+    for (xi, ti) in x.iter().zip(&turn) {
+        let c = xi / h;
+        let j0 = c.round() as i64;
+        for j in j0 - reach..=j0 + reach {
+            let u = (j as f64 - c) * h / smoothing;
+            kappa[j.rem_euclid(m as i64) as usize] += ti * norm * (-0.5 * u * u).exp();
+        }
+    }
+    let scale = TAU / (h * kappa.iter().sum::<f64>());
+    kappa.iter_mut().for_each(|k| *k *= scale);
+    // Heading (trapezoid: exact for κ linear between samples), then the
+    // running line's arc length and curvature at each sample.
+    let mut psi = vec![0.0; m + 1];
+    for j in 0..m {
+        psi[j + 1] = psi[j] + 0.5 * h * (kappa[j] + kappa[(j + 1) % m]);
+    }
+    if let Some(j) = (0..m).find(|&j| 1.0 + offset * kappa[j] <= 0.1) {
+        return Err(format!(
+            "the rail turns right on a radius of {:.2} m at {:.1} m along it, tighter than the \
+             running line's {offset} m offset allows",
+            -1.0 / kappa[j],
+            j as f64 * h
+        ));
+    }
+    let s: Vec<f64> = (0..=m).map(|j| j as f64 * h + offset * psi[j]).collect();
+    let k: Vec<f64> = (0..=m).map(|j| kappa[j % m] / (1.0 + offset * kappa[j % m])).collect();
+    let profile = profile(&s, &k, &psi);
+    let closed = close(&profile)?;
+    // Place the chain on the survey.
+    let lap_fit: f64 = closed.lengths.iter().sum();
+    let at_origin = build(&closed, DVec2::ZERO, 0.0);
+    let line = RunningLine::new(at_origin, offset, offset + 1.0);
+    let stretch = lap_fit / s[m];
+    let mut sums = (0.0, DVec2::ZERO, DVec2::ZERO);
+    let mut pairs = Vec::with_capacity(n);
+    for i in 0..n {
+        let g = x[i] / h;
+        let j = (g.floor() as usize).min(m - 1);
+        let psi_i = psi[j] + (psi[j + 1] - psi[j]) * (g - j as f64);
+        let si = (x[i] + offset * psi_i) * stretch;
+        let f = line.to_world(TrackCoord { s: si, n: 0.0 });
+        let w = 0.5 * (chords[i].length() + chords[(i + n - 1) % n].length());
+        sums.0 += w;
+        sums.1 += w * f;
+        sums.2 += w * rail[i];
+        pairs.push((w, f));
+    }
+    let (cf, cr) = (sums.1 / sums.0, sums.2 / sums.0);
+    let (mut dot, mut cross) = (0.0, 0.0);
+    for ((w, f), r) in pairs.iter().zip(rail) {
+        let (a, b) = (*f - cf, *r - cr);
+        dot += w * a.dot(b);
+        cross += w * a.perp_dot(b);
+    }
+    let theta = cross.atan2(dot);
+    let start = cr - DVec2::from_angle(theta).rotate(cf);
+    let segments = build(&closed, start, theta);
+    let line = RunningLine::new(segments.clone(), offset, offset + 1.0);
+    let (mut worst, mut sq) = (0.0f64, 0.0);
+    for (i, p) in rail.iter().enumerate() {
+        let c = line
+            .to_track(*p)
+            .ok_or_else(|| format!("the fitted rail passes more than 5 m from point {}", i + 1))?;
+        worst = worst.max(c.n.abs());
+        sq += c.n * c.n;
+    }
+    let knots: Vec<(f64, f64)> = segments
+        .iter()
+        .flat_map(|seg| [(seg.s0, seg.kappa0), (seg.s0 + seg.length, seg.kappa1)])
+        .collect();
+    let sections = super::bends::sections(&knots, lap_fit)?;
+    Ok(SurveyFit {
+        segments,
+        sections,
+        deviation_max: worst,
+        deviation_rms: (sq / n as f64).sqrt(),
+    })
+}
+
+/// The piecewise-linear profile of the samples `(s, k)` (m, 1/m; the last
+/// sample is the first one a lap on) with headings `psi` (rad).
+fn profile(s: &[f64], k: &[f64], psi: &[f64]) -> Profile {
+    let last = s.len() - 1;
+    // Douglas–Peucker on the curvature.
+    let mut knots = vec![0, last];
+    let mut stack = vec![(0, last)];
+    while let Some((a, b)) = stack.pop() {
+        let (mut worst, mut at) = (0.0, a);
+        for j in a + 1..b {
+            let t = (s[j] - s[a]) / (s[b] - s[a]);
+            let d = (k[j] - (k[a] + t * (k[b] - k[a]))).abs();
+            if d > worst {
+                (worst, at) = (d, j);
+            }
+        }
+        if worst > KNOT_TOLERANCE {
+            knots.push(at);
+            stack.push((a, at));
+            stack.push((at, b));
+        }
+    }
+    knots.sort_unstable();
+    let count = knots.len() - 1;
+    let mut values: Vec<f64> = knots.iter().map(|&j| k[j]).collect();
+    let flat: Vec<bool> = (0..count)
+        .map(|p| (values[p + 1] - values[p]).abs() <= KNOT_TOLERANCE)
+        .collect();
+    // Runs of flat pieces, circular: a run through s = 0 is one run. Start
+    // after a sloped piece so no run is cut in two.
+    let mut piece_run = vec![None; count];
+    let mut knot_run = vec![None; count + 1];
+    let mut runs = Vec::new();
+    let first = (0..count).find(|&p| !flat[p]).map_or(0, |p| p + 1);
+    for step in 0..count {
+        let q = (first + step) % count;
+        if !flat[q] || piece_run[q].is_some() {
+            continue;
+        }
+        let mut members = vec![q];
+        let mut r = (q + 1) % count;
+        while flat[r] && members.len() < count {
+            members.push(r);
+            r = (r + 1) % count;
+        }
+        let (a, b) = (knots[members[0]], knots[members[members.len() - 1] + 1]);
+        let wrap = b <= a;
+        let dpsi = psi[b] - psi[a] + if wrap { TAU } else { 0.0 };
+        let ds = s[b] - s[a] + if wrap { s[last] } else { 0.0 };
+        let mut mean = dpsi / ds;
+        if mean.abs() < KNOT_TOLERANCE {
+            mean = 0.0;
+        }
+        let id = runs.len();
+        for &p in &members {
+            piece_run[p] = Some(id);
+            for j in [p, p + 1] {
+                values[j] = mean;
+                knot_run[j] = Some(id);
+            }
+        }
+        runs.push(0.5 * (psi[a] + psi[b] + if wrap { TAU } else { 0.0 }));
+    }
+    // The first and last knots are one point.
+    if knot_run[0].is_some() {
+        (values[count], knot_run[count]) = (values[0], knot_run[0]);
+    } else {
+        (values[0], knot_run[0]) = (values[count], knot_run[count]);
+    }
+    Profile {
+        lengths: (0..count).map(|p| s[knots[p + 1]] - s[knots[p]]).collect(),
+        values,
+        knot_run,
+        piece_run,
+        runs,
+        headings: (0..count).map(|p| 0.5 * (psi[knots[p]] + psi[knots[p + 1]])).collect(),
+    }
+}
+
+fn kind_of(k0: f64, k1: f64) -> SegmentKind {
+    if k0 == 0.0 && k1 == 0.0 {
+        SegmentKind::Straight
+    } else if k0 == k1 && k0 > 0.0 {
+        // Only left-hand arcs: the arc projection assumes the infield on
+        // the centre's side; a right-hand run stays a clothoid.
+        SegmentKind::Arc
+    } else {
+        SegmentKind::Clothoid
+    }
+}
+
+/// The chain of profile `p` from `start` at `heading` (m, rad).
+fn build(p: &Profile, start: DVec2, heading: f64) -> Vec<Segment> {
+    let mut segments: Vec<Segment> = Vec::with_capacity(p.lengths.len());
+    let (mut at, mut h, mut s0) = (start, heading, 0.0);
+    for (i, &length) in p.lengths.iter().enumerate() {
+        let (k0, k1) = (p.values[i], p.values[i + 1]);
+        let seg = Segment::new(kind_of(k0, k1), s0, length, at, h, k0, k1);
+        (at, h, s0) = (seg.end(), seg.end_heading(), s0 + length);
+        segments.push(seg);
+    }
+    segments
+}
+
+/// The chain's closing error from the origin at heading 0: end point (m)
+/// and end heading less 2π (rad).
+fn residual(p: &Profile) -> DVec3 {
+    let last = build(p, DVec2::ZERO, 0.0).pop().expect("pieces");
+    let end = last.end();
+    DVec3::new(end.x, end.y, last.end_heading() - TAU)
+}
+
+/// `base` with the five closing parameters `q` applied (see the module
+/// header): `q[0]` scales every curvature, `q[1]`, `q[2]` change each
+/// constant run's curvature by `(q1·cos ψ̄ + q2·sin ψ̄)·κ` (zero on a
+/// straight), `q[3]`, `q[4]` lengthen pieces `long` by `q·lap` m.
+fn apply(base: &Profile, long: [usize; 2], lap: f64, q: &[f64; 5]) -> Profile {
+    let mut out = base.clone();
+    for (v, run) in out.values.iter_mut().zip(&base.knot_run) {
+        let mut f = 1.0 + q[0];
+        if let Some(r) = run {
+            f += q[1] * base.runs[*r].cos() + q[2] * base.runs[*r].sin();
+        }
+        *v *= f;
+    }
+    out.lengths[long[0]] += q[3] * lap;
+    out.lengths[long[1]] += q[4] * lap;
+    out
+}
+
+/// The profile `base` closed: end point on the start point, end heading 2π
+/// on, by the least-change Gauss–Newton steps of [`apply`]'s parameters.
+fn close(base: &Profile) -> Result<Profile, String> {
+    let count = base.lengths.len();
+    let lap: f64 = base.lengths.iter().sum();
+    let constant: Vec<usize> = (0..count).filter(|&i| base.piece_run[i].is_some()).collect();
+    let pool = if constant.len() >= 2 {
+        constant
+    } else {
+        (0..count).collect()
+    };
+    let len = |i: usize| base.lengths[i];
+    let l1 = *pool
+        .iter()
+        .max_by(|&&a, &&b| len(a).total_cmp(&len(b)))
+        .expect("pieces");
+    let across = |i: usize| len(i) * (base.headings[i] - base.headings[l1]).sin().abs();
+    let l2 = pool
+        .iter()
+        .copied()
+        .filter(|&i| i != l1)
+        .max_by(|&a, &b| across(a).total_cmp(&across(b)))
+        .unwrap_or(l1);
+    let mut q = [0.0; 5];
+    for _ in 0..30 {
+        let current = apply(base, [l1, l2], lap, &q);
+        let r = residual(&current);
+        if r.abs().max_element() < 1e-10 {
+            return Ok(current);
+        }
+        // Jacobian by forward differences; minimum-norm step.
+        let step = 1e-7;
+        let cols: Vec<DVec3> = (0..5)
+            .map(|c| {
+                let mut qc = q;
+                qc[c] += step;
+                (residual(&apply(base, [l1, l2], lap, &qc)) - r) / step
+            })
+            .collect();
+        let jjt = cols.iter().fold(DMat3::ZERO, |acc, c| {
+            acc + DMat3::from_cols(*c * c.x, *c * c.y, *c * c.z)
+        });
+        if jjt.determinant().abs() < 1e-30 {
+            break;
+        }
+        let y = jjt.inverse() * (-r);
+        for (c, col) in cols.iter().enumerate() {
+            q[c] += col.dot(y);
+        }
+    }
+    Err("the fitted rail does not close: the survey's shape is not a track".to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// The rail of an oval of `r` (running line) and straights `ls`, from
+    /// the start of the home straight, every `step` m.
+    fn oval_rail(ls: f64, r: f64, d: f64, step: f64) -> Vec<DVec2> {
+        let rr = r - d;
+        let lap = 2.0 * ls + TAU * rr;
+        let count = (lap / step).round() as usize;
+        (0..count)
+            .map(|i| {
+                let u = i as f64 * lap / count as f64;
+                let (c1, c2) = (DVec2::new(0.5 * ls, rr), DVec2::new(-0.5 * ls, rr));
+                if u < ls {
+                    DVec2::new(-0.5 * ls + u, 0.0)
+                } else if u < ls + PI * rr {
+                    c1 + DVec2::from_angle((u - ls) / rr - 0.5 * PI) * rr
+                } else if u < 2.0 * ls + PI * rr {
+                    DVec2::new(0.5 * ls - (u - ls - PI * rr), 2.0 * rr)
+                } else {
+                    c2 + DVec2::from_angle((u - 2.0 * ls - PI * rr) / rr + 0.5 * PI) * rr
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_oval_rail_fits_its_own_running_line() {
+        let rail = oval_rail(80.0, 52.0, 1.0, 0.5);
+        let fit = fit_rail(&rail, 1.0, 3.0).unwrap();
+        let lap = 160.0 + TAU * 52.0;
+        assert!((fit.lap() - lap).abs() < 0.05 * lap / 100.0, "lap {}", fit.lap());
+        eprintln!(
+            "lap {} vs {lap}, {} segments, max deviation {} m",
+            fit.lap(),
+            fit.segments.len(),
+            fit.deviation_max
+        );
+        let last = fit.segments.last().unwrap();
+        assert!((last.end() - fit.segments[0].start).length() < 1e-8);
+        assert!((last.end_heading() - fit.segments[0].heading0 - TAU).abs() < 1e-9);
+        // The smoothed corners move the rail by about σ²/(2R) = 0.09 m.
+        assert!(fit.deviation_max < 0.15, "max deviation {}", fit.deviation_max);
+        // Mostly straights and arcs.
+        let clothoids = fit.segments.iter().filter(|s| s.kind == SegmentKind::Clothoid).count();
+        assert!(clothoids <= 40, "{clothoids} clothoids of {}", fit.segments.len());
+        let arcs: Vec<_> = fit.segments.iter().filter(|s| s.kind == SegmentKind::Arc).collect();
+        assert_eq!(arcs.len(), 2);
+        for a in arcs {
+            assert!((1.0 / a.kappa0 - 52.0).abs() < 0.05, "arc radius {}", 1.0 / a.kappa0);
+        }
+    }
+
+    #[test]
+    fn a_clockwise_rail_is_refused() {
+        let mut rail = oval_rail(80.0, 52.0, 1.0, 0.5);
+        rail.reverse();
+        let e = fit_rail(&rail, 1.0, 3.0).unwrap_err();
+        assert!(e.contains("-1.000 times"), "{e}");
+    }
+}
