@@ -1,6 +1,8 @@
 //! The track as files a user can inspect: `track.json` (lap, sections,
-//! camber, boxes, finish post), `rails.csv` (`rail,s,x,y`) and
+//! camber, boxes, finish post), `rails.csv` (`rail,s,x,y`), `camber.csv`
+//! (`s,camber_percent`: the camber profile's knots, linear between them) and
 //! `surface.obj` (the triangulated racing surface, z up, for any 3D viewer).
+//! `rails.csv` and `camber.csv` re-import as a `[track.survey]`.
 
 use crate::error::SimError;
 use crate::output::OutputDir;
@@ -77,7 +79,7 @@ struct PointOut {
     y: f64,
 }
 
-/// Writes `track.json`, `rails.csv` and `surface.obj` into `out`.
+/// Writes `track.json`, `rails.csv`, `camber.csv` and `surface.obj` into `out`.
 pub fn write_track_files(out: &OutputDir, track: &Track, race: &RaceLayout) -> Result<(), SimError> {
     let line = track.line();
     let point = |s: f64| {
@@ -136,6 +138,18 @@ pub fn write_track_files(out: &OutputDir, track: &Track, race: &RaceLayout) -> R
         writeln!(w, "rail,s,x,y")?;
         for p in track.rails().points() {
             writeln!(w, "{},{},{},{}", p.rail.name(), p.s, p.position.x, p.position.y)?;
+        }
+        Ok(())
+    })?;
+    out.write_with("camber.csv", |w| {
+        writeln!(w, "s,camber_percent")?;
+        let mut last = None;
+        for &(s, c) in track.camber().knots() {
+            // One row per s: where sections meet, the knot is given twice.
+            if s < track.lap() && last != Some(s) {
+                writeln!(w, "{s},{}", c * 100.0)?;
+            }
+            last = Some(s);
         }
         Ok(())
     })?;

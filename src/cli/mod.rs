@@ -162,6 +162,23 @@ fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {
             s.runners.count,
             s.race.distance
         );
+        let unused = scenario::unused_track_fields(&s.track);
+        if !unused.is_empty() {
+            outln!("note: with [track.survey] these fields are not used: {}", unused.join(", "));
+        }
+        if let Some(l) = s.track.survey.as_ref().and_then(|v| v.loaded.as_ref()) {
+            outln!(
+                "survey: {} rail points, lap {:.3} m at the running line, fitted rail within {:.3} m \
+                 of every point ({:.3} m rms)",
+                l.rail.len(),
+                l.fit.lap(),
+                l.fit.deviation_max,
+                l.fit.deviation_rms
+            );
+            for sec in &l.fit.sections {
+                outln!("  {}: s = {:.2} m to {:.2} m", sec.name, sec.start, sec.end());
+            }
+        }
     }
     Ok(())
 }
