@@ -164,7 +164,10 @@ fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {
         );
         let unused = scenario::unused_track_fields(&s.track);
         if !unused.is_empty() {
-            outln!("note: with [track.survey] these fields are not used: {}", unused.join(", "));
+            outln!(
+                "note: with [track.survey] these fields are not used: {}",
+                unused.join(", ")
+            );
         }
         if let Some(l) = s.track.survey.as_ref().and_then(|v| v.loaded.as_ref()) {
             outln!(
