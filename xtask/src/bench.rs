@@ -8,6 +8,9 @@
 //! 2. a timed release run of `greyhound-sim race` with all its per-tick files;
 //! 3. the replay at 1280×720 (`render_bench.rs`): `render DIR` as PNGs and
 //!    as `--video`, frames/s end to end (target >= 100 each) and peak memory;
+//! 3b. tracks from survey data (`survey_bench.rs`): building a track from a
+//!    2,000-point survey (target < 50 ms) and a race's cost per tick on it
+//!    (target within 10 % of the parametric track's);
 //! 4. `greyhound-sim batch` of N default races (`--races N`, default 1,000)
 //!    on one thread and on every core: races/s, the projected wall time of
 //!    10,000 races (target <= 60 s), the scaling from one thread to all
@@ -130,6 +133,7 @@ pub fn run(args: &[String], cargo: impl Fn(&[&str]) -> Result<(), String>) -> Re
     let dir = std::env::temp_dir().join("greyhound-sim-xtask-bench");
     timed_race(exe, &dir)?;
     crate::render_bench::run(exe, &dir)?;
+    crate::survey_bench::run_all(exe, &std::env::temp_dir().join("greyhound-sim-xtask-survey"))?;
     let _ = std::fs::remove_dir_all(&dir);
 
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -396,7 +400,7 @@ fn timed_batch(exe: &Path, dir: &Path, races: u64, threads: usize) -> Result<Bat
 
 /// User+sys CPU seconds of this process's reaped children: `cutime` +
 /// `cstime`, fields 16 and 17 of `/proc/self/stat`, in clock ticks.
-fn children_cpu_s() -> Option<f64> {
+pub(crate) fn children_cpu_s() -> Option<f64> {
     let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
     // Field 2, the command name in parentheses, may hold spaces; after it
     // come fields 3, 4, ...

@@ -11,9 +11,11 @@
 //!   scale benchmarks with their targets; with `--baseline`, also a
 //!   side-by-side comparison of the current release build with another build
 //!   of `greyhound-sim` (see `bench.rs`).
+//! - `bench-survey`: only the survey part of `bench` (`survey_bench.rs`).
 
 mod bench;
 mod render_bench;
+mod survey_bench;
 
 use std::process::{Command, ExitCode};
 
@@ -36,15 +38,22 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test" | "ci") => test(),
         Some("bench") => bench::run(&args[1..], cargo),
+        Some("bench-survey") => cargo(&["build", "--release", "--bin", "greyhound-sim"]).and_then(|()| {
+            let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| "target".into(), std::path::PathBuf::from);
+            survey_bench::run_all(
+                &target.join("release/greyhound-sim"),
+                &std::env::temp_dir().join("greyhound-sim-xtask-survey"),
+            )
+        }),
         Some("golden") => cargo(&["run", "--example", "write_golden", "--", "tests/golden/frame.png"]),
         Some("-h" | "--help") | None => {
             println!(
-                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] [--baseline EXE] [--skip-criterion]\n         criterion race_525 (unless --skip-criterion), a timed release race with files, the replay's frames/s\n         (PNG and --video at 1280x720), batch throughput,\n         scaling and memory against the targets; with --baseline EXE (another greyhound-sim build) also\n         3 alternating rounds of the all-core batch of each build (median wall, races/s, CPU per race,\n         current/baseline) and, with valgrind on PATH, their instruction counts\n  golden regenerate the golden-image reference tests/golden/frame.png"
+                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] [--baseline EXE] [--skip-criterion]\n         criterion race_525 (unless --skip-criterion), a timed release race with files, the replay's frames/s\n         (PNG and --video at 1280x720), batch throughput,\n         scaling and memory against the targets; with --baseline EXE (another greyhound-sim build) also\n         3 alternating rounds of the all-core batch of each build (median wall, races/s, CPU per race,\n         current/baseline) and, with valgrind on PATH, their instruction counts\n  bench-survey  only bench's survey part: a 2,000-point survey's build time, cost per tick\n  golden regenerate the golden-image reference tests/golden/frame.png"
             );
             Ok(())
         }
         Some(other) => Err(format!(
-            "unknown xtask command `{other}` (expected test, ci, bench or golden)"
+            "unknown xtask command `{other}` (expected test, ci, bench, bench-survey or golden)"
         )),
     };
     match result {
