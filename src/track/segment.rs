@@ -5,15 +5,25 @@
 //! `κ(u) = κ0 + (κ1 − κ0)·u / L` (1/m, positive turning left, toward the
 //! infield of an anticlockwise track), heading `ψ(u) = ψ0 + κ0·u + (κ1 − κ0)·u² / (2L)`
 //! (rad), and position `P(u) = P0 + ∫ (cos ψ, sin ψ) du`. Straights and arcs
-//! have closed forms; a clothoid is integrated with 8-point Gauss–Legendre
-//! from the nearest precomputed node, which is exact to rounding for the
-//! smooth integrand over ≤ 1 m.
+//! have closed forms. A clothoid keeps its positions and tangents at nodes
+//! every [`NODE_STEP`] (integrated with 8-point Gauss–Legendre); a lookup
+//! turns the nearest node's tangent by the heading change `Δψ(t) = κᵢ·t +
+//! κ′·t²/2` with [`rotation`]'s short series and integrates those tangents
+//! over the ≤ 1/16 m from the node with 3-point Gauss–Legendre (exact to
+//! rounding for the smooth integrand), so a lookup needs no `sin_cos`.
 
 use crate::angle::{rotation, signed_angle};
 use glam::DVec2;
 
 /// Spacing of the precomputed positions along a clothoid, m.
-const NODE_STEP: f64 = 1.0;
+const NODE_STEP: f64 = 0.125;
+
+/// 3-point Gauss–Legendre on `[-1, 1]`: nodes and weights.
+const GL3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
 
 /// Angle between an arc's precomputed tangents, rad: a lookup turns the
 /// nearest one by at most half of it with [`rotation`]'s short series
@@ -51,6 +61,8 @@ pub struct Segment {
     pub kappa1: f64,
     /// Clothoid only: positions every [`NODE_STEP`] from the start.
     nodes: Vec<DVec2>,
+    /// Clothoid only: unit tangents at the nodes.
+    node_dirs: Vec<DVec2>,
     /// `(cos ψ0, sin ψ0)`, cached: position lookups are on every tick's path.
     dir0: DVec2,
     /// Arc only: unit tangents at swept angles `k·ARC_STEP` from the start.
@@ -77,6 +89,7 @@ impl Segment {
             kappa0,
             kappa1,
             nodes: Vec::new(),
+            node_dirs: Vec::new(),
             dir0: DVec2::from_angle(heading0),
             tangents: Vec::new(),
         };
@@ -90,11 +103,13 @@ impl Segment {
             let n = (length / NODE_STEP).ceil() as usize;
             let mut p = start;
             seg.nodes.push(p);
+            seg.node_dirs.push(seg.dir0);
             for i in 0..n {
                 let a = i as f64 * NODE_STEP;
                 let b = ((i + 1) as f64 * NODE_STEP).min(length);
                 p += seg.integrate(a, b);
                 seg.nodes.push(p);
+                seg.node_dirs.push(DVec2::from_angle(seg.heading(b)));
             }
         }
         seg
@@ -129,9 +144,17 @@ impl Segment {
                 (p, DVec2::new(cos, sin))
             }
             SegmentKind::Clothoid => {
-                let i = ((u / NODE_STEP) as usize).min(self.nodes.len() - 1);
-                let a = i as f64 * NODE_STEP;
-                (self.nodes[i] + self.integrate(a, u), DVec2::from_angle(self.heading(u)))
+                let i = ((u / NODE_STEP).round() as usize).min(self.nodes.len() - 1);
+                let a = (i as f64 * NODE_STEP).min(self.length);
+                let (k, dk) = (self.curvature(a), (self.kappa1 - self.kappa0) / self.length);
+                let dir = self.node_dirs[i];
+                let turned = |t: f64| rotation(t * (k + 0.5 * dk * t)).rotate(dir);
+                let d = u - a;
+                let mut sum = DVec2::ZERO;
+                for (x, w) in GL3 {
+                    sum += w * turned(0.5 * d * (1.0 + x));
+                }
+                (self.nodes[i] + 0.5 * d * sum, turned(d))
             }
         }
     }
