@@ -111,7 +111,7 @@ const Z_95: f64 = 1.959_964;
 #[test]
 fn the_reimported_track_races_like_the_parametric_one() {
     let dir = scratch("round-trip-races");
-    let export = export(&dir);
+    export(&dir);
     let sc = survey_scenario(
         &dir,
         "survey.toml",
@@ -258,7 +258,10 @@ fn bad_survey_files_exit_2_naming_the_file_and_the_row() {
         r.reverse();
         csv_of(&r)
     };
-    let cases: Vec<(&str, String, Option<&str>, &str, &[&str])> = vec![
+    // Name, rail file, camber file, extra [track.survey] keys, what the
+    // message says.
+    type Case<'a> = (&'a str, String, Option<&'a str>, &'a str, &'a [&'a str]);
+    let cases: Vec<Case> = vec![
         ("few", csv_of(&rail[..19]), None, "", &["19 rail points", "at least 20"]),
         (
             "open",

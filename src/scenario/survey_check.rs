@@ -138,9 +138,9 @@ fn crossing(points: &[Point]) -> Option<(usize, usize)> {
     let cell = (4.0 * longest).max((hi - lo).max_element() / 512.0).max(1e-3);
     let grid = UniformGrid::build(lo - cell, hi + cell, cell, &entries);
     let mut found: Option<(usize, usize)> = None;
-    for i in 0..n {
+    for (i, entry) in entries.iter().enumerate() {
         let (a, b) = chord(i);
-        grid.visit(entries[i].1, entries[i].2, |j| {
+        grid.visit(entry.1, entry.2, |j| {
             let j = j as usize;
             let neighbours = j == i || j == (i + 1) % n || i == (j + 1) % n;
             if j > i && !neighbours && found.is_none_or(|f| (i, j) < f) {

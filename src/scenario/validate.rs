@@ -166,7 +166,7 @@ fn validate_track(t: &TrackSpec) -> Check {
         }
         None => (t.straight_length, t.straight_length),
     };
-    if !survey.is_some_and(|l| l.camber.is_some()) {
+    if survey.is_none_or(|l| l.camber.is_none()) {
         in_range("track.camber_bend", t.camber_bend, Interval::closed(0.0, 30.0, "%"))?;
         in_range(
             "track.camber_straight",
