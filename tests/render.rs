@@ -6,7 +6,9 @@
 //! `mesa-vulkan-drivers libvulkan1`, installed by `cargo xtask test`) is
 //! enough.
 
-use greyhound_sim::render::{GOLDEN_SIZE, golden_frame, padded_row_bytes, unpad_rows};
+use greyhound_sim::render::{
+    ATLAS_SIDE, Atlas, GOLDEN_SIZE, TextSize, clock_pen, golden_frame, padded_row_bytes, unpad_rows,
+};
 use std::path::{Path, PathBuf};
 
 mod common;
@@ -43,6 +45,62 @@ fn golden_image_matches_within_tolerance() {
     // Not a blank frame: the track, rugs and text make it varied.
     let distinct: std::collections::HashSet<&[u8]> = frame.chunks(4).collect();
     assert!(distinct.len() > 50, "{} distinct colours", distinct.len());
+}
+
+#[test]
+fn the_race_clock_is_drawn_from_the_ttf_glyphs() {
+    // The golden frame's clock reads "6.50 s": its first glyph, `6`, as
+    // DejaVu Sans rasterises it at the title size, must be in the frame's
+    // pixels where the heads-up line puts it, antialiased: white where the
+    // glyph covers a pixel, the dark panel where it does not, and in
+    // between on its edges.
+    let frame = golden_frame().expect("a software adapter renders");
+    let atlas = Atlas::new(GOLDEN_SIZE.1);
+    let glyph = *atlas.glyph(TextSize::Title, '6');
+    let pen = clock_pen(GOLDEN_SIZE.1, &atlas);
+    let (x0, y0) = (
+        pen.x.round() as i64 + i64::from(glyph.offset.0),
+        pen.y.round() as i64 + i64::from(glyph.offset.1),
+    );
+    let side = ATLAS_SIDE as usize;
+    let at = |gx: u32, gy: u32| {
+        let (x, y) = ((x0 + i64::from(gx)) as usize, (y0 + i64::from(gy)) as usize);
+        let px = &frame[(y * GOLDEN_SIZE.0 as usize + x) * 4..][..3];
+        [f64::from(px[0]), f64::from(px[1]), f64::from(px[2])]
+    };
+    let coverage = |gx: u32, gy: u32| {
+        f64::from(atlas.pixels[((glyph.atlas.1 + gy) as usize * side + (glyph.atlas.0 + gx) as usize) * 4 + 3]) / 255.0
+    };
+    // The panel's colour where the glyph does not reach.
+    let bare: Vec<(u32, u32)> = (0..glyph.size.1)
+        .flat_map(|gy| (0..glyph.size.0).map(move |gx| (gx, gy)))
+        .filter(|&(gx, gy)| coverage(gx, gy) == 0.0)
+        .collect();
+    assert!(bare.len() >= 5);
+    let panel = at(bare[0].0, bare[0].1);
+    assert!(panel.iter().all(|c| *c < 90.0), "the dark panel: {panel:?}");
+    // Every pixel is the panel blended with white ink by the glyph's
+    // coverage there, within 6 of 255 (rounding of 8-bit blending).
+    let (mut inked, mut edges) = (0, 0);
+    for gy in 0..glyph.size.1 {
+        for gx in 0..glyph.size.0 {
+            let a = coverage(gx, gy);
+            let got = at(gx, gy);
+            for c in 0..3 {
+                let want = panel[c] + (255.0 - panel[c]) * a;
+                assert!(
+                    (got[c] - want).abs() <= 6.0,
+                    "({gx},{gy}) coverage {a:.2}: {got:?}, want {want:.0}"
+                );
+            }
+            if a > 0.7 {
+                inked += 1;
+            } else if a > 0.15 {
+                edges += 1;
+            }
+        }
+    }
+    assert!(inked >= 5 && edges >= 5, "inked {inked}, edges {edges}");
 }
 
 #[test]

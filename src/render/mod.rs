@@ -33,6 +33,7 @@ pub use golden::{GOLDEN_SIZE, golden_frame};
 pub use gpu::{ADAPTER_PACKAGES, Gpu, gpu};
 pub use marks::{EventMark, MARK_SECONDS, event_colour};
 pub use mesh::{Mesh, Vertex};
+pub use overlay::clock_pen;
 pub use renderer::{FrameRenderer, padded_row_bytes, unpad_rows};
 pub use replay_files::replay_folder;
 pub use scene::{FrameState, Rugs, RunnerPose, Scene, frame_mesh, track_mesh};

@@ -27,10 +27,22 @@ fn scale(view: &View) -> f64 {
     view.frame_px().y / 720.0
 }
 
+/// Inner margin of the panels, px, in a frame `frame_height` px high.
+fn panel_pad(frame_height: f64) -> f64 {
+    (8.0 * frame_height / 720.0).round().max(2.0)
+}
+
+/// Where the heads-up line's race clock starts (its pen on the baseline,
+/// px from the top-left) in a frame `frame_height` px high.
+pub fn clock_pen(frame_height: u32, atlas: &Atlas) -> DVec2 {
+    let pad = panel_pad(f64::from(frame_height));
+    DVec2::new(2.0 * pad, 2.0 * pad + atlas.ascent(TextSize::Title))
+}
+
 /// The heads-up line in the top-left corner.
 pub fn heads_up(m: &mut Mesh, view: &View, atlas: &Atlas, state: &FrameState) -> PxRect {
     let k = scale(view);
-    let pad = (8.0 * k).round().max(2.0);
+    let pad = panel_pad(view.frame_px().y);
     let clock = format!("{:.2} s", state.time.max(0.0));
     let board = &state.board;
     let mut rest = format!("{:.0} m to go", board.to_go);
@@ -45,9 +57,9 @@ pub fn heads_up(m: &mut Mesh, view: &View, atlas: &Atlas, state: &FrameState) ->
         hi: DVec2::new(3.0 * pad + w, 2.0 * pad + h),
     };
     rect.fill(m, view, PANEL);
-    let baseline = rect.lo.y + pad + atlas.ascent(TextSize::Title);
-    let x = rect.lo.x + pad;
-    atlas.draw(m, view, &clock, DVec2::new(x, baseline), TextSize::Title, INK);
+    let pen = clock_pen(view.pixels.1, atlas);
+    atlas.draw(m, view, &clock, pen, TextSize::Title, INK);
+    let (x, baseline) = (pen.x, pen.y);
     let x = x + atlas.width(TextSize::Title, &clock) + gap;
     atlas.draw(m, view, &rest, DVec2::new(x, baseline), TextSize::Body, DIM);
     rect
