@@ -45,15 +45,22 @@ fn main() -> ExitCode {
                 &std::env::temp_dir().join("greyhound-sim-xtask-survey"),
             )
         }),
+        Some("bench-replay") => cargo(&["build", "--release", "--bin", "greyhound-sim"]).and_then(|()| {
+            let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| "target".into(), std::path::PathBuf::from);
+            render_bench::run(
+                &target.join("release/greyhound-sim"),
+                &std::env::temp_dir().join("greyhound-sim-xtask-replay"),
+            )
+        }),
         Some("golden") => cargo(&["run", "--example", "write_golden", "--", "tests/golden/frame.png"]),
         Some("-h" | "--help") | None => {
             println!(
-                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] [--baseline EXE] [--skip-criterion]\n         criterion race_525 (unless --skip-criterion), a timed release race with files, the replay's frames/s\n         (PNG and --video at 1280x720), batch throughput,\n         scaling and memory against the targets; with --baseline EXE (another greyhound-sim build) also\n         3 alternating rounds of the all-core batch of each build (median wall, races/s, CPU per race,\n         current/baseline) and, with valgrind on PATH, their instruction counts\n  bench-survey  only bench's survey part: a 2,000-point survey's build time, cost per tick\n  golden regenerate the golden-image reference tests/golden/frame.png"
+                "usage: cargo xtask <test|ci|bench|golden>\n\n  test   install system packages, then fmt, clippy and the whole test suite\n  ci     same as test\n  bench  [--races N] [--baseline EXE] [--skip-criterion]\n         criterion race_525 (unless --skip-criterion), a timed release race with files, the replay's frames/s\n         (PNG and --video at 1280x720), batch throughput,\n         scaling and memory against the targets; with --baseline EXE (another greyhound-sim build) also\n         3 alternating rounds of the all-core batch of each build (median wall, races/s, CPU per race,\n         current/baseline) and, with valgrind on PATH, their instruction counts\n  bench-survey  only bench's survey part: a 2,000-point survey's build time, cost per tick\n  bench-replay  only bench's replay part: frames/s and peak memory of each camera, PNG and video\n  golden regenerate the golden-image reference tests/golden/frame.png"
             );
             Ok(())
         }
         Some(other) => Err(format!(
-            "unknown xtask command `{other}` (expected test, ci, bench, bench-survey or golden)"
+            "unknown xtask command `{other}` (expected test, ci, bench, bench-survey, bench-replay or golden)"
         )),
     };
     match result {

@@ -1,8 +1,11 @@
 //! The replay part of `cargo xtask bench`: `greyhound-sim render DIR` of
 //! the default race at 1280×720, 50 fps, end to end (process start to
-//! exit), as PNGs and, with ffmpeg on PATH, as `--video` alone; frames/s
-//! against the replay issue's targets (>= 100 frames/s both, i.e. twice
-//! real time for the video) and the peak resident memory (< 200 MB).
+//! exit), as PNGs through each camera and, with ffmpeg on PATH, as
+//! `--video` alone (overview and follow); frames/s against the replay
+//! issue's targets (>= 100 frames/s, i.e. twice real time for the video)
+//! and the peak resident memory (< 200 MB). Memory must stay flat in race
+//! length: the same replay of a race twice as long (1,050 m) is timed too,
+//! and its peak compared with the 525 m race's.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -78,12 +81,18 @@ pub fn run(exe: &Path, dir: &Path) -> Result<(), String> {
     if !status.success() {
         return Err(format!("the race for the replay bench failed ({status})"));
     }
-    let mut runs = vec![("PNG", &[][..])];
+    let mut runs = vec![
+        ("PNG overview", &[][..]),
+        ("PNG follow", &["--camera", "follow"][..]),
+        ("PNG pack", &["--camera", "pack"][..]),
+    ];
     if crate::have("ffmpeg") {
-        runs.push(("--video", &["--video"][..]));
+        runs.push(("--video overview", &["--video"][..]));
+        runs.push(("--video follow", &["--video", "--camera", "follow"][..]));
     } else {
         println!("xtask bench: ffmpeg is not on PATH: no video replay timed");
     }
+    let mut overview_peak = 0.0;
     for (name, extra) in runs {
         let t = timed_render(exe, dir, extra)?;
         let rate = t.frames as f64 / t.wall_s;
@@ -97,6 +106,49 @@ pub fn run(exe: &Path, dir: &Path) -> Result<(), String> {
             t.peak_mb,
             verdict(t.peak_mb < TARGET_PEAK_MB)
         );
+        if extra.is_empty() {
+            overview_peak = t.peak_mb;
+        }
     }
+    long_race(exe, dir, overview_peak)
+}
+
+/// The overview PNG replay of a 1,050 m race (twice the default):
+/// its peak memory against the 525 m race's (flat: within 10 %).
+fn long_race(exe: &Path, dir: &Path, short_peak_mb: f64) -> Result<(), String> {
+    let out = Command::new(exe)
+        .args(["scenario", "--print-default"])
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    let default = String::from_utf8_lossy(&out.stdout).into_owned();
+    let long = default
+        .replacen("distance = 525.0", "distance = 1050.0", 1)
+        .replacen("time_limit = 60.0", "time_limit = 120.0", 1);
+    if !long.contains("distance = 1050.0") || !long.contains("time_limit = 120.0") {
+        return Err("the default scenario has no `distance = 525.0` or `time_limit = 60.0` line to lengthen".into());
+    }
+    let scenario = dir.with_extension("long.toml");
+    std::fs::write(&scenario, long).map_err(|e| e.to_string())?;
+    let long_dir = dir.with_extension("long");
+    let status = Command::new(exe)
+        .args(["race", "--force", "--no-plots", "--scenario"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&long_dir)
+        .stdout(Stdio::null())
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    if !status.success() {
+        return Err(format!("the 1,050 m race for the replay bench failed ({status})"));
+    }
+    let t = timed_render(exe, &long_dir, &[])?;
+    let ratio = t.peak_mb / short_peak_mb;
+    println!(
+        "xtask bench: replay PNG overview of a 1,050 m race: {} frames, {:.1} frames/s, peak {:.1} MB = {ratio:.2}x the 525 m race's (target flat, within 1.10x): {}",
+        t.frames,
+        t.frames as f64 / t.wall_s,
+        t.peak_mb,
+        if ratio <= 1.10 { "met" } else { "MISSED" }
+    );
     Ok(())
 }
