@@ -226,7 +226,7 @@ fn png_compression_best_is_smaller_and_bad_values_name_the_flag() {
     assert!(fast_px == best_px, "lossless either way: the same pixels");
     for (flags, flag, range) in [
         (&["--png-compression", "medium"][..], "--png-compression", "fast, best"),
-        (&["--camera", "sideways"], "--camera", "overview, follow"),
+        (&["--camera", "sideways"], "--camera", "overview, follow, pack"),
         (&["--size", "8x8"], "--size", "16..=8192"),
         (&["--size", "1280x9000"], "--size", "16..=8192"),
         (&["--fps", "1001"], "--fps", "1..=1000"),
@@ -259,4 +259,52 @@ fn full_hd_frames_render() {
     assert_eq!(img.dimensions(), (1920, 1080));
     assert_video(&dir, files.len());
     std::fs::remove_dir_all(root).unwrap();
+}
+
+/// Pixels of frame `index` of `dir` within 8 of `rgb` in every channel,
+/// counted over the frame and over its bottom-right fifth.
+fn colour_pixels(dir: &Path, index: usize, rgb: [u8; 3]) -> (usize, usize) {
+    let img = image::open(&pngs(dir)[index]).unwrap().to_rgba8();
+    let (w, h) = img.dimensions();
+    let mut all = 0;
+    let mut corner = 0;
+    for (x, y, p) in img.enumerate_pixels() {
+        if (0..3).all(|c| p[c].abs_diff(rgb[c]) <= 8) {
+            all += 1;
+            if x > 4 * w / 5 && y > 4 * h / 5 {
+                corner += 1;
+            }
+        }
+    }
+    (all, corner)
+}
+
+#[test]
+fn the_moving_cameras_zoom_on_the_field_and_show_the_map() {
+    // One race, rendered through each camera at 640×360, 2 frames/s; frame
+    // 10 is 5 s in, the field on the first bend.
+    let dir = scratch("render-cameras");
+    ok(&race(&dir, &["--seed", "3"]));
+    let size = ["--fps", "2", "--size", "640x360"];
+    let mut bodies = Vec::new();
+    let mut panel = Vec::new();
+    for camera in ["overview", "follow", "pack"] {
+        let o = render(&dir, &[&size[..], &["--camera", camera]].concat());
+        assert!(ok(&o).starts_with(&format!("{} frames", pngs(&dir).len())));
+        // The runners' brown bodies (no other shape is that colour), and
+        // the panels' near-black.
+        bodies.push(colour_pixels(&dir, 10, [115, 84, 64]).0);
+        panel.push(colour_pixels(&dir, 10, [0x1c, 0x28, 0x1e]).1);
+    }
+    // Overview: a pixel or two of each body (0.34 m is under a pixel);
+    // follow (60 m across) and pack (the field with its margin, 36 m at
+    // the least) several times more.
+    assert!(bodies[0] > 0, "{bodies:?}");
+    assert!(bodies[1] > 4 * bodies[0] && bodies[2] > 4 * bodies[0], "{bodies:?}");
+    // The map's dark panel fills the moving cameras' bottom-right corner;
+    // the overview has the track there.
+    assert!(
+        panel[1] > 1000 && panel[2] > 1000 && panel[0] < 100,
+        "{panel:?} (bodies {bodies:?})"
+    );
 }

@@ -121,9 +121,11 @@ fn long_race(exe: &Path, dir: &Path, short_peak_mb: f64) -> Result<(), String> {
         .output()
         .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
     let default = String::from_utf8_lossy(&out.stdout).into_owned();
-    let long = default
-        .replacen("distance = 525.0", "distance = 1050.0", 1)
-        .replacen("time_limit = 60.0", "time_limit = 120.0", 1);
+    let long = default.replacen("distance = 525.0", "distance = 1050.0", 1).replacen(
+        "time_limit = 60.0",
+        "time_limit = 120.0",
+        1,
+    );
     if !long.contains("distance = 1050.0") || !long.contains("time_limit = 120.0") {
         return Err("the default scenario has no `distance = 525.0` or `time_limit = 60.0` line to lengthen".into());
     }
