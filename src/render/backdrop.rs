@@ -47,7 +47,7 @@ pub enum Backdrop {
         px_per_m: f64,
         /// Whether every view has exactly that scale (the follow camera):
         /// a frame then starts as a copy of the picture's pixels under the
-        /// view, which [`FrameRenderer::snap`] puts on whole pixels.
+        /// view, which [`super::FrameRenderer::snap`] puts on whole pixels.
         same_scale: bool,
     },
 }

@@ -165,8 +165,9 @@ impl FrameRenderer {
         &self.gpu.adapter_info
     }
 
-    /// `view` moved to the track picture's pixels (see [`Base::snap`]):
-    /// the view the frame must be drawn through.
+    /// `view` moved by under half a pixel onto the follow camera's track
+    /// picture's pixels, so frames can copy them: the view the frame must
+    /// be drawn through (any other view as it is).
     pub fn snap(&self, view: View) -> View {
         self.base.snap(view)
     }
