@@ -67,6 +67,10 @@ pub struct RunningLine {
     width: f64,
     samples: Vec<f64>,
     index: UniformGrid,
+    /// For each metre `k` of `s`, the segment containing `s = k`: a lookup
+    /// starts there and steps over the few boundaries inside that metre
+    /// instead of searching the whole chain.
+    buckets: Vec<u32>,
 }
 
 impl RunningLine {
@@ -85,7 +89,18 @@ impl RunningLine {
             width,
             samples,
             index: UniformGrid::build(DVec2::ZERO, DVec2::ONE, 1.0, &[]),
+            buckets: Vec::new(),
         };
+        // Bucket 0 starts at the first segment so that a lookup before the
+        // start (or of NaN) finds it; every bucket's entry is at or before
+        // the segment of any `s` in it, and the lookup steps forward.
+        line.buckets = (0..=lap.ceil() as usize)
+            .map(|k| {
+                let s = k as f64;
+                let i = line.segments.partition_point(|seg| seg.s0 <= s).saturating_sub(1);
+                if k == 0 { 0 } else { i as u32 }
+            })
+            .collect();
         let reach = offset.max(width - offset) + PROJECTION_MARGIN + SAMPLE_STEP;
         let entries: Vec<(u32, DVec2, f64)> = line
             .samples
@@ -145,9 +160,24 @@ impl RunningLine {
         if (0.0..=self.lap).contains(&s) { s } else { self.wrap(s) }
     }
 
+    #[inline]
     fn segment_at(&self, s: f64) -> &Segment {
-        let i = self.segments.partition_point(|seg| seg.s0 <= s).saturating_sub(1);
-        &self.segments[i]
+        &self.segments[self.segment_index(s)]
+    }
+
+    /// Index of the segment containing `s`: the last one starting at or
+    /// before `s` (the first for `s` before the start or NaN), as a binary
+    /// search finds it, from the bucket table.
+    #[inline]
+    fn segment_index(&self, s: f64) -> usize {
+        // Buckets are 1 m: the cast is the exact floor (saturating: NaN and
+        // negative `s` take the first bucket, a huge one the last).
+        let k = (s as usize).min(self.buckets.len() - 1);
+        let mut i = self.buckets[k] as usize;
+        while i + 1 < self.segments.len() && self.segments[i + 1].s0 <= s {
+            i += 1;
+        }
+        i
     }
 
     /// The running line at `s` (any real `s`; wrapped to one lap, except
@@ -237,7 +267,7 @@ impl RunningLine {
         // Straights and arcs project in closed form: try the segment under
         // the guess, then its neighbours.
         let guess = self.wrap(s_guess);
-        let i = self.segments.partition_point(|seg| seg.s0 <= guess).saturating_sub(1);
+        let i = self.segment_index(guess);
         let count = self.segments.len();
         // The neighbours' indices without `%`: an integer division costs
         // more than the projection.
