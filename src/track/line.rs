@@ -12,7 +12,7 @@
 //! the nearest 1 m sample found through a [`UniformGrid`].
 
 use super::grid::UniformGrid;
-use super::segment::Segment;
+use super::segment::{Segment, SegmentKind};
 use glam::DVec2;
 use serde::Serialize;
 
@@ -22,6 +22,10 @@ const SAMPLE_STEP: f64 = 1.0;
 const CELL: f64 = 2.0;
 /// How far outside the rail and fence a point still projects, m.
 pub const PROJECTION_MARGIN: f64 = 5.0;
+/// Most Halley steps of a projection from a nearby guess onto a clothoid.
+const NEAR_ITERATIONS: usize = 6;
+/// A Halley step shorter than this ends a projection, m.
+const NEAR_TOLERANCE: f64 = 1e-4;
 
 /// A point in track coordinates.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -290,12 +294,56 @@ impl RunningLine {
                 }
             }
         }
-        let (s, pose, converged) = self.newton(p, guess, 6, 1e-10);
-        if converged {
+        if self.segments[i].kind == SegmentKind::Clothoid {
+            if let Some((s, point, direction)) = self.halley_near(p, guess, i) {
+                let n = self.offset - (p - point).dot(direction.perp());
+                return self.on_band(n).then_some((TrackCoord { s, n }, direction));
+            }
+        } else if let (s, pose, true) = self.newton(p, guess, 6, 1e-10) {
             return self.coord_on_band(p, s, &pose).map(|c| (c, pose.direction));
         }
         let c = self.to_track(p)?;
         Some((c, self.pose(c.s).direction))
+    }
+
+    /// The foot of `p` on the running line near `s` (m, wrapped), on or
+    /// next to segment `i` (a clothoid's, which has no closed form): `s`,
+    /// the foot point and the unit tangent there, or `None` when it does not
+    /// converge in [`NEAR_ITERATIONS`].
+    ///
+    /// Halley's method on `g(s) = (p − P(s))·T(s)`, with `g′ = −1 + κ·h`
+    /// and `g″ = κ′·h − κ²·g` (`h = (p − P)·L`, the left offset): the error
+    /// shrinks with its cube, so from where the point was a tick ago (a few
+    /// tenths of a metre) the second step is under a micrometre, and a step
+    /// under [`NEAR_TOLERANCE`] leaves a foot point within about
+    /// `|g‴/g′|·step³`, far below a nanometre: that position is taken
+    /// without a further step. The segment is looked up only when `s`
+    /// leaves it.
+    fn halley_near(&self, p: DVec2, mut s: f64, mut i: usize) -> Option<(f64, DVec2, DVec2)> {
+        let mut seg = &self.segments[i];
+        let frame = |seg: &Segment, s: f64| {
+            let u = s - seg.s0;
+            let (point, direction) = seg.position_and_direction(u);
+            (point, direction, seg.kappa0 + seg.slope() * u.clamp(0.0, seg.length))
+        };
+        let (mut point, mut direction, mut kappa) = frame(seg, s);
+        for _ in 0..NEAR_ITERATIONS {
+            let d = p - point;
+            let (g, h) = (d.dot(direction), d.dot(direction.perp()));
+            let dg = -1.0 + kappa * h;
+            let ddg = seg.slope() * h - kappa * kappa * g;
+            let step = 2.0 * g * dg / (2.0 * dg * dg - g * ddg);
+            s = self.wrap(s - step);
+            if !(seg.s0..=seg.s0 + seg.length).contains(&s) {
+                i = self.segment_index(s);
+                seg = &self.segments[i];
+            }
+            (point, direction, kappa) = frame(seg, s);
+            if step.abs() < NEAR_TOLERANCE {
+                return Some((s, point, direction));
+            }
+        }
+        None
     }
 
     /// Arc length at lateral offset `n` (m from the inside rail) from `s = 0`
@@ -324,5 +372,72 @@ impl RunningLine {
             }
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{DEFAULT_SCENARIO_TOML, parse_str};
+
+    /// The running line of the default oval with 20 m easements, and of its
+    /// rail fitted as a survey (four dozen segments, most clothoids).
+    fn lines() -> Vec<RunningLine> {
+        let mut t = parse_str(DEFAULT_SCENARIO_TOML, "d").unwrap().track;
+        t.easement_length = 20.0;
+        let eased = super::super::Track::new(&t).line().clone();
+        let rail: Vec<DVec2> = (0..1600)
+            .map(|i| {
+                eased.to_world(TrackCoord {
+                    s: i as f64 * eased.lap() / 1600.0,
+                    n: 0.0,
+                })
+            })
+            .collect();
+        let fit = super::super::fit_rail(&rail, eased.offset(), 3.0).unwrap();
+        assert!(fit.segments.len() > 20, "{} segments", fit.segments.len());
+        vec![eased, RunningLine::new(fit.segments, t.running_line_offset, t.width)]
+    }
+
+    #[test]
+    fn the_segment_table_finds_what_a_binary_search_finds() {
+        for line in lines() {
+            let search = |s: f64| line.segments.partition_point(|seg| seg.s0 <= s).saturating_sub(1);
+            let mut probes = vec![-1.0, -0.0, 0.0, line.lap(), line.lap() + 3.0, f64::NAN, 1e300];
+            for seg in &line.segments {
+                let s = seg.s0;
+                probes.extend([s, s.next_down(), s.next_up(), s + 0.5 * seg.length]);
+            }
+            probes.extend((0..=5000).map(|i| i as f64 * line.lap() / 5000.0));
+            for s in probes {
+                assert_eq!(line.segment_index(s), search(s), "s = {s}");
+            }
+        }
+    }
+
+    #[test]
+    fn projection_from_a_nearby_guess_agrees_with_the_indexed_one_on_clothoids() {
+        for line in lines() {
+            let mut on_clothoids = 0;
+            for i in 0..4000 {
+                let s = i as f64 * line.lap() / 4000.0;
+                let n = -0.5 + (i % 19) as f64 * 0.5;
+                let p = line.to_world(TrackCoord { s, n });
+                let a = line.to_track(p).unwrap();
+                // A guess where the point was a tick or two ago.
+                for back in [0.05, 0.3, 0.7] {
+                    let (b, tangent) = line.project_near(p, s - back).expect("projects");
+                    let ds = line.unwrap_ds(a.s - b.s).abs();
+                    assert!(
+                        ds < 1e-9 && (a.n - b.n).abs() < 1e-9,
+                        "s {s}, n {n}, back {back}: {a:?} vs {b:?}"
+                    );
+                    assert!((tangent - line.pose(b.s).direction).length() < 1e-9);
+                }
+                let seg = line.segment_at(line.wrap(s - 0.3));
+                on_clothoids += usize::from(seg.kind == super::super::SegmentKind::Clothoid);
+            }
+            assert!(on_clothoids > 400, "{on_clothoids} guesses on clothoids");
+        }
     }
 }

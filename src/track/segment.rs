@@ -67,6 +67,8 @@ pub struct Segment {
     dir0: DVec2,
     /// Arc only: unit tangents at swept angles `k·ARC_STEP` from the start.
     tangents: Vec<DVec2>,
+    /// `dκ/du = (κ1 − κ0) / length`, 1/m² (0 for a zero length).
+    slope: f64,
 }
 
 #[allow(clippy::excessive_precision)] // the published 16-digit values
@@ -92,6 +94,7 @@ impl Segment {
             node_dirs: Vec::new(),
             dir0: DVec2::from_angle(heading0),
             tangents: Vec::new(),
+            slope: if length > 0.0 { (kappa1 - kappa0) / length } else { 0.0 },
         };
         if kind == SegmentKind::Arc {
             let count = (kappa0.abs() * length / ARC_STEP).ceil() as usize + 1;
@@ -118,6 +121,12 @@ impl Segment {
     /// Curvature at local arc length `u`, 1/m.
     pub fn curvature(&self, u: f64) -> f64 {
         self.kappa0 + (self.kappa1 - self.kappa0) * u / self.length
+    }
+
+    /// Rate of change of the curvature, `dκ/du`, 1/m² (zero on a straight
+    /// or an arc).
+    pub fn slope(&self) -> f64 {
+        self.slope
     }
 
     /// Heading at local arc length `u`, rad.
