@@ -3,7 +3,9 @@
 //! survey matches the parametric track (lap, sections, bank angle, and 200
 //! paired races); a noisy survey still fits without curvature spikes; bad
 //! survey files exit 2 naming the file, the row and what is wrong; the
-//! shipped egg-shaped example races like a track.
+//! shipped egg-shaped example races like a track; with a survey the
+//! plan-view fields (and with its camber file the camber fields) may be
+//! left out, and are named unused when given.
 //!
 //! Measured (this commit): round trip lap +0.053 m (0.011 %), boundaries
 //! within 0.09 m, bank angle equal, 200 paired races −0.003 s winning time;
@@ -441,4 +443,99 @@ fn the_shipped_egg_races_with_the_published_speed_figures() {
         assert!(row.pass, "{name}: {} outside {:?}", row.mean, row.tolerance);
     }
     std::fs::remove_dir_all(work).unwrap();
+}
+
+#[test]
+fn with_a_survey_the_plan_view_fields_may_be_left_out() {
+    let dir = scratch("optional");
+    export(&dir);
+    let plan = ["straight_length", "bend_radius", "easement_length"];
+    let camber = ["camber_bend", "camber_straight", "camber_transition_length"];
+    // The default scenario without the `[track]` keys `drop`, with `survey`.
+    let write = |name: &str, drop: &[&str], survey: &str| {
+        let kept: Vec<&str> = DEFAULT
+            .lines()
+            .filter(|l| !drop.iter().any(|k| l.trim_start().starts_with(&format!("{k} "))))
+            .collect();
+        let path = dir.join(name);
+        std::fs::write(&path, format!("{}\n{survey}", kept.join("\n"))).unwrap();
+        path
+    };
+    let check = |path: &Path| {
+        let o = bin().args(["scenario", "--check"]).arg(path).output().unwrap();
+        let out = String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr);
+        (o.status.code().unwrap(), out)
+    };
+    let note = |out: &str| out.lines().find(|l| l.starts_with("note:")).map(str::to_string);
+    let rail = "[track.survey]\nrail = \"export/rails.csv\"\n";
+    let both = format!("{rail}camber = \"export/camber.csv\"\n");
+    let all: Vec<&str> = plan.iter().chain(&camber).copied().collect();
+
+    // Given, each is named unused; left out, the survey loads the same and
+    // the note has nothing to name.
+    let (code, out) = check(&write("full.toml", &[], &both));
+    assert_eq!(code, 0, "{out}");
+    let listed = note(&out).unwrap_or_else(|| panic!("a note in {out}"));
+    for k in &all {
+        assert!(listed.contains(&format!("track.{k}")), "{k} in {listed}");
+    }
+    let bare = write("bare.toml", &all, &both);
+    let (code, out) = check(&bare);
+    assert_eq!(code, 0, "{out}");
+    assert_eq!(note(&out), None, "{out}");
+    let (full, left_out) = (load_file(&dir.join("full.toml")).unwrap(), load_file(&bare).unwrap());
+    let (a, b) = (Track::new(&full.track), Track::new(&left_out.track));
+    assert_eq!(a.lap(), b.lap());
+    assert_eq!(a.camber_at(100.0), b.camber_at(100.0));
+    // Only the ones given are named.
+    let (code, out) = check(&write("some.toml", &["bend_radius", "camber_bend"], &both));
+    assert_eq!(code, 0, "{out}");
+    let listed = note(&out).unwrap();
+    assert!(listed.contains("track.straight_length") && listed.contains("track.camber_straight"));
+    assert!(
+        !listed.contains("track.bend_radius") && !listed.contains("track.camber_bend"),
+        "{listed}"
+    );
+
+    // A race on the bare scenario writes a scenario.toml that loads again.
+    let out_dir = dir.join("race");
+    let o = bin()
+        .args(["race", "--no-plots", "--scenario"])
+        .arg(&bare)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let written = std::fs::read_to_string(out_dir.join("scenario.toml")).unwrap();
+    assert!(
+        !written.contains("straight_length") && !written.contains("nan"),
+        "{written}"
+    );
+    let again = load_file(&out_dir.join("scenario.toml")).unwrap().track;
+    assert!(
+        again.straight_length.is_nan() && again.camber_bend.is_nan(),
+        "left out again"
+    );
+    assert_eq!(Track::new(&again).lap(), b.lap());
+
+    // Without a camber file the camber fields are used, so needed; without
+    // a survey the plan view's are (a left-out easement is none).
+    for (name, drop, survey, missing) in [
+        ("camber.toml", &all[..], rail, "camber_bend"),
+        ("plain.toml", &plan[..1], "", "straight_length"),
+        ("plain-r.toml", &plan[1..2], "", "bend_radius"),
+    ] {
+        let (code, out) = check(&write(name, drop, survey));
+        assert_eq!(code, 2, "{name}: {out}");
+        assert!(
+            out.contains(&format!("track.{missing}")) && out.contains(&format!("missing field `{missing}`")),
+            "{name}: {out}"
+        );
+    }
+    let (code, out) = check(&write("plan-only.toml", &plan, rail));
+    assert_eq!(code, 0, "{out}");
+    let no_easement = load_file(&write("no-easement.toml", &plan[2..], "")).unwrap();
+    assert_eq!(no_easement.track, default_scenario().track);
+    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -1,10 +1,10 @@
 //! Reading a scenario: TOML text → [`Scenario`], with errors that point at
 //! the file, the field and its line:column.
 
-use super::Scenario;
 use super::range::Problem;
 use super::survey::SurveyError;
 use super::validate::validate;
+use super::{Scenario, TrackSpec};
 use crate::error::InputError;
 use std::path::Path;
 use toml::de::{DeTable, DeValue};
@@ -42,6 +42,7 @@ pub fn crowded_start() -> Scenario {
 /// paths against the folder of `file` taken as a path.
 pub fn parse_str(text: &str, file: &str) -> Result<Scenario, InputError> {
     let mut scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, file, &e))?;
+    required_track_fields(&mut scenario.track).map_err(|p| locate_problem(text, file, p))?;
     if scenario.track.survey.is_some() {
         super::validate::validate_survey_inputs(&scenario.track).map_err(|p| locate_problem(text, file, p))?;
         let base = Path::new(file).parent().unwrap_or(Path::new(""));
@@ -52,6 +53,40 @@ pub fn parse_str(text: &str, file: &str) -> Result<Scenario, InputError> {
     }
     validate(&scenario).map_err(|p| locate_problem(text, file, p))?;
     Ok(scenario)
+}
+
+/// The `[track]` fields left out of the file ([`super::UNSET`]) that its
+/// survey does not make unused: missing, like serde's own missing fields. A
+/// left-out `easement_length` without a survey is 0 (none).
+fn required_track_fields(t: &mut TrackSpec) -> Result<(), Problem> {
+    let survey = t.survey.as_ref();
+    if survey.is_none() && t.easement_length.is_nan() {
+        t.easement_length = 0.0;
+    }
+    let camber_file = survey.is_some_and(|s| s.camber.is_some());
+    let fields = [
+        ("straight_length", t.straight_length, survey.is_some()),
+        ("bend_radius", t.bend_radius, survey.is_some()),
+        ("camber_bend", t.camber_bend, camber_file),
+        ("camber_straight", t.camber_straight, camber_file),
+        ("camber_transition_length", t.camber_transition_length, camber_file),
+    ];
+    for (name, value, unused) in fields {
+        if value.is_nan() && !unused {
+            let field = format!("track.{name}");
+            let why = if name.starts_with("camber") {
+                "needed without a [track.survey] camber file"
+            } else {
+                "needed without [track.survey]"
+            };
+            return Err(Problem {
+                allowed: allowed_range_of(&field).unwrap_or_default(),
+                field,
+                message: format!("missing field `{name}` ({why})"),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Turns a TOML/serde error into an [`InputError`] naming the field the
@@ -127,8 +162,12 @@ fn backticked(msg: &str) -> Option<String> {
 /// Attaches file and line:column to a validation problem.
 fn locate_problem(text: &str, file: &str, p: Problem) -> InputError {
     let mut err = InputError::field(file, &p.field, p.message, p.allowed);
+    // A missing field is pointed at by its table, as serde's are.
+    let missing = err.message.starts_with("missing field");
+    let parent = p.field.rsplit_once('.').map_or("", |(t, _)| t);
     if let Ok(table) = DeTable::parse(text)
-        && let Some(offset) = span_of(table.get_ref(), &p.field)
+        && let Some(offset) =
+            span_of(table.get_ref(), &p.field).or_else(|| missing.then(|| span_of(table.get_ref(), parent)).flatten())
     {
         let (line, col) = line_col(text, offset);
         err = err.at(line, col);

@@ -93,24 +93,32 @@ pub struct TrackSpec {
     /// Track name.
     pub name: String,
     /// Plan-view length of each straight at the running line, m. Camber
-    /// transitions lie inside it.
+    /// transitions lie inside it. May be left out with a `survey` ([`UNSET`]).
+    #[serde(default = "unset", skip_serializing_if = "is_unset")]
     pub straight_length: f64,
     /// Radius of the circular part of each bend at the running line, m.
+    /// May be left out with a `survey` ([`UNSET`]).
+    #[serde(default = "unset", skip_serializing_if = "is_unset")]
     pub bend_radius: f64,
     /// Length of the clothoid easement at each end of each bend, m
     /// (0 = the straight meets the arc directly). Must be below π·bend_radius.
-    #[serde(default)]
+    /// Left out: 0, or [`UNSET`] with a `survey`.
+    #[serde(default = "unset", skip_serializing_if = "is_unset")]
     pub easement_length: f64,
     /// Lateral distance from the inside rail to the running line, m.
     pub running_line_offset: f64,
     /// Racing-surface width from the inside rail to the outside fence, m.
     pub width: f64,
     /// Cross-fall on the bends, % (rise per 100 m across the track, outside
-    /// higher than the rail).
+    /// higher than the rail). This and the other two camber fields may be
+    /// left out with a survey's camber file ([`UNSET`]).
+    #[serde(default = "unset", skip_serializing_if = "is_unset")]
     pub camber_bend: f64,
     /// Cross-fall in the middle of the straights, %.
+    #[serde(default = "unset", skip_serializing_if = "is_unset")]
     pub camber_straight: f64,
     /// Length of the linear camber blend at each end of each straight, m.
+    #[serde(default = "unset", skip_serializing_if = "is_unset")]
     pub camber_transition_length: f64,
     /// Position of the finish post along the home straight, measured along
     /// the running line from the end of the second bend, m.
@@ -169,6 +177,19 @@ pub struct BendSpec {
     /// Cross-fall on the bend, %.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camber: Option<f64>,
+}
+
+/// The value of a `[track]` plan-view or camber field left out of the file
+/// (allowed only where a survey makes the field unused; the loader reports
+/// it missing otherwise, and sets a left-out `easement_length` to 0).
+pub const UNSET: f64 = f64::NAN;
+
+fn unset() -> f64 {
+    UNSET
+}
+
+fn is_unset(v: &f64) -> bool {
+    v.is_nan()
 }
 
 fn default_rail_spacing() -> f64 {

@@ -216,14 +216,25 @@ fn read_camber(path: &Path, label: &str, lap: f64) -> Result<Vec<(f64, f64)>, In
     Ok(out)
 }
 
-/// The `[track]` fields a survey makes unused: the plan view's, and with a
-/// camber file the camber's (dotted paths).
+/// The `[track]` fields a survey makes unused and the file gives (dotted
+/// paths): the plan view's, and with a camber file the camber's. Left out,
+/// they are [`super::UNSET`] and not listed.
 pub fn unused_track_fields(t: &TrackSpec) -> Vec<&'static str> {
     let Some(survey) = &t.survey else {
         return Vec::new();
     };
-    let mut out = vec!["track.straight_length", "track.bend_radius", "track.easement_length"];
+    let given = |v: f64| !v.is_nan();
     let second = t.second_bend.as_ref();
+    let mut out = Vec::new();
+    for (name, value) in [
+        ("track.straight_length", t.straight_length),
+        ("track.bend_radius", t.bend_radius),
+        ("track.easement_length", t.easement_length),
+    ] {
+        if given(value) {
+            out.push(name);
+        }
+    }
     if second.is_some_and(|b| b.radius.is_some()) {
         out.push("track.second_bend.radius");
     }
@@ -231,11 +242,15 @@ pub fn unused_track_fields(t: &TrackSpec) -> Vec<&'static str> {
         out.push("track.second_bend.easement_length");
     }
     if survey.camber.is_some() {
-        out.extend([
-            "track.camber_bend",
-            "track.camber_straight",
-            "track.camber_transition_length",
-        ]);
+        for (name, value) in [
+            ("track.camber_bend", t.camber_bend),
+            ("track.camber_straight", t.camber_straight),
+            ("track.camber_transition_length", t.camber_transition_length),
+        ] {
+            if given(value) {
+                out.push(name);
+            }
+        }
         if second.is_some_and(|b| b.camber.is_some()) {
             out.push("track.second_bend.camber");
         }
