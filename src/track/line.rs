@@ -9,7 +9,10 @@
 //! infield, the world point is `W(s, n) = P(s) + (d − n)·L(s)` where `d` is
 //! the running-line offset from the rail. The inverse projects a point onto
 //! the running line by Newton's method on `(W − P(s))·T(s) = 0`, started from
-//! the nearest 1 m sample found through a [`UniformGrid`].
+//! the nearest 1 m sample found through a [`UniformGrid`]; from a nearby
+//! guess ([`RunningLine::project_near`]) in closed form on straights and
+//! arcs and by Halley's method on clothoids. The segment under an `s` comes
+//! from a table of the segment at each whole metre.
 
 use super::grid::UniformGrid;
 use super::segment::{Segment, SegmentKind};
@@ -146,8 +149,6 @@ impl RunningLine {
         if w >= self.lap { 0.0 } else { w }
     }
 
-    /// `s` on `[0, lap]`: wrapped, except that `s = lap` stays the end of
-    /// the last segment.
     /// A change of `s` between two nearby points (m), unwrapped across the
     /// lap's start: the short way round, in `[-lap/2, lap/2]`.
     pub fn unwrap_ds(&self, ds: f64) -> f64 {
@@ -160,6 +161,8 @@ impl RunningLine {
         }
     }
 
+    /// `s` on `[0, lap]`: wrapped, except that `s = lap` stays the end of
+    /// the last segment.
     fn on_lap(&self, s: f64) -> f64 {
         if (0.0..=self.lap).contains(&s) { s } else { self.wrap(s) }
     }
