@@ -7,10 +7,11 @@
 //!    minutes);
 //! 2. a timed release run of `greyhound-sim race` with all its per-tick files;
 //! 3. the replay at 1280×720 (`render_bench.rs`): `render DIR` as PNGs and
-//!    as `--video`, frames/s end to end (target >= 100 each) and peak memory;
-//! 3b. tracks from survey data (`survey_bench.rs`): building a track from a
-//!    2,000-point survey (target < 50 ms) and a race's cost per tick on it
-//!    (target within 10 % of the parametric track's);
+//!    as `--video` through each camera, frames/s end to end (target >= 100
+//!    each) and peak memory, flat in race length; then tracks from survey
+//!    data (`survey_bench.rs`): building a track from a 2,000-point survey
+//!    (target < 50 ms) and a race's cost per tick on it (target within
+//!    10 % of the parametric track's);
 //! 4. `greyhound-sim batch` of N default races (`--races N`, default 1,000)
 //!    on one thread and on every core: races/s, the projected wall time of
 //!    10,000 races (target <= 60 s), the scaling from one thread to all
