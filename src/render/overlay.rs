@@ -214,21 +214,23 @@ pub fn minimap(m: &mut Mesh, view: &View, map: &MiniTrack, rugs: &Rugs, state: &
     };
     rect.fill(m, view, PANEL);
     // World (m) to the map's pixels, north up.
-    let at = |p: DVec2| {
-        let px = DVec2::new(
+    let map_px = |p: DVec2| {
+        DVec2::new(
             rect.lo.x + pad + (p.x - map.lo.x) * px_per_m,
             rect.hi.y - pad - (p.y - map.lo.y) * px_per_m,
-        );
-        view.world_of_px(px)
+        )
     };
+    let at = |p: DVec2| view.world_of_px(map_px(p));
     let stroke = (1.5 * k).max(1.0) * view.pixel_size();
     for (line, colour) in [(&map.fence, [0.62, 0.62, 0.62, 1.0]), (&map.rail, INK)] {
         let pts: Vec<DVec2> = line.iter().map(|&p| at(p)).collect();
         m.polyline(&pts, stroke, colour);
     }
-    // The part of the track the frame shows.
+    // The part of the track the frame shows, kept inside the map's panel
+    // where the view reaches past the track's bounds.
     let (a, b) = (view.centre - view.half_extent, view.centre + view.half_extent);
-    let corners = [a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y), a].map(at);
+    let inside = |p: DVec2| view.world_of_px(map_px(p).clamp(rect.lo, rect.hi));
+    let corners = [a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y), a].map(inside);
     m.polyline(&corners, stroke, rgb([0xff, 0xeb, 0x3b], 0.9));
     let r = (3.5 * k).max(1.5) * view.pixel_size();
     for (i, pose) in state.runners.iter().enumerate() {
