@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod common;
-use common::{bin, scratch};
+use common::{bin, failing_ffmpeg, scratch};
 
 /// A small, quick render: 64×36 at 2 frames per second.
 const SMALL: [&str; 4] = ["--fps", "2", "--size", "64x36"];
@@ -120,21 +120,6 @@ fn each_flag_combination_writes_what_it_names() {
     }
     assert!(!plain.join("frames").exists(), "an empty frames folder left by --video");
     std::fs::remove_dir_all(root).unwrap();
-}
-
-/// A folder holding a fake `ffmpeg` that answers `-version` and then fails
-/// at once without reading a frame.
-fn failing_ffmpeg(root: &Path) -> PathBuf {
-    let bin_dir = root.join("fake-bin");
-    std::fs::create_dir_all(&bin_dir).unwrap();
-    let path = bin_dir.join("ffmpeg");
-    std::fs::write(&path, "#!/bin/sh\nif [ \"$1\" = -version ]; then exit 0; fi\nexit 3\n").unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
-    }
-    bin_dir
 }
 
 #[test]

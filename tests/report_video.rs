@@ -9,11 +9,11 @@
 //! Needs a graphics adapter (Mesa's llvmpipe is enough), ffmpeg and
 //! Chromium (`cargo xtask test` installs them).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 mod common;
-use common::{bin, scratch};
+use common::{bin, failing_ffmpeg, scratch};
 
 fn ok(o: &Output) {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -92,21 +92,6 @@ fn assert_plays(dir: &Path, fps: u64) -> f64 {
     assert_eq!(attribute(body, "images-loaded"), Some("10"), "{body}");
     std::fs::remove_dir_all(dir.join("profile")).unwrap();
     duration
-}
-
-/// A folder holding a fake `ffmpeg` that answers `-version` and then fails
-/// at once without reading a frame.
-fn failing_ffmpeg(root: &Path) -> PathBuf {
-    let bin_dir = root.join("fake-bin");
-    std::fs::create_dir_all(&bin_dir).unwrap();
-    let path = bin_dir.join("ffmpeg");
-    std::fs::write(&path, "#!/bin/sh\nif [ \"$1\" = -version ]; then exit 0; fi\nexit 3\n").unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
-    }
-    bin_dir
 }
 
 #[test]

@@ -133,11 +133,6 @@ impl Camera {
         }
     }
 
-    /// Which camera this is.
-    pub fn kind(&self) -> CameraKind {
-        self.kind
-    }
-
     fn aspect(&self) -> f64 {
         f64::from(self.pixels.0) / f64::from(self.pixels.1)
     }

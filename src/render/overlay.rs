@@ -81,7 +81,7 @@ fn margin_text(place: usize, margin: f64, status: RowStatus) -> String {
 /// when `centred`, else in the top-right corner.
 pub fn board(m: &mut Mesh, view: &View, atlas: &Atlas, rugs: &Rugs, state: &FrameState, centred: bool) -> PxRect {
     let k = scale(view);
-    let pad = (8.0 * k).round().max(2.0);
+    let pad = panel_pad(view.frame_px().y);
     let row_h = (atlas.line_height(TextSize::Body) + 4.0 * k).round();
     let head_h = atlas.line_height(TextSize::Label) + pad;
     let place_w = atlas.width(TextSize::Body, "8th") + 6.0 * k;
@@ -202,7 +202,7 @@ impl MiniTrack {
 /// The map in the bottom-right corner: 24 % of the frame's width.
 pub fn minimap(m: &mut Mesh, view: &View, map: &MiniTrack, rugs: &Rugs, state: &FrameState) -> PxRect {
     let k = scale(view);
-    let pad = (8.0 * k).round().max(2.0);
+    let pad = panel_pad(view.frame_px().y);
     let frame = view.frame_px();
     let span = map.hi - map.lo;
     let w = (0.24 * frame.x).round();

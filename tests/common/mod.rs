@@ -1,11 +1,12 @@
 //! Helpers shared by the integration tests: the binary under test,
 //! per-test scratch folders under the system temp dir (one per test file,
 //! test name and process, so parallel tests and repeated runs never share
-//! one), the default scenario's text and the crowded-start scenario.
+//! one), the default scenario's text, the crowded-start scenario and a
+//! failing fake `ffmpeg`.
 
 #![allow(dead_code)] // each test file uses its own subset
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The files every race run writes.
 pub const RACE_FILES: [&str; 6] = [
@@ -211,4 +212,19 @@ pub fn chromium_dom(page: &std::path::Path, profile: &std::path::Path) -> String
         .output()
         .unwrap();
     String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A folder holding a fake `ffmpeg` that answers `-version` and then fails
+/// at once without reading a frame.
+pub fn failing_ffmpeg(root: &Path) -> PathBuf {
+    let bin_dir = root.join("fake-bin");
+    std::fs::create_dir_all(&bin_dir).unwrap();
+    let path = bin_dir.join("ffmpeg");
+    std::fs::write(&path, "#!/bin/sh\nif [ \"$1\" = -version ]; then exit 0; fi\nexit 3\n").unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    bin_dir
 }
