@@ -26,7 +26,7 @@ pub const RACE_FILE: &str = "race.csv";
 /// `events.csv`: one row per bump, check, crowd or fall.
 pub const EVENTS_FILE: &str = "events.csv";
 /// `summary.json`.
-pub const SUMMARY_FILE: &str = "summary.json";
+pub const SUMMARY_FILE: &str = crate::output::SUMMARY_FILE;
 /// `scenario.toml`: the resolved scenario.
 pub const SCENARIO_FILE: &str = "scenario.toml";
 
@@ -248,38 +248,6 @@ pub fn run_files(
     race.add_recorder(Box::new(RaceFiles::create(out, record_every)?))?;
     let result = race.run().map(|_| ());
     Ok((race.outcome(), result))
-}
-
-/// What a race run writes in its folder beyond the CSVs, the summary and
-/// the scenario: the plots, the report, the frames and the video.
-pub const DERIVED_OUTPUTS: [&str; 4] = ["plots", "report.html", "frames", "race.mp4"];
-
-/// Removes from `out` every file a race run writes ([`DERIVED_OUTPUTS`]
-/// and the race files), so a forced re-run never leaves a folder that
-/// mixes two runs, even when it is stopped half-way: `summary.json` goes
-/// first, so a stopped run is never taken for a complete one.
-pub fn clear_race_outputs(out: &OutputDir) -> Result<(), SimError> {
-    let files = [
-        SUMMARY_FILE,
-        RUNNERS_FILE,
-        LURE_FILE,
-        RACE_FILE,
-        EVENTS_FILE,
-        SCENARIO_FILE,
-    ];
-    for name in files.into_iter().chain(DERIVED_OUTPUTS) {
-        let path = out.path().join(name);
-        let removed = if path.is_dir() {
-            std::fs::remove_dir_all(&path)
-        } else {
-            std::fs::remove_file(&path)
-        };
-        match removed {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(SimError::io(&path, e)),
-            _ => {}
-        }
-    }
-    Ok(())
 }
 
 /// `summary.json`.

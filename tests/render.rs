@@ -122,10 +122,12 @@ fn padded_rows_are_unpadded() {
     assert!(!tight.contains(&0xEE));
 }
 
+/// The frame PNGs in `dir/frames/` (not its hidden manifest), in order.
 fn frames_in(dir: &Path) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir.join("frames"))
         .unwrap()
         .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("frame_")))
         .collect();
     v.sort();
     v
@@ -292,7 +294,7 @@ fn a_replay_from_files_marks_every_kind_where_and_while_it_happened() {
 }
 
 #[test]
-fn a_render_clears_the_frames_and_video_of_the_one_before() {
+fn a_render_clears_its_own_frames_of_the_one_before_and_keeps_the_rest() {
     let dir = scratch("rerender");
     let out = dir.join("race");
     let o = bin().args(["race", "--no-plots", "--out"]).arg(&out).output().unwrap();
@@ -321,6 +323,11 @@ fn a_render_clears_the_frames_and_video_of_the_one_before() {
         frames_at(1),
         "the frames of the render before left"
     );
-    assert!(!out.join("race.mp4").exists(), "the video of another render left");
+    // A file the program did not write is never removed (issue #24).
+    assert_eq!(std::fs::read_to_string(out.join("race.mp4")).unwrap(), "an old video");
+    assert!(
+        !out.join("frames/.frame_000999.png.tmp").exists(),
+        "a stale temporary frame left"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -85,7 +85,7 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         )
         .into());
     }
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::for_run(&args.out, args.force)?;
     // SIGINT or SIGTERM: the races finished are written, then exit 130 or 143.
     let stop = super::signals::install();
     let started = std::time::Instant::now();
@@ -155,7 +155,7 @@ pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
             return Err(InputError::file(d.display().to_string(), "no such batch folder").into());
         }
     }
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::for_run(&args.out, args.force)?;
     let dirs: Vec<&std::path::Path> = args.dirs.iter().map(PathBuf::as_path).collect();
     let merged = merge(&dirs, &out)?;
     outln!(
@@ -227,7 +227,7 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
     }
     let first = args.seed.unwrap_or(a.simulation.seed);
     check_seed_range(first, args.races)?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::for_run(&args.out, args.force)?;
     let rows = with_progress(args.races, |progress| {
         compare(&a, &b, args.races, first, threads(args.threads), progress)
     })?;

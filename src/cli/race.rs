@@ -4,7 +4,7 @@ use super::frames::FrameArgs;
 use super::load_scenario;
 use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
-use greyhound_sim::race_files::{clear_race_outputs, run_files, write_scenario, write_summary};
+use greyhound_sim::race_files::{run_files, write_scenario, write_summary};
 use greyhound_sim::render::{FrameRecorder, Replay};
 use greyhound_sim::sim::{Race, RaceOutcome};
 use std::path::PathBuf;
@@ -64,10 +64,9 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         greyhound_sim::render::gpu()?;
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from(&scenario.outputs.dir));
-    let out = OutputDir::prepare(&dir, args.force)?;
     // A forced re-run clears the last run's files first: a run stopped
     // half-way never leaves a folder that mixes two races.
-    clear_race_outputs(&out)?;
+    let out = OutputDir::for_run(&dir, args.force)?;
     write_scenario(&out, &scenario)?;
     let mut race = Race::new(&scenario);
     if let Some(options) = render {

@@ -24,7 +24,7 @@ pub struct TrackArgs {
 /// Runs the command.
 pub fn run(args: &TrackArgs) -> Result<(), SimError> {
     let scenario = load_scenario(args.scenario.as_deref())?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::for_run(&args.out, args.force)?;
     let track = Track::new(&scenario.track);
     let race = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
     write_track_files(&out, &track, &race)?;

@@ -27,7 +27,7 @@ pub struct ValidateArgs {
 /// Runs the command; `Ok(false)` when a figure fails.
 pub fn run(args: &ValidateArgs) -> Result<bool, SimError> {
     let scenario = load_scenario(args.scenario.as_deref())?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::for_run(&args.out, args.force)?;
     // SIGINT or SIGTERM: stop between races, the hidden race folder removed.
     let stop = super::signals::install();
     let figures = simulate_until(&scenario, args.races, out.path(), stop)?;

@@ -162,7 +162,7 @@ pub fn write_plots(dir: &Path, focus_box: Option<usize>) -> Result<(), SimError>
         runners,
         focus,
     };
-    let out = OutputDir::prepare(&dir.join("plots"), true)?;
+    let out = OutputDir::prepare(dir, true)?.subdir("plots")?;
     for (name, plot) in PLOTS {
         write_png(&out, name, |area| plot(&input, area))?;
     }

@@ -8,9 +8,9 @@
 //! PNGs; the error then says what was and was not written.
 
 use crate::error::SimError;
-use crate::output::AtomicFile;
+use crate::output::OutputDir;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, SyncSender};
 
@@ -73,8 +73,8 @@ pub(super) fn spawn_ffmpeg(path: &Path, size: (u32, u32), fps: u32) -> Result<(C
 
 /// What the encoder thread writes.
 pub(super) struct EncodeJob {
-    /// The frames folder, when PNGs are written.
-    pub frames_dir: Option<PathBuf>,
+    /// The folder the PNGs are staged in, when PNGs are written.
+    pub frames_dir: Option<OutputDir>,
     /// Frame size, px.
     pub size: (u32, u32),
     /// PNG compression.
@@ -92,16 +92,22 @@ pub(super) struct Encoded {
     pub video_error: Option<SimError>,
 }
 
-fn write_png(path: &Path, pixels: &[u8], size: (u32, u32), compression: PngCompression) -> Result<(), SimError> {
+fn write_png(
+    dir: &OutputDir,
+    name: &str,
+    pixels: &[u8],
+    size: (u32, u32),
+    compression: PngCompression,
+) -> Result<(), SimError> {
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     let (c, f) = match compression {
         PngCompression::Fast => (CompressionType::Fast, FilterType::Up),
         PngCompression::Best => (CompressionType::Best, FilterType::Adaptive),
     };
-    let mut file = AtomicFile::create(path)?;
+    let mut file = dir.create(name)?;
     let encoder = PngEncoder::new_with_quality(file.writer(), c, f);
     image::ImageEncoder::write_image(encoder, pixels, size.0, size.1, image::ExtendedColorType::Rgba8)
-        .map_err(|e| SimError::Runtime(format!("{}: PNG encoding failed: {e}", path.display())))?;
+        .map_err(|e| SimError::Runtime(format!("{}: PNG encoding failed: {e}", file.path().display())))?;
     // Frames are derived files, written by the thousand: renamed into
     // place (never a partial frame) but not synced one by one.
     file.commit_unsynced()
@@ -136,7 +142,13 @@ pub(super) fn encode_loop(
     let mut video_failure: Option<String> = None;
     for (index, pixels) in rx {
         if let Some(dir) = &frames_dir {
-            write_png(&dir.join(format!("frame_{index:06}.png")), &pixels, size, compression)?;
+            write_png(
+                dir,
+                &super::frames_folder::frame_name(index),
+                &pixels,
+                size,
+                compression,
+            )?;
         }
         if let Some((_, stdin)) = ffmpeg.as_mut()
             && let Err(e) = stdin.write_all(&pixels)
@@ -159,7 +171,7 @@ pub(super) fn encode_loop(
     }
     let video_error = video_failure.map(|why| {
         let written = match &frames_dir {
-            Some(dir) => format!("the {frames} PNG frames were, in {}", dir.display()),
+            Some(_) => format!("the {frames} PNG frames were, in frames/"),
             None => "no frames were either (--video alone writes no PNG; add --frames for them)".into(),
         };
         SimError::Runtime(format!("{why}, so race.mp4 was not written; {written}"))

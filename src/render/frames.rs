@@ -6,14 +6,14 @@
 
 use super::camera::{Camera, CameraKind};
 use super::encode::{EncodeJob, Encoded, FFMPEG_PACKAGE, PngCompression, encode_loop, have_ffmpeg, spawn_ffmpeg};
-use super::frames_folder::clear_frames;
+use super::frames_folder::{VIDEO_FILE, place_frames, place_video, prepare_outputs};
 use super::marks::{EventMark, MARK_SECONDS};
 use super::mesh::Mesh;
 use super::renderer::FrameRenderer;
 use super::scene::{FrameState, RunnerPose, Scene, frame_mesh, track_mesh};
 use super::standings::Standings;
 use crate::error::{InputError, SimError};
-use crate::output::OutputDir;
+use crate::output::{OutputDir, ScratchDir};
 use crate::scenario::Scenario;
 use crate::sim::components::{CongestionEvent, EventKind};
 use crate::track::{RaceLayout, Track};
@@ -70,7 +70,7 @@ impl Drop for Replay {
         if let Some(thread) = self.encoder.thread.take() {
             let _ = thread.join();
         }
-        if let Some((tmp, _)) = self.video_path.take() {
+        if let Some(tmp) = self.video_path.take() {
             let _ = std::fs::remove_file(tmp);
         }
     }
@@ -99,7 +99,12 @@ pub struct Replay {
     state: FrameState,
     mesh: Mesh,
     encoder: Encoder,
-    video_path: Option<(PathBuf, PathBuf)>,
+    /// The video's temporary file while ffmpeg writes it.
+    video_path: Option<PathBuf>,
+    /// The race folder.
+    out: OutputDir,
+    /// Where the PNGs are drawn before they are put in place.
+    staging: Option<ScratchDir>,
     missing_ffmpeg: bool,
     progress: Option<indicatif::ProgressBar>,
 }
@@ -125,8 +130,7 @@ impl Replay {
         }
         let track = Track::new(&scenario.track);
         let layout = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
-        let frames_dir = out.path().join("frames");
-        clear_frames(&frames_dir, &out.path().join("race.mp4"), options.pngs)?;
+        let staging = prepare_outputs(out, options.pngs, options.video)?;
         let (lo, hi) = track.rails().bounds();
         let camera = Camera::new(options.camera, options.size, (lo, hi));
         let scene = Scene::new(&track, layout, &scenario.render, options.size.1, options.camera);
@@ -142,9 +146,10 @@ impl Replay {
         let mut video_path = None;
         let ffmpeg = if options.video {
             if have_ffmpeg() {
-                let tmp = out.path().join(".race.mp4.tmp");
+                let tmp = out.path().join(format!(".{VIDEO_FILE}.tmp"));
+                crate::output::manifest::remove_non_folder(&tmp).map_err(|e| SimError::io(&tmp, e))?;
                 let ffmpeg = spawn_ffmpeg(&tmp, options.size, options.fps)?;
-                video_path = Some((tmp, out.path().join("race.mp4")));
+                video_path = Some(tmp);
                 Some(ffmpeg)
             } else {
                 missing_ffmpeg = true;
@@ -156,7 +161,7 @@ impl Replay {
         let (tx, rx) = sync_channel(2);
         let (recycle_tx, recycle) = sync_channel(4);
         let job = EncodeJob {
-            frames_dir: options.pngs.then_some(frames_dir),
+            frames_dir: staging.as_ref().map(|s| s.out().clone()),
             size: options.size,
             compression: options.png_compression,
             ffmpeg,
@@ -193,6 +198,8 @@ impl Replay {
                 thread: Some(thread),
             },
             video_path,
+            out: out.clone(),
+            staging,
             missing_ffmpeg,
             progress,
         })
@@ -359,14 +366,18 @@ impl Replay {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
         }
+        let count = encoded.frames;
+        // Complete: the new frames replace the old ones now, not before.
+        if let Some(staging) = self.staging.take() {
+            place_frames(&self.out, &staging, count)?;
+        }
         if let Some(e) = encoded.video_error {
             // Dropping the replay removes the temporary video.
             return Err(e);
         }
-        if let Some((tmp, path)) = self.video_path.take() {
-            std::fs::rename(&tmp, &path).map_err(|e| SimError::io(&path, e))?;
+        if let Some(tmp) = self.video_path.take() {
+            place_video(&self.out, &tmp)?;
         }
-        let count = encoded.frames;
         if self.missing_ffmpeg {
             self.missing_ffmpeg = false;
             let written = if self.options.pngs {

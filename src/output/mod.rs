@@ -4,30 +4,51 @@
 //! file goes through [`AtomicFile`]: written under a hidden temporary name in
 //! the same folder and renamed into place only when complete, so an
 //! interrupted run never leaves a half-written file under its real name.
+//! Each file put in place is recorded in the folder's [`manifest`] with its
+//! size and SHA-256: `--force` removes only what the manifest lists and is
+//! still as written, and no file the program did not write (or that was
+//! changed since) is overwritten. Temporary and probe files are created
+//! exclusively, after removing a stale one or a link at that name, so a link
+//! planted at one of the program's own names is never followed.
+
+pub mod manifest;
 
 use crate::error::{InputError, SimError};
+use manifest::{Manifest, PROBE_FILE, Written, create_exclusive};
+use sha2::{Digest, Sha256};
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, MutexGuard};
 
-/// A prepared output folder.
+/// The completeness record of a race or batch folder, removed first and
+/// written last.
+pub const SUMMARY_FILE: &str = "summary.json";
+
+/// A prepared output folder and its manifest.
 #[derive(Debug, Clone)]
 pub struct OutputDir {
     path: PathBuf,
+    manifest: Arc<Mutex<Manifest>>,
 }
 
 impl OutputDir {
     /// Creates `path` if needed and checks it can be written. A folder that
     /// exists and is not empty is refused unless `force`.
+    /// A folder that is itself a link is the user's choice and is
+    /// followed; what the program writes there is still recorded and
+    /// removed only by its manifest.
     pub fn prepare(path: &Path, force: bool) -> Result<Self, SimError> {
         let label = path.display().to_string();
+        let mut had_files = false;
         if path.exists() {
             if !path.is_dir() {
                 return Err(InputError::file(&label, "output path exists and is not a folder").into());
             }
             let mut entries =
                 fs::read_dir(path).map_err(|e| InputError::file(&label, format!("cannot read output folder: {e}")))?;
-            if entries.next().is_some() && !force {
+            had_files = entries.next().is_some();
+            if had_files && !force {
                 return Err(InputError::file(
                     &label,
                     "output folder is not empty; pass --force to write into it anyway",
@@ -36,13 +57,46 @@ impl OutputDir {
             }
         }
         fs::create_dir_all(path).map_err(|e| InputError::file(&label, format!("cannot create output folder: {e}")))?;
-        let probe = path.join(".greyhound-sim-write-test");
-        File::create(&probe)
+        let probe = path.join(PROBE_FILE);
+        create_exclusive(&probe)
             .and_then(|_| fs::remove_file(&probe))
             .map_err(|e| InputError::file(&label, format!("output folder is not writable: {e}")))?;
+        let manifest = Manifest::open(path, had_files)?;
         Ok(Self {
             path: path.to_path_buf(),
+            manifest: Arc::new(Mutex::new(manifest)),
         })
+    }
+
+    /// Prepares the output folder of a command's run. With `force`, what an
+    /// earlier run of the program wrote there and is still as written is
+    /// removed first, its completeness record `summary.json` before
+    /// anything else, so a run stopped half-way never leaves a folder that
+    /// looks complete but mixes two runs; files the user added or changed
+    /// stay, named on stderr, and stale temporaries of a killed run go.
+    pub fn for_run(path: &Path, force: bool) -> Result<Self, SimError> {
+        let out = Self::prepare(path, force)?;
+        if force {
+            out.remove_own(&|_| true, SUMMARY_FILE)?;
+        }
+        Ok(out)
+    }
+
+    /// The folder `name` inside this one, created (and recorded as the
+    /// program's) if it is not there; one that is there is written into.
+    pub fn subdir(&self, name: &str) -> Result<OutputDir, SimError> {
+        let path = self.path.join(name);
+        match fs::symlink_metadata(&path) {
+            Err(_) => {
+                fs::create_dir(&path).map_err(|e| SimError::io(&path, e))?;
+                self.manifest().record_dir(name)?;
+            }
+            Ok(_) if !path.is_dir() => {
+                return Err(InputError::file(path.display().to_string(), "exists and is not a folder").into());
+            }
+            Ok(_) => {}
+        }
+        OutputDir::prepare(&path, true)
     }
 
     /// The folder's path.
@@ -50,9 +104,58 @@ impl OutputDir {
         &self.path
     }
 
-    /// Starts writing `name` inside the folder.
+    fn manifest(&self) -> MutexGuard<'_, Manifest> {
+        self.manifest.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Removes what the program wrote in this folder before (files still
+    /// as written, folders it made once empty) whose name satisfies
+    /// `select`, `first` before the rest; what was changed since is kept
+    /// and named on stderr.
+    pub fn remove_own(&self, select: &dyn Fn(&str) -> bool, first: &str) -> Result<(), SimError> {
+        self.manifest().remove_own(select, first)
+    }
+
+    /// Whether the file `name` is still as the program wrote it.
+    pub fn is_own_file(&self, name: &str) -> bool {
+        self.manifest().is_own_file(name)
+    }
+
+    /// Refuses (exit 2) when a file the program did not write, or one
+    /// changed since, stands at `name`: the program never overwrites it.
+    pub fn check_replaceable(&self, name: &str) -> Result<(), SimError> {
+        self.manifest().check_replaceable(name)
+    }
+
+    /// Whether the folder held files but no manifest when prepared.
+    pub fn is_legacy(&self) -> bool {
+        self.manifest().is_legacy()
+    }
+
+    /// Records `name`, moved here from `from`'s `from_name` (its size and
+    /// hash as recorded there).
+    pub fn record_moved(&self, name: &str, from: &OutputDir, from_name: &str) -> Result<(), SimError> {
+        let written = from.manifest().written(from_name);
+        match written {
+            Some(w) => self.manifest().record_file(name, w),
+            None => self.record_existing(name),
+        }
+    }
+
+    /// Records `name`, put in place by another writer (ffmpeg), read whole.
+    pub fn record_existing(&self, name: &str) -> Result<(), SimError> {
+        let path = self.path.join(name);
+        let written = Written::of_file(&path).map_err(|e| SimError::io(&path, e))?;
+        self.manifest().record_file(name, written)
+    }
+
+    /// Starts writing `name` inside the folder: refused when a file the
+    /// program did not write stands there.
     pub fn create(&self, name: &str) -> Result<AtomicFile, SimError> {
-        AtomicFile::create(&self.path.join(name))
+        self.check_replaceable(name)?;
+        let mut file = AtomicFile::create(&self.path.join(name))?;
+        file.manifest = Some((Arc::clone(&self.manifest), name.to_string()));
+        Ok(file)
     }
 
     /// Writes `name` in one go with `write`.
@@ -72,10 +175,13 @@ pub struct ScratchDir {
 }
 
 impl ScratchDir {
-    /// Creates `path` afresh (an old one of an earlier run is cleared).
+    /// Creates `path` afresh (an old one of an earlier run is cleared; a
+    /// link at its name is removed, never followed).
     pub fn create(path: &Path) -> Result<Self, SimError> {
-        if path.exists() {
-            fs::remove_dir_all(path).map_err(|e| SimError::io(path, e))?;
+        match fs::symlink_metadata(path) {
+            Ok(m) if m.is_dir() => fs::remove_dir_all(path).map_err(|e| SimError::io(path, e))?,
+            Ok(_) => fs::remove_file(path).map_err(|e| SimError::io(path, e))?,
+            Err(_) => {}
         }
         Ok(Self {
             dir: OutputDir::prepare(path, false)?,
@@ -94,13 +200,36 @@ impl Drop for ScratchDir {
     }
 }
 
+/// A file being written, with the bytes counted and hashed on the way.
+#[derive(Debug)]
+pub struct HashedFile {
+    file: File,
+    hasher: Sha256,
+    size: u64,
+}
+
+impl Write for HashedFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.hasher.update(&buf[..n]);
+        self.size += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+}
+
 /// A file being written under a temporary name; [`AtomicFile::commit`]
-/// renames it into place, dropping it uncommitted deletes it.
+/// renames it into place (and records it in its folder's manifest),
+/// dropping it uncommitted deletes it.
 #[derive(Debug)]
 pub struct AtomicFile {
     path: PathBuf,
     tmp: PathBuf,
-    writer: Option<BufWriter<File>>,
+    writer: Option<BufWriter<HashedFile>>,
+    manifest: Option<(Arc<Mutex<Manifest>>, String)>,
 }
 
 impl AtomicFile {
@@ -111,11 +240,17 @@ impl AtomicFile {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         let tmp = path.with_file_name(format!(".{name}.tmp"));
-        let file = File::create(&tmp).map_err(|e| SimError::io(&tmp, e))?;
+        let file = create_exclusive(&tmp).map_err(|e| SimError::io(&tmp, e))?;
+        let file = HashedFile {
+            file,
+            hasher: Sha256::new(),
+            size: 0,
+        };
         Ok(Self {
             path: path.to_path_buf(),
             tmp,
             writer: Some(BufWriter::with_capacity(1 << 16, file)),
+            manifest: None,
         })
     }
 
@@ -125,7 +260,7 @@ impl AtomicFile {
     }
 
     /// The buffered writer.
-    pub fn writer(&mut self) -> &mut BufWriter<File> {
+    pub fn writer(&mut self) -> &mut BufWriter<HashedFile> {
         self.writer.as_mut().expect("writer present until commit")
     }
 
@@ -148,18 +283,29 @@ impl AtomicFile {
         let result = writer
             .into_inner()
             .map_err(|e| SimError::io(&self.tmp, e.into_error()))
-            .and_then(|file| {
+            .and_then(|hashed| {
                 if sync {
-                    file.sync_all().map_err(|e| SimError::io(&self.tmp, e))
-                } else {
-                    Ok(())
+                    hashed.file.sync_all().map_err(|e| SimError::io(&self.tmp, e))?;
                 }
+                Ok(Written::from_hasher(hashed.size, hashed.hasher))
             })
-            .and_then(|()| fs::rename(&self.tmp, &self.path).map_err(|e| SimError::io(&self.path, e)));
-        if result.is_err() {
-            let _ = fs::remove_file(&self.tmp);
+            .and_then(|written| {
+                fs::rename(&self.tmp, &self.path).map_err(|e| SimError::io(&self.path, e))?;
+                Ok(written)
+            });
+        match result {
+            Err(e) => {
+                let _ = fs::remove_file(&self.tmp);
+                Err(e)
+            }
+            Ok(written) => match self.manifest.take() {
+                Some((manifest, name)) => manifest
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .record_file(&name, written),
+                None => Ok(()),
+            },
         }
-        result
     }
 }
 

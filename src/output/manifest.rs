@@ -1,0 +1,424 @@
+//! The manifest of an output folder: every file and folder greyhound-sim
+//! put there, each file with its size and SHA-256, so that a later
+//! `--force` removes only what is still as the program wrote it, and a
+//! file the user added or edited is never removed or overwritten.
+//!
+//! The manifest is `.greyhound-sim-manifest.csv` in the folder, rows
+//! `kind,name,size,sha256` (`kind`: `file`, `dir` or `gone`; `name` relative
+//! to the folder). A row is appended as each file is put in place, with one
+//! `write` on a file opened for appending, so a run stopped at any moment
+//! leaves a manifest that lists at most what is there; a later row for a
+//! name replaces the earlier ones. A file written but not yet recorded when
+//! the run was killed is, to the next run, someone else's: kept, and named.
+//!
+//! A folder that already held files but no manifest was written by hand or
+//! by a version before manifests (*legacy*): there the program overwrites
+//! the files it writes under its own names, as it always did, and removes
+//! nothing.
+
+use crate::error::{InputError, SimError};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Read, Write};
+use std::path::{Path, PathBuf};
+
+/// The manifest's file name inside an output folder.
+pub const MANIFEST_FILE: &str = ".greyhound-sim-manifest.csv";
+
+/// The probe file that checks a folder can be written.
+pub const PROBE_FILE: &str = ".greyhound-sim-write-test";
+
+/// What a row records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum RowKind {
+    /// A file put in place, with its size and hash.
+    File,
+    /// A folder the program created.
+    Dir,
+    /// A name the program removed (or gave up as no longer its own).
+    Gone,
+}
+
+/// One row of the manifest.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Row {
+    kind: RowKind,
+    name: String,
+    size: Option<u64>,
+    sha256: Option<String>,
+}
+
+/// A file's size (bytes) and SHA-256, as written.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Written {
+    /// Bytes.
+    pub size: u64,
+    /// SHA-256, lower-case hex.
+    pub sha256: String,
+}
+
+impl Written {
+    /// From a finished hasher over `size` bytes.
+    pub fn from_hasher(size: u64, hasher: Sha256) -> Self {
+        Self {
+            size,
+            sha256: hex(&hasher.finalize()),
+        }
+    }
+
+    /// The size and hash of the file at `path`, read whole.
+    pub fn of_file(path: &Path) -> io::Result<Self> {
+        let mut file = File::open(path)?;
+        let mut hasher = Sha256::new();
+        let mut buf = vec![0u8; 1 << 16];
+        let mut size = 0u64;
+        loop {
+            let n = file.read(&mut buf)?;
+            if n == 0 {
+                break;
+            }
+            hasher.update(&buf[..n]);
+            size += n as u64;
+        }
+        Ok(Self::from_hasher(size, hasher))
+    }
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Whether `name` is one of the program's own temporary or probe names:
+/// `.NAME.tmp` or the write probe.
+pub fn is_own_temporary(name: &str) -> bool {
+    name == PROBE_FILE || (name.len() > 5 && name.starts_with('.') && name.ends_with(".tmp"))
+}
+
+/// Removes whatever is at `path` unless it is a folder: a regular file or a
+/// link (the link itself, never what it points to). Nothing there is fine.
+pub fn remove_non_folder(path: &Path) -> io::Result<()> {
+    match fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => Err(io::Error::new(io::ErrorKind::AlreadyExists, "a folder is in the way")),
+        Ok(_) => fs::remove_file(path),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e),
+    }
+}
+
+/// Creates `path` afresh and exclusively: whatever non-folder was at that
+/// name (a stale temporary, a planted link) is removed first, and the
+/// create fails rather than follow a link that appears meanwhile.
+pub fn create_exclusive(path: &Path) -> io::Result<File> {
+    remove_non_folder(path)?;
+    OpenOptions::new().write(true).create_new(true).open(path)
+}
+
+/// The manifest of one folder, kept in memory and appended to on disk.
+#[derive(Debug)]
+pub struct Manifest {
+    folder: PathBuf,
+    legacy: bool,
+    files: BTreeMap<String, Written>,
+    dirs: BTreeSet<String>,
+    log: Option<File>,
+}
+
+impl Manifest {
+    /// Reads the manifest of `folder` (none yet: an empty one). `had_files`
+    /// says whether the folder held anything before this run: with files
+    /// but no manifest it is a legacy folder. A manifest that cannot be
+    /// read as one is set aside (named on stderr): then nothing in the
+    /// folder is taken for the program's own.
+    pub fn open(folder: &Path, had_files: bool) -> Result<Self, SimError> {
+        let path = folder.join(MANIFEST_FILE);
+        let mut manifest = Self {
+            folder: folder.to_path_buf(),
+            legacy: false,
+            files: BTreeMap::new(),
+            dirs: BTreeSet::new(),
+            log: None,
+        };
+        match fs::symlink_metadata(&path) {
+            Ok(m) if m.is_file() => {
+                if let Err(why) = manifest.read(&path) {
+                    eprintln!(
+                        "greyhound-sim: {}: not a manifest greyhound-sim can read ({why}): \
+                         nothing in the folder is taken for its own",
+                        path.display()
+                    );
+                    manifest.files.clear();
+                    manifest.dirs.clear();
+                    manifest.rewrite()?;
+                }
+            }
+            Ok(_) => {
+                // A link or anything else at the manifest's name is not ours
+                // to write through.
+                remove_non_folder(&path).map_err(|e| SimError::io(&path, e))?;
+                manifest.legacy = had_files;
+            }
+            Err(_) => manifest.legacy = had_files,
+        }
+        Ok(manifest)
+    }
+
+    fn read(&mut self, path: &Path) -> Result<(), String> {
+        let mut reader = csv::Reader::from_path(path).map_err(|e| e.to_string())?;
+        for row in reader.deserialize::<Row>() {
+            let row = row.map_err(|e| e.to_string())?;
+            match row.kind {
+                RowKind::File => {
+                    let (Some(size), Some(sha256)) = (row.size, row.sha256) else {
+                        return Err(format!("file row `{}` without its size and hash", row.name));
+                    };
+                    self.files.insert(row.name, Written { size, sha256 });
+                }
+                RowKind::Dir => {
+                    self.dirs.insert(row.name);
+                }
+                RowKind::Gone => {
+                    self.files.remove(&row.name);
+                    self.dirs.remove(&row.name);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the folder held files of unknown origin and no manifest.
+    pub fn is_legacy(&self) -> bool {
+        self.legacy
+    }
+
+    fn append(&mut self, row: &Row) -> Result<(), SimError> {
+        let path = self.folder.join(MANIFEST_FILE);
+        if self.log.is_none() {
+            let fresh = !path.exists();
+            let mut file = OpenOptions::new()
+                .append(true)
+                .create(true)
+                .open(&path)
+                .map_err(|e| SimError::io(&path, e))?;
+            if fresh {
+                file.write_all(b"kind,name,size,sha256\n")
+                    .map_err(|e| SimError::io(&path, e))?;
+            }
+            self.log = Some(file);
+        }
+        let mut line = csv::WriterBuilder::new().has_headers(false).from_writer(Vec::new());
+        line.serialize(row)
+            .map_err(|e| SimError::Runtime(format!("{}: {e}", path.display())))?;
+        let line = line
+            .into_inner()
+            .map_err(|e| SimError::Runtime(format!("{}: {e}", path.display())))?;
+        let log = self.log.as_mut().expect("opened above");
+        log.write_all(&line).map_err(|e| SimError::io(&path, e))
+    }
+
+    /// Records `name` as put in place with `written`.
+    pub fn record_file(&mut self, name: &str, written: Written) -> Result<(), SimError> {
+        self.append(&Row {
+            kind: RowKind::File,
+            name: name.to_string(),
+            size: Some(written.size),
+            sha256: Some(written.sha256.clone()),
+        })?;
+        self.files.insert(name.to_string(), written);
+        Ok(())
+    }
+
+    /// Records the folder `name` as created by the program.
+    pub fn record_dir(&mut self, name: &str) -> Result<(), SimError> {
+        if self.dirs.contains(name) {
+            return Ok(());
+        }
+        self.append(&Row {
+            kind: RowKind::Dir,
+            name: name.to_string(),
+            size: None,
+            sha256: None,
+        })?;
+        self.dirs.insert(name.to_string());
+        Ok(())
+    }
+
+    fn record_gone(&mut self, name: &str) -> Result<(), SimError> {
+        self.files.remove(name);
+        self.dirs.remove(name);
+        self.append(&Row {
+            kind: RowKind::Gone,
+            name: name.to_string(),
+            size: None,
+            sha256: None,
+        })
+    }
+
+    /// What the program recorded writing at `name`.
+    pub fn written(&self, name: &str) -> Option<Written> {
+        self.files.get(name).cloned()
+    }
+
+    /// Whether the folder `name` was created by the program.
+    pub fn made_dir(&self, name: &str) -> bool {
+        self.dirs.contains(name)
+    }
+
+    /// Whether the file at `name` is still as the program wrote it: a
+    /// regular file (not a link) of the recorded size and hash.
+    pub fn is_own_file(&self, name: &str) -> bool {
+        let Some(written) = self.files.get(name) else {
+            return false;
+        };
+        let path = self.folder.join(name);
+        match fs::symlink_metadata(&path) {
+            Ok(m) if m.is_file() && m.len() == written.size => Written::of_file(&path).is_ok_and(|now| now == *written),
+            _ => false,
+        }
+    }
+
+    /// Whether the program may put a file at `name`: nothing is there, or
+    /// what is there is its own (or the folder is legacy and it is not a
+    /// folder). Otherwise the error names the file and says it is kept.
+    pub fn check_replaceable(&mut self, name: &str) -> Result<(), SimError> {
+        let path = self.folder.join(name);
+        let Ok(meta) = fs::symlink_metadata(&path) else {
+            return Ok(());
+        };
+        if meta.is_dir() {
+            return Err(InputError::file(path.display().to_string(), "is a folder: cannot write a file there").into());
+        }
+        if self.legacy || self.is_own_file(name) {
+            return Ok(());
+        }
+        // Another writer in this process (a second handle on the folder)
+        // may have put it there since this one read the manifest.
+        let on_disk = self.folder.join(MANIFEST_FILE);
+        if fs::symlink_metadata(&on_disk).is_ok_and(|m| m.is_file()) {
+            let mut fresh = Manifest {
+                folder: self.folder.clone(),
+                legacy: false,
+                files: BTreeMap::new(),
+                dirs: BTreeSet::new(),
+                log: None,
+            };
+            if fresh.read(&on_disk).is_ok() && fresh.is_own_file(name) {
+                self.files = fresh.files;
+                self.dirs = fresh.dirs;
+                return Ok(());
+            }
+        }
+        Err(InputError::file(
+            path.display().to_string(),
+            "exists and is not a file greyhound-sim wrote there (or it was changed since): \
+             it is left as it is; move it away or choose another output folder",
+        )
+        .into())
+    }
+
+    /// Removes the recorded files for which `select(name)` holds and that
+    /// are still as written, `first` (if selected) before any other, then
+    /// the selected folders the program made once they are empty. A
+    /// recorded folder is cleared by its own manifest first. What is kept
+    /// (changed since, or a folder holding other files) is named on
+    /// stderr. Stale temporaries of the program's own name pattern (regular
+    /// files or links) are removed too.
+    pub fn remove_own(&mut self, select: &dyn Fn(&str) -> bool, first: &str) -> Result<(), SimError> {
+        let mut names: Vec<String> = self.files.keys().filter(|n| select(n)).cloned().collect();
+        names.sort_by_key(|n| n != first);
+        for name in names {
+            let path = self.folder.join(&name);
+            if self.is_own_file(&name) {
+                fs::remove_file(&path).map_err(|e| SimError::io(&path, e))?;
+            } else if fs::symlink_metadata(&path).is_ok() {
+                eprintln!(
+                    "greyhound-sim: kept {}: changed since greyhound-sim wrote it",
+                    path.display()
+                );
+            }
+            self.record_gone(&name)?;
+        }
+        let dirs: Vec<String> = self.dirs.iter().filter(|n| select(n)).cloned().collect();
+        for name in dirs {
+            let path = self.folder.join(&name);
+            if fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
+                let mut inner = Manifest::open(&path, true)?;
+                inner.remove_own(&|_| true, "")?;
+                inner.close_empty()?;
+                if fs::remove_dir(&path).is_err() {
+                    eprintln!(
+                        "greyhound-sim: kept {}: it holds files greyhound-sim did not write",
+                        path.display()
+                    );
+                }
+            }
+            self.record_gone(&name)?;
+        }
+        self.remove_stale_temporaries()?;
+        self.rewrite()
+    }
+
+    /// Removes the manifest file itself when it records nothing.
+    fn close_empty(&mut self) -> Result<(), SimError> {
+        if self.files.is_empty() && self.dirs.is_empty() {
+            self.log = None;
+            let path = self.folder.join(MANIFEST_FILE);
+            remove_non_folder(&path).map_err(|e| SimError::io(&path, e))?;
+        }
+        Ok(())
+    }
+
+    /// Removes `.NAME.tmp` files and links (and the write probe) left by
+    /// an earlier, killed run.
+    pub fn remove_stale_temporaries(&self) -> Result<(), SimError> {
+        let Ok(entries) = fs::read_dir(&self.folder) else {
+            return Ok(());
+        };
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if is_own_temporary(&name) && entry.file_type().is_ok_and(|t| !t.is_dir()) {
+                let path = entry.path();
+                fs::remove_file(&path).map_err(|e| SimError::io(&path, e))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Rewrites the manifest from memory, compacted (a temporary renamed
+    /// into place, so a stop leaves the old manifest or the new one).
+    fn rewrite(&mut self) -> Result<(), SimError> {
+        self.log = None;
+        let path = self.folder.join(MANIFEST_FILE);
+        let tmp = self.folder.join(format!("{MANIFEST_FILE}.tmp"));
+        let mut text = csv::Writer::from_writer(Vec::new());
+        let rows = (self.files.iter())
+            .map(|(name, w)| Row {
+                kind: RowKind::File,
+                name: name.clone(),
+                size: Some(w.size),
+                sha256: Some(w.sha256.clone()),
+            })
+            .chain(self.dirs.iter().map(|name| Row {
+                kind: RowKind::Dir,
+                name: name.clone(),
+                size: None,
+                sha256: None,
+            }));
+        let fail = |e: &dyn std::fmt::Display| SimError::Runtime(format!("{}: {e}", path.display()));
+        if self.files.is_empty() && self.dirs.is_empty() {
+            // Only the header: serde's writer writes it with the first row.
+            text.write_record(["kind", "name", "size", "sha256"])
+                .map_err(|e| fail(&e))?;
+        }
+        for row in rows {
+            text.serialize(row).map_err(|e| fail(&e))?;
+        }
+        let text = text.into_inner().map_err(|e| fail(&e))?;
+        let mut file = create_exclusive(&tmp).map_err(|e| SimError::io(&tmp, e))?;
+        file.write_all(&text).map_err(|e| SimError::io(&tmp, e))?;
+        drop(file);
+        fs::rename(&tmp, &path).map_err(|e| SimError::io(&path, e))
+    }
+}
