@@ -78,8 +78,15 @@ fn validate_reports_every_row_and_fails_a_25_mps_field() {
             "{stderr}"
         );
     }
-    // No scratch race folders are left behind.
-    assert_eq!(std::fs::read_dir(dir.join("ok")).unwrap().count(), 2);
+    // No scratch race folders are left behind: the two outputs and the
+    // folder's manifest.
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("ok"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 3, "{names:?}");
+    assert_eq!(names[0], ".greyhound-sim-manifest.csv", "{names:?}");
 
     let line = DEFAULT.lines().find(|l| l.starts_with("top_speed = ")).unwrap();
     let fast = DEFAULT.replacen(line, "top_speed = { mean = 25.0, sd = 0.0, min = 25.0, max = 25.0 }", 1);

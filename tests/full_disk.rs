@@ -40,7 +40,8 @@ fn hidden(dir: &Path) -> Vec<String> {
     for e in std::fs::read_dir(dir).unwrap() {
         let e = e.unwrap();
         let name = e.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') {
+        // The manifest is a final file (the record of what was written).
+        if name.starts_with('.') && name != ".greyhound-sim-manifest.csv" {
             v.push(name.clone());
         }
         if e.path().is_dir() {

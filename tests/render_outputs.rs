@@ -102,7 +102,9 @@ fn each_flag_combination_writes_what_it_names() {
         }
     }
     // `render DIR` on one folder, one combination after the other: each
-    // render leaves exactly its own outputs.
+    // render replaces only what it writes, and leaves the rest as it was
+    // (issue #24: `--frames` keeps race.mp4, `--video` keeps frames/).
+    let (mut have_pngs, mut have_video) = (false, false);
     for (flags, want_pngs, want_video) in [
         (&[][..], true, false),
         (&["--video"], false, true),
@@ -110,15 +112,23 @@ fn each_flag_combination_writes_what_it_names() {
         (&["--frames"], true, false),
         (&["--video"], false, true),
     ] {
+        let video_before = std::fs::read(plain.join("race.mp4")).ok();
         let stdout = ok(&render(&plain, &[flags, &SMALL[..]].concat()));
-        assert_eq!(pngs(&plain).len(), if want_pngs { n } else { 0 }, "render {flags:?}");
-        assert_eq!(plain.join("race.mp4").exists(), want_video, "render {flags:?}");
+        have_pngs |= want_pngs;
+        have_video |= want_video;
+        assert_eq!(pngs(&plain).len(), if have_pngs { n } else { 0 }, "render {flags:?}");
+        assert_eq!(plain.join("race.mp4").exists(), have_video, "render {flags:?}");
         assert_eq!(stdout.contains("race.mp4"), want_video, "{stdout}");
         if want_video {
             assert_video(&plain, n);
+        } else {
+            assert_eq!(
+                std::fs::read(plain.join("race.mp4")).ok(),
+                video_before,
+                "render {flags:?}"
+            );
         }
     }
-    assert!(!plain.join("frames").exists(), "an empty frames folder left by --video");
     std::fs::remove_dir_all(root).unwrap();
 }
 
@@ -148,7 +158,10 @@ fn a_missing_or_failing_ffmpeg_says_what_was_and_was_not_written() {
             "{stderr}"
         );
         assert!(stderr.contains("no frames were"), "{stderr}");
-        assert!(pngs(&dir).is_empty() && !dir.join("race.mp4").exists());
+        // Nothing replaced: the frames of the render before (none the
+        // first time) stay, and no video appears.
+        assert_eq!(pngs(&dir).len(), if path == &empty { 0 } else { n }, "{stderr}");
+        assert!(!dir.join("race.mp4").exists());
         assert!(!dir.join(".race.mp4.tmp").exists(), "the temporary video left");
         // --video --frames: every PNG, no video, and the message says so.
         let o = bin()

@@ -124,25 +124,32 @@ fn the_report_embeds_the_replay_and_chromium_plays_it() {
         }
         cmd.output().unwrap()
     };
-    // render --frames removes race.mp4: the rewritten report has no video.
+    // render --frames replaces only the frames: race.mp4 stays, and the
+    // rewritten report still embeds it (issue #24).
     ok(&render(&["--frames", "--fps", "2", "--size", "64x36"], None));
-    assert!(!dir.join("race.mp4").exists());
-    assert_eq!(videos(&dir), Vec::<String>::new(), "a video element without race.mp4");
+    assert!(dir.join("race.mp4").is_file());
+    assert_eq!(assert_plays(&dir, 5), at_5, "the report lost the video");
     // render --video on a folder with a report: the report embeds the new
     // video, of its own frame rate.
     ok(&render(&["--video", "--fps", "2", "--size", "320x180"], None));
     let at_2 = assert_plays(&dir, 2);
     // The two videos' lengths differ, so Chromium played the new one.
     assert!((at_5 - at_2).abs() > 1e-3, "{at_5} s at 5/s, {at_2} s at 2/s");
-    // A failed video (ffmpeg exits at once): the old race.mp4 was removed
-    // before the render, and the report no longer embeds it.
+    // A failed video (ffmpeg exits at once): the old race.mp4 is kept (a
+    // video is replaced only by a complete one), and the report, rewritten,
+    // still embeds and plays it.
+    let video = std::fs::read(dir.join("race.mp4")).unwrap();
     let o = render(
         &["--video", "--fps", "2", "--size", "64x36"],
         Some(&failing_ffmpeg(&root)),
     );
     assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(!dir.join("race.mp4").exists());
-    assert_eq!(videos(&dir), Vec::<String>::new(), "the report embeds a removed video");
+    assert_eq!(
+        std::fs::read(dir.join("race.mp4")).unwrap(),
+        video,
+        "a failed render replaced the video"
+    );
+    assert_eq!(assert_plays(&dir, 2), at_2);
     assert!(!dir.join(".report.html.tmp").exists());
     std::fs::remove_dir_all(root).unwrap();
 }

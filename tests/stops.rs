@@ -161,3 +161,87 @@ fn a_killed_forced_rerun_never_mixes_two_runs() {
     eprintln!("killed while plotting seen: {}", saw.0);
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Every `.NAME.tmp` (and the frames' staging folder) left under `dir`.
+fn temporaries(dir: &Path) -> Vec<String> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let e = e.unwrap();
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.ends_with(".tmp") || name == ".frames.new" {
+            v.push(name.clone());
+        }
+        if e.path().is_dir() {
+            v.extend(temporaries(&e.path()));
+        }
+    }
+    v
+}
+
+#[test]
+fn race_and_render_stopped_by_a_signal_exit_130_or_143_and_leave_no_temporary() {
+    let dir = scratch("race-render-signals");
+    for (name, code) in [("INT", 130), ("TERM", 143)] {
+        // race with frames: long enough to be stopped while it draws.
+        let out = dir.join(format!("race-{name}"));
+        let mut child = bin()
+            .args(["race", "--frames", "--fps", "50", "--size", "320x180", "--out"])
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let started = Instant::now();
+        while !out.join(".frames.new").exists() {
+            assert!(
+                started.elapsed() < Duration::from_secs(60),
+                "race did not start drawing"
+            );
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        signal(&child, name);
+        let status = wait(&mut child, 60);
+        let stderr = std::io::read_to_string(child.stderr.take().unwrap()).unwrap();
+        assert_eq!(status.code(), Some(code), "race SIG{name}: {stderr}");
+        assert!(stderr.contains("stopped by a signal"), "{stderr}");
+        assert_eq!(temporaries(&out), Vec::<String>::new(), "race SIG{name}");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(summary["complete"], false, "a stopped race is not complete");
+        // A stopped render replaces nothing: the frames of a finished
+        // render stay as they were.
+        let done = dir.join(format!("render-{name}"));
+        let o = bin()
+            .args(["race", "--frames", "--fps", "2", "--size", "64x36", "--out"])
+            .arg(&done)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let before = final_files(&done);
+        let mut child = bin()
+            .arg("render")
+            .arg(&done)
+            .args(["--frames", "--fps", "50", "--size", "320x180"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let started = Instant::now();
+        while !done.join(".frames.new").exists() {
+            assert!(
+                started.elapsed() < Duration::from_secs(60),
+                "render did not start drawing"
+            );
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        signal(&child, name);
+        let status = wait(&mut child, 60);
+        let stderr = std::io::read_to_string(child.stderr.take().unwrap()).unwrap();
+        assert_eq!(status.code(), Some(code), "render SIG{name}: {stderr}");
+        assert_eq!(temporaries(&done), Vec::<String>::new(), "render SIG{name}");
+        assert_eq!(final_files(&done), before, "a stopped render changed the folder");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -6,8 +6,9 @@ use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
 use greyhound_sim::race_files::{run_files, write_scenario, write_summary};
 use greyhound_sim::render::{FrameRecorder, Replay};
-use greyhound_sim::sim::{Race, RaceOutcome};
+use greyhound_sim::sim::{Race, RaceOutcome, Recorder, TickSnapshot};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Arguments of `greyhound-sim race`.
 #[derive(clap::Args)]
@@ -68,7 +69,12 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     // half-way never leaves a folder that mixes two races.
     let out = OutputDir::for_run(&dir, args.force)?;
     write_scenario(&out, &scenario)?;
+    // SIGINT or SIGTERM: the race stops at the next tick, its files are
+    // kept under a summary marked incomplete, and the process exits 130 or
+    // 143 (`cli::signals`).
+    let stop = super::signals::install();
     let mut race = Race::new(&scenario);
+    race.add_recorder(Box::new(StopOnSignal(stop)))?;
     if let Some(options) = render {
         let replay = Replay::new(&out, &scenario, options, scenario.simulation.time_limit)?;
         race.add_recorder(Box::new(FrameRecorder::new(replay)))?;
@@ -85,7 +91,9 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         if args.no_plots {
             return Ok(());
         }
+        stopped(stop)?;
         greyhound_sim::plots::write_plots(out.path(), args.focus_box)?;
+        stopped(stop)?;
         // After the race, so after race.mp4 is in place (the replay's
         // recorder finishes in `run_files`): the report embeds it.
         greyhound_sim::report::write_report(out.path())
@@ -101,6 +109,28 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     print_table(&scenario.name, scenario.simulation.seed, &outcome);
     outln!("files -> {}", out.path().display());
     result
+}
+
+/// Stops the race at the tick after a signal (the race's recorders then
+/// finish, so the files so far are kept, marked incomplete).
+struct StopOnSignal(&'static AtomicBool);
+
+impl Recorder for StopOnSignal {
+    fn begin(&mut self, _: &[&'static str]) -> Result<(), SimError> {
+        stopped(self.0)
+    }
+
+    fn record(&mut self, _: &TickSnapshot) -> Result<(), SimError> {
+        stopped(self.0)
+    }
+}
+
+/// An error once a signal came.
+fn stopped(stop: &AtomicBool) -> Result<(), SimError> {
+    if stop.load(Ordering::Relaxed) {
+        return Err(SimError::Runtime("stopped by a signal".into()));
+    }
+    Ok(())
 }
 
 fn print_table(name: &str, seed: u64, o: &RaceOutcome) {

@@ -5,7 +5,7 @@
 
 use super::frames::FrameArgs;
 use greyhound_sim::error::{InputError, SimError};
-use greyhound_sim::render::replay_folder;
+use greyhound_sim::render::replay_folder_until;
 use greyhound_sim::report::write_report;
 use std::path::PathBuf;
 
@@ -29,11 +29,16 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     let Some(options) = plan.options else {
         return plan.error.map_or(Ok(()), Err);
     };
-    let rendered = replay_folder(&args.dir, options);
-    // The render wrote or removed race.mp4 (even when it failed): a
-    // report.html of the folder is rewritten to match, embedding the
-    // video only if it is there. The render's own error comes first.
-    let report = if args.dir.join("report.html").is_file() {
+    // SIGINT or SIGTERM: stop between ticks, nothing replaced, exit 130 or 143.
+    let stop = super::signals::install();
+    let rendered = replay_folder_until(&args.dir, options, stop);
+    // The render put new frames or a new race.mp4 in place (the frames
+    // even when the video then failed): a report.html of the folder is
+    // rewritten last to match, embedding the video only if it is there. A
+    // stopped render replaced nothing, and the report stays as it was. The
+    // render's own error comes first.
+    let stopped = stop.load(std::sync::atomic::Ordering::SeqCst);
+    let report = if !stopped && args.dir.join("report.html").is_file() {
         write_report(&args.dir)
     } else {
         Ok(())

@@ -348,9 +348,10 @@ mod tests {
     fn a_failed_commit_leaves_no_temp_file() {
         let dir = scratch("failed-commit");
         let out = OutputDir::prepare(&dir, false).unwrap();
-        // A non-empty folder where the file should go: the rename fails.
-        fs::create_dir_all(dir.join("a.txt/inside")).unwrap();
+        // A non-empty folder put where the file should go after it was
+        // started: the rename fails.
         let mut f = out.create("a.txt").unwrap();
+        fs::create_dir_all(dir.join("a.txt/inside")).unwrap();
         writeln!(f.writer(), "whole").unwrap();
         assert!(dir.join(".a.txt.tmp").exists());
         assert!(matches!(f.commit(), Err(SimError::Io { .. })));

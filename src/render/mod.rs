@@ -35,7 +35,7 @@ pub use marks::{EventMark, MARK_SECONDS, event_colour};
 pub use mesh::{Mesh, Vertex};
 pub use overlay::clock_pen;
 pub use renderer::{FrameRenderer, padded_row_bytes, unpad_rows};
-pub use replay_files::replay_folder;
+pub use replay_files::{replay_folder, replay_folder_until};
 pub use scene::{FrameState, Rugs, RunnerPose, Scene, frame_mesh, track_mesh};
 pub use standings::{Board, BoardRow, RowStatus, Split, Standings};
 pub use text::{ATLAS_SIDE, Atlas, GlyphBox, TextSize};

@@ -11,6 +11,7 @@ use crate::race_folder::{LureRecord, Rows, RunnerRecord, check_replay, read_scen
 use crate::sim::components::CongestionEvent;
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The events of `events.csv` (every kind) by tick, in file order within
 /// a tick (events are few: read them all).
@@ -36,6 +37,13 @@ fn pose(row: &RunnerRecord) -> RunnerPose {
 /// Renders the race in `dir` into `dir/frames/`, `dir/race.mp4` or both.
 /// Returns the number of frames written.
 pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError> {
+    replay_folder_until(dir, options, &AtomicBool::new(false))
+}
+
+/// [`replay_folder`], stopped between ticks once `stop` is set (a signal):
+/// then nothing is put in place, the old frames and video stay as they
+/// were, and the error says the render was stopped.
+pub fn replay_folder_until(dir: &Path, options: RenderOptions, stop: &AtomicBool) -> Result<u64, SimError> {
     let scenario = read_scenario(dir)?;
     let count = scenario.runners.count;
     // Every value checked before a frame is drawn; the frames then end at
@@ -51,6 +59,9 @@ pub fn replay_folder(dir: &Path, options: RenderOptions) -> Result<u64, SimError
         let mut next = runners.next_of(count)?;
         // One tick: the consecutive rows with the first row's tick.
         while let Some(first) = next.take() {
+            if stop.load(Ordering::Relaxed) {
+                return Err(SimError::Runtime("render stopped by a signal: nothing replaced".into()));
+            }
             let (tick, time, first_line) = (first.tick, first.t, runners.line());
             poses.clear();
             poses.push(pose(&first));
