@@ -30,6 +30,9 @@ pub const SUMMARY_FILE: &str = crate::output::SUMMARY_FILE;
 /// `scenario.toml`: the resolved scenario.
 pub const SCENARIO_FILE: &str = "scenario.toml";
 
+/// The files of a race whose content `summary.json` records (`files`).
+pub const RACE_DATA_FILES: [&str; 5] = [RUNNERS_FILE, LURE_FILE, RACE_FILE, EVENTS_FILE, SCENARIO_FILE];
+
 /// The fixed columns of `runners.csv` (m, s, m/s, rad, rad/s; `finished`
 /// and `fell` 0 or 1), before [`RUNNER_OPTIONAL_COLUMNS`] and the factor
 /// columns `<factor>_x,<factor>_y` (m/s), one pair per registered factor in
@@ -288,6 +291,10 @@ pub struct Summary<'a> {
     pub peak_entry_jerk_mean: f64,
     /// Per section, in track order.
     pub sections: Vec<SectionSummary>,
+    /// The SHA-256 (hex) of each file of the race as written
+    /// ([`RACE_DATA_FILES`]): a reader refuses a folder whose files do not
+    /// match (edited, or from another race).
+    pub files: std::collections::BTreeMap<&'static str, String>,
     /// Per-runner results in box order.
     pub runners: &'a [crate::sim::RunnerResult],
 }
@@ -331,6 +338,9 @@ pub fn write_summary(
                 section,
                 jerk_peak_mean: outcome.jerk_peak_mean(i),
             })
+            .collect(),
+        files: (RACE_DATA_FILES.iter())
+            .filter_map(|&name| out.written_sha256(name).map(|h| (name, h)))
             .collect(),
         runners: &outcome.runners,
     };

@@ -20,12 +20,14 @@ fn race(dir: &Path, seed: u64) {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
-/// Copies the files of `from` into a new folder `to`.
+/// Copies the files of `from` (not its folders) into a new folder `to`.
 fn copy(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for e in std::fs::read_dir(from).unwrap() {
         let e = e.unwrap();
-        std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        if e.file_type().unwrap().is_file() {
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
     }
 }
 
@@ -245,5 +247,86 @@ fn damaged_race_folders_are_refused_naming_the_line_and_column() {
     copy(&good, &dir);
     std::fs::write(dir.join("frames"), "not a folder").unwrap();
     assert_refused("frames-file", &dir, &["frames", "is not a folder"]);
+    std::fs::remove_dir_all(root).unwrap();
+}
+
+/// `race.csv`, `lure.csv` and `summary.json` are checked like
+/// `runners.csv` before anything is drawn or the report rewritten (these
+/// once panicked rewriting the report), and a folder whose files are not
+/// the ones its `summary.json` records (edited, or mixed from two races)
+/// is refused, naming the file (issue #24, points 6 and 14).
+#[test]
+fn mixed_or_edited_race_folders_are_refused_naming_the_file() {
+    let root = scratch("mixed");
+    let good = root.join("good");
+    // With plots and a report: `render` rewrites the report too.
+    let out = bin()
+        .args(["race", "--seed", "525", "--out"])
+        .arg(&good)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let other = root.join("other");
+    race(&other, 44);
+    let cases: Vec<(&str, Box<dyn Fn(&Path)>, Vec<&str>)> = vec![
+        (
+            "race-header-only",
+            Box::new(|d| edit(d, "race.csv", |l| l.truncate(1))),
+            vec!["race.csv", "ends", "before runners.csv's tick 0"],
+        ),
+        (
+            "race-row-missing",
+            Box::new(|d| edit(d, "race.csv", |l| drop(l.remove(500)))),
+            vec!["race.csv:501:", "column `tick`", "tick 500, but runners.csv"],
+        ),
+        (
+            "race-nan",
+            Box::new(|d| edit(d, "race.csv", |l| set(l, 700, 3, "NaN"))),
+            vec!["race.csv:700:", "column `centroid_mean_dist`", "finite"],
+        ),
+        (
+            "race-leader-99",
+            Box::new(|d| edit(d, "race.csv", |l| set(l, 700, 2, "99"))),
+            vec!["race.csv:700:", "column `leader_box`", "1..=8"],
+        ),
+        (
+            "events-of-another-race",
+            Box::new(|d| {
+                let other = d.parent().unwrap().join("other");
+                std::fs::copy(other.join("events.csv"), d.join("events.csv")).unwrap();
+            }),
+            vec!["events.csv", "edited or from another race"],
+        ),
+        (
+            "summary-edited",
+            Box::new(|d| {
+                let path = d.join("summary.json");
+                let text = std::fs::read_to_string(&path).unwrap();
+                let edited = text.replacen("\"bumps\": ", "\"bumps\": 1", 1);
+                assert_ne!(edited, text);
+                std::fs::write(&path, edited).unwrap();
+            }),
+            vec!["summary.json", "edited since greyhound-sim wrote it"],
+        ),
+    ];
+    for (case, change, parts) in cases {
+        let dir = root.join(case);
+        copy(&good, &dir);
+        copy(&good.join("plots"), &dir.join("plots"));
+        change(&dir);
+        let report = std::fs::read(dir.join("report.html")).unwrap();
+        assert_refused(case, &dir, &parts);
+        assert_eq!(
+            std::fs::read(dir.join("report.html")).unwrap(),
+            report,
+            "{case}: report rewritten"
+        );
+    }
+    // The untouched copy renders.
+    let dir = root.join("copy");
+    copy(&good, &dir);
+    copy(&good.join("plots"), &dir.join("plots"));
+    let out = run_bounded(bin().args(["render", "--fps", "1", "--size", "64x64"]).arg(&dir), 60.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     std::fs::remove_dir_all(root).unwrap();
 }

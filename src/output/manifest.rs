@@ -165,6 +165,23 @@ impl Manifest {
         Ok(manifest)
     }
 
+    /// The manifest of `folder` read without changing anything; `None`
+    /// when there is none or it cannot be read as one.
+    pub fn read_only(folder: &Path) -> Option<Self> {
+        let path = folder.join(MANIFEST_FILE);
+        if !fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
+            return None;
+        }
+        let mut manifest = Self {
+            folder: folder.to_path_buf(),
+            legacy: false,
+            files: BTreeMap::new(),
+            dirs: BTreeSet::new(),
+            log: None,
+        };
+        manifest.read(&path).ok().map(|()| manifest)
+    }
+
     fn read(&mut self, path: &Path) -> Result<(), String> {
         let mut reader = csv::Reader::from_path(path).map_err(|e| e.to_string())?;
         for row in reader.deserialize::<Row>() {

@@ -127,6 +127,12 @@ impl OutputDir {
         self.manifest().check_replaceable(name)
     }
 
+    /// The SHA-256 (hex) the program recorded for the file `name` it put
+    /// in this folder.
+    pub fn written_sha256(&self, name: &str) -> Option<String> {
+        self.manifest().written(name).map(|w| w.sha256)
+    }
+
     /// Whether the folder held files but no manifest when prepared.
     pub fn is_legacy(&self) -> bool {
         self.manifest().is_legacy()

@@ -9,8 +9,9 @@
 //!
 //! [`InputError`]: crate::error::InputError
 
-use super::{LureRecord, Rows, RunnerRecord, read_summary};
+use super::{LureRecord, RaceRecord, Rows, RunnerRecord, read_summary};
 use crate::error::{InputError, SimError};
+use crate::output::manifest::{Manifest, Written};
 use crate::race_files::SUMMARY_FILE;
 use crate::scenario::{Scenario, TICK_LIMIT};
 use crate::sim::components::CongestionEvent;
@@ -98,6 +99,53 @@ fn check_lure(rows: &Rows<LureRecord>, l: &LureRecord, dt: f64) -> Result<(), Si
     value(rows, "separation", l.separation, DISTANCE)
 }
 
+fn check_race_row(rows: &Rows<RaceRecord>, r: &RaceRecord, dt: f64, count: usize) -> Result<(), SimError> {
+    time(rows, r.tick, r.t, dt)?;
+    if !(1..=count).contains(&r.leader_box) {
+        return Err(rows.error(&format!(
+            "column `leader_box`: box {} is not in the race (1..={count})",
+            r.leader_box
+        )));
+    }
+    value(rows, "centroid_mean_dist", r.centroid_mean_dist, (0.0, POSITION.1, "m"))?;
+    value(rows, "lure_mean_dist", r.lure_mean_dist, (0.0, POSITION.1, "m"))
+}
+
+/// The files of the folder checked against what was written: each file
+/// `summary.json` records (`files`, its SHA-256) has that content, and
+/// `summary.json` itself is as the folder's manifest records it (where
+/// one lists it). Folders written before either record pass unchecked.
+fn check_contents(dir: &Path, summary: &serde_json::Value) -> Result<(), SimError> {
+    let differs = |name: &str, want: &str| {
+        let path = dir.join(name);
+        Written::of_file(&path).map_or(true, |w| w.sha256 != want)
+    };
+    if let Some(files) = summary["files"].as_object() {
+        for (name, hash) in files {
+            let want = hash.as_str().unwrap_or_default();
+            if differs(name, want) {
+                return Err(InputError::file(
+                    dir.join(name).display().to_string(),
+                    format!(
+                        "edited or from another race: its content is not the one {SUMMARY_FILE} records                          (SHA-256 {want}); re-run the race to replay it"
+                    ),
+                )
+                .into());
+            }
+        }
+    }
+    if let Some(written) = Manifest::read_only(dir).and_then(|m| m.written(SUMMARY_FILE))
+        && differs(SUMMARY_FILE, &written.sha256)
+    {
+        return Err(InputError::file(
+            dir.join(SUMMARY_FILE).display().to_string(),
+            "edited since greyhound-sim wrote it (its SHA-256 is not the one the folder's manifest records)",
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// `summary.json`'s `ticks` and `complete`, checked against the scenario.
 fn summary_ticks(dir: &Path, scenario: &Scenario) -> Result<(u64, bool), SimError> {
     let summary = read_summary(dir)?;
@@ -127,6 +175,7 @@ pub fn check_replay(dir: &Path, scenario: &Scenario) -> Result<ReplayBounds, Sim
     let count = scenario.runners.count;
     let mut runners = Rows::<RunnerRecord>::open(dir)?;
     let mut lure = Rows::<LureRecord>::open(dir)?;
+    let mut race = Rows::<RaceRecord>::open(dir)?;
     let mut seen = vec![false; count];
     // The tick being read, the line it began at and its rows so far.
     let mut group: Option<(u64, usize, usize)> = None;
@@ -183,6 +232,26 @@ pub fn check_replay(dir: &Path, scenario: &Scenario) -> Result<ReplayBounds, Sim
                         )));
                     }
                 }
+                match race.next().transpose()? {
+                    Some(r) if r.tick == row.tick => check_race_row(&race, &r, dt, count)?,
+                    Some(r) => {
+                        return Err(race.error(&format!(
+                            "column `tick`: tick {}, but runners.csv:{} records tick {} here \
+                             (the two files record the same ticks, in the same order)",
+                            r.tick,
+                            runners.line(),
+                            row.tick
+                        )));
+                    }
+                    None => {
+                        return Err(race.error(&format!(
+                            "ends (after line {}) before runners.csv's tick {} at runners.csv:{}",
+                            race.line(),
+                            row.tick,
+                            runners.line()
+                        )));
+                    }
+                }
                 bounds.ticks += 1;
                 bounds.last_tick = row.tick;
                 bounds.time_s = row.t;
@@ -217,7 +286,15 @@ pub fn check_replay(dir: &Path, scenario: &Scenario) -> Result<ReplayBounds, Sim
             l.tick, bounds.last_tick
         )));
     }
+    if let Some(r) = race.next().transpose()? {
+        return Err(race.error(&format!(
+            "tick {} is past runners.csv's last tick, {}",
+            r.tick, bounds.last_tick
+        )));
+    }
     check_events(dir, count, bounds.last_tick)?;
+    // Last, so a damaged value is named by its line and column first.
+    check_contents(dir, &read_summary(dir)?)?;
     Ok(bounds)
 }
 

@@ -62,9 +62,12 @@ pub struct RaceFolder {
 }
 
 impl RaceFolder {
-    /// Reads the race folder `dir`.
+    /// Reads the race folder `dir`, checked first as a replay checks it
+    /// ([`check_replay`]: every file complete, consistent and in range),
+    /// so no reader meets a damaged or mixed-up folder.
     pub fn read(dir: &Path) -> Result<Self, SimError> {
         let scenario = read_scenario(dir)?;
+        check_replay(dir, &scenario)?;
         let summary = read_summary(dir)?;
         let count = scenario.runners.count;
         let mut runners: Vec<RunnerRows> = (1..=count)
