@@ -12,6 +12,7 @@ use crate::sim::components::EventKind;
 use crate::track::Track;
 use serde::Serialize;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What a compared metric measures, which sets its unit (and its panel of
 /// `compare.png`).
@@ -120,7 +121,8 @@ fn run_all(
 
 /// Compares `a` and `b` over `races` seeds from `first_seed` on `threads`
 /// threads. Both must have the same number of runners. `progress` is told
-/// the seeds done (both scenarios run) after each chunk.
+/// the seeds done (both scenarios run) after each chunk; once `stop` is
+/// set (a signal) it stops before the next chunk with an error.
 pub fn compare(
     a: &Scenario,
     b: &Scenario,
@@ -128,6 +130,7 @@ pub fn compare(
     first_seed: u64,
     threads: usize,
     progress: &dyn Fn(u64),
+    stop: &AtomicBool,
 ) -> Result<Vec<CompareRow>, SimError> {
     super::check_seed_range(first_seed, races)?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -148,6 +151,9 @@ pub fn compare(
     let chunk = super::chunk_len(threads) as u64;
     let mut start = 0u64;
     while start < races {
+        if stop.load(Ordering::Relaxed) {
+            return Err(SimError::Runtime("compare stopped by a signal: nothing written".into()));
+        }
         let seeds: Vec<u64> = (start..races.min(start + chunk)).map(|k| first_seed + k).collect();
         let ma = run_all(a, &track_a, &seeds, &pool)?;
         let mb = run_all(b, &track_b, &seeds, &pool)?;

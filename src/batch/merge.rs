@@ -24,6 +24,7 @@ use crate::output::OutputDir;
 use crate::scenario::parse_str;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What a merge wrote.
 #[derive(Debug, Clone)]
@@ -214,8 +215,16 @@ fn missing(dirs: &[&Path], folders: &[Folder]) -> Vec<String> {
 
 /// Combines batch folders into `out`: their rows in seed order, the
 /// scenario, and the summary of all of them (identical to one run of the
-/// same seeds).
-pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
+/// same seeds). Once `stop` is set (a signal) it stops before the next
+/// file, with the files so far under their names and no `summary.json`:
+/// a folder without it is incomplete to every reader.
+pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merged, SimError> {
+    let stopped = || -> Result<(), SimError> {
+        if stop.load(Ordering::Relaxed) {
+            return Err(SimError::Runtime("merge stopped by a signal: no summary.json written".into()));
+        }
+        Ok(())
+    };
     let folders: Vec<Folder> = dirs.iter().map(|d| load(d)).collect::<Result<_, _>>()?;
     let Some(first) = folders.first() else {
         return Err(InputError::file("command line", "no batch folder to merge").into());
@@ -297,21 +306,25 @@ pub fn merge(dirs: &[&Path], out: &OutputDir) -> Result<Merged, SimError> {
     // The races are the shards' (one build, checked above), not this merge's.
     summary.build = first.build.clone();
     summary.missing.clone_from(&missing);
+    stopped()?;
     out.write_with("results.csv", |w| {
         writeln!(w, "{RESULTS_HEADER}")?;
         results.iter().try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))
     })?;
+    stopped()?;
     out.write_with("sections.csv", |w| {
         writeln!(w, "{SECTIONS_HEADER}")?;
         sections
             .iter()
             .try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))
     })?;
+    stopped()?;
     out.write_with("events.csv", |w| {
         writeln!(w, "{EVENTS_HEADER}")?;
         events.iter().try_for_each(|(_, line)| w.write_all(line.as_bytes()))
     })?;
     out.write_with(SCENARIO_FILE, |w| w.write_all(first.scenario.as_bytes()))?;
+    stopped()?;
     summary.write(out)?;
     Ok(Merged { summary, missing })
 }

@@ -156,8 +156,10 @@ pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
         }
     }
     let out = OutputDir::for_run(&args.out, args.force)?;
+    // SIGINT or SIGTERM: stop before the next file, no summary, exit 130 or 143.
+    let stop = super::signals::install();
     let dirs: Vec<&std::path::Path> = args.dirs.iter().map(PathBuf::as_path).collect();
-    let merged = merge(&dirs, &out)?;
+    let merged = merge(&dirs, &out, stop)?;
     outln!(
         "{} races from {} folders -> {}",
         merged.summary.races,
@@ -228,8 +230,10 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
     let first = args.seed.unwrap_or(a.simulation.seed);
     check_seed_range(first, args.races)?;
     let out = OutputDir::for_run(&args.out, args.force)?;
+    // SIGINT or SIGTERM: stop before the next chunk, nothing written, exit 130 or 143.
+    let stop = super::signals::install();
     let rows = with_progress(args.races, |progress| {
-        compare(&a, &b, args.races, first, threads(args.threads), progress)
+        compare(&a, &b, args.races, first, threads(args.threads), progress, stop)
     })?;
     let md = format!(
         "# {} (A) vs {} (B)\n\n{} races each on seeds {first}..{} (common random numbers).\n\n{}",
