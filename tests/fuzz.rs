@@ -11,7 +11,8 @@
 //! - rendered or merged: exit 0 (a merge's summary without NaN).
 //!
 //! The seeds are fixed, so a failure reproduces; the whole test takes well
-//! under a minute on a debug build.
+//! under a minute on a debug build. Survey files (`[track.survey]` rails)
+//! are fuzzed in `fuzz/survey.rs`.
 
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -19,6 +20,10 @@ use std::path::Path;
 
 mod common;
 use common::{DEFAULT, bin, run_bounded, scratch};
+// Beside the crate root a plain `mod survey;` would be `tests/survey.rs`,
+// the survey test binary of its own.
+#[path = "fuzz/survey.rs"]
+mod survey_files;
 
 /// Values a hostile user puts in a field.
 const HOSTILE: [&str; 20] = [

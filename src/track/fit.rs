@@ -24,15 +24,20 @@
 //! 2π on) by a least-change Gauss–Newton correction of five parameters: a
 //! scale of every curvature, two curvature changes of the constant curved
 //! runs (proportional to the cosine and sine of their heading), and the
-//! lengths of the two longest constant pieces whose directions differ most.
-//! Last, the closed chain is placed by the rigid motion that best fits its
+//! lengths of the two longest constant pieces whose directions differ most
+//! (of all pieces, when those are too short to take up the gap), each step
+//! shortened until every piece keeps a positive length and the error
+//! shrinks (`fit/close.rs`). Last, the closed chain is placed by the rigid motion that best fits its
 //! rail to the surveyed points (least squares, weighted by chord length).
 
 use super::layout::Section;
 use super::line::{RunningLine, TrackCoord};
-use super::segment::{Segment, SegmentKind};
-use glam::{DMat3, DVec2, DVec3};
+use super::segment::Segment;
+use close::{Profile, build, close};
+use glam::DVec2;
 use std::f64::consts::TAU;
+
+mod close;
 
 /// Rail arc length between the samples of the smoothed curvature, m.
 pub const GRID_STEP: f64 = 0.25;
@@ -61,22 +66,6 @@ impl SurveyFit {
         let last = &self.segments[self.segments.len() - 1];
         last.s0 + last.length
     }
-}
-
-/// The piecewise-linear curvature profile: knot `j` has value `values[j]`
-/// (1/m); piece `p` runs from knot `p` to knot `p + 1` over `lengths[p]`
-/// (m). The last knot is the first one a lap on. `knot_run[j]` is the
-/// constant run knot `j` belongs to, and `runs[r]` that run's mid-heading
-/// (rad).
-#[derive(Debug, Clone)]
-struct Profile {
-    lengths: Vec<f64>,
-    values: Vec<f64>,
-    knot_run: Vec<Option<usize>>,
-    piece_run: Vec<Option<usize>>,
-    runs: Vec<f64>,
-    /// Mid-heading of each piece, rad.
-    headings: Vec<f64>,
 }
 
 /// Fits the running line `offset` m outside the closed, anticlockwise rail
@@ -267,113 +256,10 @@ fn profile(s: &[f64], k: &[f64], psi: &[f64]) -> Profile {
     }
 }
 
-fn kind_of(k0: f64, k1: f64) -> SegmentKind {
-    if k0 == 0.0 && k1 == 0.0 {
-        SegmentKind::Straight
-    } else if k0 == k1 && k0 > 0.0 {
-        // Only left-hand arcs: the arc projection assumes the infield on
-        // the centre's side; a right-hand run stays a clothoid.
-        SegmentKind::Arc
-    } else {
-        SegmentKind::Clothoid
-    }
-}
-
-/// The chain of profile `p` from `start` at `heading` (m, rad).
-fn build(p: &Profile, start: DVec2, heading: f64) -> Vec<Segment> {
-    let mut segments: Vec<Segment> = Vec::with_capacity(p.lengths.len());
-    let (mut at, mut h, mut s0) = (start, heading, 0.0);
-    for (i, &length) in p.lengths.iter().enumerate() {
-        let (k0, k1) = (p.values[i], p.values[i + 1]);
-        let seg = Segment::new(kind_of(k0, k1), s0, length, at, h, k0, k1);
-        (at, h, s0) = (seg.end(), seg.end_heading(), s0 + length);
-        segments.push(seg);
-    }
-    segments
-}
-
-/// The chain's closing error from the origin at heading 0: end point (m)
-/// and end heading less 2π (rad).
-fn residual(p: &Profile) -> DVec3 {
-    let last = build(p, DVec2::ZERO, 0.0).pop().expect("pieces");
-    let end = last.end();
-    DVec3::new(end.x, end.y, last.end_heading() - TAU)
-}
-
-/// `base` with the five closing parameters `q` applied (see the module
-/// header): `q[0]` scales every curvature, `q[1]`, `q[2]` change each
-/// constant run's curvature by `(q1·cos ψ̄ + q2·sin ψ̄)·κ` (zero on a
-/// straight), `q[3]`, `q[4]` lengthen pieces `long` by `q·lap` m.
-fn apply(base: &Profile, long: [usize; 2], lap: f64, q: &[f64; 5]) -> Profile {
-    let mut out = base.clone();
-    for (v, run) in out.values.iter_mut().zip(&base.knot_run) {
-        let mut f = 1.0 + q[0];
-        if let Some(r) = run {
-            f += q[1] * base.runs[*r].cos() + q[2] * base.runs[*r].sin();
-        }
-        *v *= f;
-    }
-    out.lengths[long[0]] += q[3] * lap;
-    out.lengths[long[1]] += q[4] * lap;
-    out
-}
-
-/// The profile `base` closed: end point on the start point, end heading 2π
-/// on, by the least-change Gauss–Newton steps of [`apply`]'s parameters.
-fn close(base: &Profile) -> Result<Profile, String> {
-    let count = base.lengths.len();
-    let lap: f64 = base.lengths.iter().sum();
-    let constant: Vec<usize> = (0..count).filter(|&i| base.piece_run[i].is_some()).collect();
-    let pool = if constant.len() >= 2 {
-        constant
-    } else {
-        (0..count).collect()
-    };
-    let len = |i: usize| base.lengths[i];
-    let l1 = *pool
-        .iter()
-        .max_by(|&&a, &&b| len(a).total_cmp(&len(b)))
-        .expect("pieces");
-    let across = |i: usize| len(i) * (base.headings[i] - base.headings[l1]).sin().abs();
-    let l2 = pool
-        .iter()
-        .copied()
-        .filter(|&i| i != l1)
-        .max_by(|&a, &b| across(a).total_cmp(&across(b)))
-        .unwrap_or(l1);
-    let mut q = [0.0; 5];
-    for _ in 0..30 {
-        let current = apply(base, [l1, l2], lap, &q);
-        let r = residual(&current);
-        if r.abs().max_element() < 1e-10 {
-            return Ok(current);
-        }
-        // Jacobian by forward differences; minimum-norm step.
-        let step = 1e-7;
-        let cols: Vec<DVec3> = (0..5)
-            .map(|c| {
-                let mut qc = q;
-                qc[c] += step;
-                (residual(&apply(base, [l1, l2], lap, &qc)) - r) / step
-            })
-            .collect();
-        let jjt = cols.iter().fold(DMat3::ZERO, |acc, c| {
-            acc + DMat3::from_cols(*c * c.x, *c * c.y, *c * c.z)
-        });
-        if jjt.determinant().abs() < 1e-30 {
-            break;
-        }
-        let y = jjt.inverse() * (-r);
-        for (c, col) in cols.iter().enumerate() {
-            q[c] += col.dot(y);
-        }
-    }
-    Err("the fitted rail does not close: the survey's shape is not a track".to_string())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::track::SegmentKind;
     use std::f64::consts::PI;
 
     /// The rail of an oval of `r` (running line) and straights `ls`, from
@@ -424,6 +310,41 @@ mod tests {
         for a in arcs {
             assert!((1.0 / a.kappa0 - 52.0).abs() < 0.05, "arc radius {}", 1.0 / a.kappa0);
         }
+    }
+
+    /// An egg `a` by `b` m (x = a/2·cos t, y = b/2·sin t·(1 + 0.1·cos t)),
+    /// `n` points from `t0`, anticlockwise.
+    fn egg_rail(a: f64, b: f64, n: usize, t0: f64) -> Vec<DVec2> {
+        (0..n)
+            .map(|i| {
+                let t = t0 + TAU * i as f64 / n as f64;
+                DVec2::new(0.5 * a * t.cos(), 0.5 * b * t.sin() * (1.0 + 0.1 * t.cos()))
+            })
+            .collect()
+    }
+
+    /// Issue #24 point 5: on these eggs the longest constant pieces are a
+    /// few metres long, the closing step lengthened one by less than minus
+    /// its length, and building that chain panicked (`clamp` with min >
+    /// max). Now the steps are shortened and the closure falls back to the
+    /// longest pieces of all.
+    #[test]
+    fn an_egg_whose_full_closing_step_overshoots_still_closes() {
+        let fit = fit_rail(&egg_rail(100.0, 60.0, 50, 4.712), 1.0, 3.0).unwrap();
+        assert!(fit.segments.iter().all(|s| s.length > 0.0));
+        let last = fit.segments.last().unwrap();
+        assert!((last.end() - fit.segments[0].start).length() < 1e-8);
+        assert!((last.end_heading() - fit.segments[0].heading0 - TAU).abs() < 1e-9);
+        // The polygon's perimeter is 255.28 m and the running line 1 m out
+        // 2π m longer: 261.56 m (measured 261.72 m, 0.20 m off the points
+        // at most, the 5 m chords' corners rounded off).
+        assert!((fit.lap() - 261.56).abs() < 0.5, "lap {}", fit.lap());
+        assert!(fit.deviation_max < 0.25, "max deviation {}", fit.deviation_max);
+        assert_eq!(fit.sections.len(), 4);
+        // The issue's own egg (600 points from t = 0.5, σ = 0.5 m) closes
+        // too, and is refused for what it is: it starts in a bend.
+        let e = fit_rail(&egg_rail(100.0, 60.0, 600, 0.5), 1.0, 0.5).unwrap_err();
+        assert!(e.contains("lies inside a bend"), "{e}");
     }
 
     #[test]
