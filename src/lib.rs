@@ -22,6 +22,8 @@
 //! - [`plots`]: the paper's figures of one race as PNG plots;
 //! - [`report`]: the self-contained `report.html` of a race (its replay,
 //!   `race.mp4`, beside it);
+//! - [`input_file`]: the one reader of the files a user names: regular
+//!   files only, at most 64 MiB read whole;
 //! - [`output`]: output folders and atomic file writes;
 //! - [`export`]: the track as inspectable files (`track.json`, `rails.csv`,
 //!   `surface.obj`);
@@ -36,6 +38,7 @@ pub mod batch;
 pub mod error;
 pub mod export;
 pub mod figures;
+pub mod input_file;
 pub mod output;
 pub mod plots;
 pub mod race_files;

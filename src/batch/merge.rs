@@ -23,6 +23,7 @@ use crate::error::{InputError, SimError};
 use crate::output::OutputDir;
 use crate::scenario::parse_str;
 use std::collections::{BTreeMap, BTreeSet};
+use std::io::Read;
 use std::path::Path;
 
 /// What a merge wrote.
@@ -53,13 +54,15 @@ struct Folder {
 
 fn read(dir: &Path, name: &str) -> Result<String, SimError> {
     let p = dir.join(name);
-    std::fs::read_to_string(&p).map_err(|e| {
-        InputError::file(
-            p.display().to_string(),
-            format!("cannot read the batch folder's {name}: {e}"),
-        )
-        .into()
-    })
+    let label = p.display().to_string();
+    let what = format!("the batch folder's {name}");
+    // A regular file, read whole but not bounded: a shard's results.csv
+    // grows with its races.
+    let mut text = String::new();
+    crate::input_file::open(&p, &label, &what)?
+        .read_to_string(&mut text)
+        .map_err(|e| InputError::file(&label, format!("cannot read {what}: {e}")))?;
+    Ok(text)
 }
 
 /// Rows of a CSV file after its header, split into fields, each checked

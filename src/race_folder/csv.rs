@@ -142,15 +142,12 @@ impl<R: Row> Rows<R> {
     /// Opens `R::FILE` in the race folder `dir` and reads its header.
     pub fn open(dir: &Path) -> Result<Self, SimError> {
         let path = dir.join(R::FILE);
-        if path.is_dir() {
-            return Err(InputError::file(path.display().to_string(), "is a folder, not the race's file").into());
-        }
-        let file = File::open(&path).map_err(|e| {
-            SimError::Input(InputError::file(
-                path.display().to_string(),
-                format!("cannot read the race folder's {}: {e}", R::FILE),
-            ))
-        })?;
+        // Streamed row by row: a regular file, of any size.
+        let file = crate::input_file::open(
+            &path,
+            &path.display().to_string(),
+            &format!("the race folder's {}", R::FILE),
+        )?;
         let mut lines = BufReader::new(file).lines();
         let first = lines.next().transpose().map_err(|e| bad(&path, 1, &e.to_string()))?;
         let header = Header {

@@ -137,8 +137,7 @@ pub fn read_scenario(dir: &Path) -> Result<Scenario, SimError> {
 pub fn read_summary(dir: &Path) -> Result<serde_json::Value, SimError> {
     let path = dir.join(SUMMARY_FILE);
     let label = path.display().to_string();
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| InputError::file(&label, format!("cannot read the race folder's {SUMMARY_FILE}: {e}")))?;
+    let text = crate::input_file::read_text(&path, &label, &format!("the race folder's {SUMMARY_FILE}"))?;
     serde_json::from_str(&text).map_err(|e| {
         InputError::file(
             format!("{label}:{}:{}", e.line(), e.column()),

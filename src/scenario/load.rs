@@ -19,8 +19,7 @@ pub const DEFAULT_SCENARIO_NAME: &str = "<embedded default: assets/scenarios/mea
 /// Reads, parses and validates the scenario file at `path`.
 pub fn load_file(path: &Path) -> Result<Scenario, InputError> {
     let label = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError::file(&label, format!("cannot read scenario file: {e}")))?;
+    let text = crate::input_file::read_text(path, &label, "scenario file")?;
     parse_str(&text, &label)
 }
 
@@ -44,7 +43,7 @@ pub fn parse_str(text: &str, file: &str) -> Result<Scenario, InputError> {
     let mut scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, file, &e))?;
     required_track_fields(&mut scenario.track).map_err(|p| locate_problem(text, file, p))?;
     if scenario.track.survey.is_some() {
-        super::validate::validate_survey_inputs(&scenario.track).map_err(|p| locate_problem(text, file, p))?;
+        super::validate_track::validate_survey_inputs(&scenario.track).map_err(|p| locate_problem(text, file, p))?;
         let base = Path::new(file).parent().unwrap_or(Path::new(""));
         super::survey::load(&mut scenario.track, base).map_err(|e| match e {
             SurveyError::Field(p) => locate_problem(text, file, p),

@@ -25,6 +25,7 @@ mod survey;
 mod survey_check;
 mod survey_csv;
 mod validate;
+mod validate_track;
 
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;

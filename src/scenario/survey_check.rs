@@ -7,7 +7,11 @@
 //! repeating the first closes the loop explicitly and is dropped); no turn
 //! of more than [`SPIKE_DEG`] between the chords into and out of a point;
 //! the loop does not cross itself; and it runs anticlockwise (the infield on
-//! the left in the racing direction).
+//! the left in the racing direction). Its extent (the larger side of its
+//! bounding box) is at most [`MAX_EXTENT`] and its length at most
+//! [`MAX_RAIL_LENGTH`], checked before anything grows with them: the fit
+//! samples the rail every 0.25 m, and a circle of 1e9 m radius would ask
+//! for hundreds of GB.
 
 use crate::error::InputError;
 use crate::track::UniformGrid;
@@ -22,6 +26,13 @@ pub const CLOSE_FACTOR: f64 = 3.0;
 /// Largest turn at one point, deg: a ±2 cm survey error on points 0.5 m
 /// apart turns at most ~9°, a point 0.2 m off the rail ~40°.
 pub const SPIKE_DEG: f64 = 30.0;
+
+/// Largest extent of a surveyed rail (the larger side of its bounding
+/// box), m: a greyhound track is 100 to 250 m across; 10 km is a margin no
+/// survey reaches by mistake of scale short of a unit error (km for m).
+pub const MAX_EXTENT: f64 = 10_000.0;
+/// Longest surveyed rail (the loop's length), m: laps are 400 to 600 m.
+pub const MAX_RAIL_LENGTH: f64 = 20_000.0;
 
 /// A surveyed point and its file line.
 pub(super) type Point = (usize, DVec2);
@@ -41,6 +52,29 @@ pub(super) fn check_rail(points: &mut Vec<Point>, label: &str) -> Result<(), Inp
     if n < MIN_POINTS {
         let mut e = InputError::file(label, format!("{n} rail points are too few to fit a track"));
         e.allowed = Some(format!("at least {MIN_POINTS} points"));
+        return Err(e);
+    }
+    let (lo, hi) = points
+        .iter()
+        .fold((DVec2::splat(f64::MAX), DVec2::splat(f64::MIN)), |(lo, hi), p| {
+            (lo.min(p.1), hi.max(p.1))
+        });
+    let extent = (hi - lo).max_element();
+    if extent > MAX_EXTENT {
+        let mut e = InputError::file(
+            label,
+            format!(
+                "the rail spans {extent:.0} m (x {:.0} to {:.0} m, y {:.0} to {:.0} m): no track is that big",
+                lo.x, hi.x, lo.y, hi.y
+            ),
+        );
+        e.allowed = Some(format!("a rail at most {MAX_EXTENT:.0} m across"));
+        return Err(e);
+    }
+    let length: f64 = (0..n).map(|i| points[i].1.distance(points[(i + 1) % n].1)).sum();
+    if length > MAX_RAIL_LENGTH {
+        let mut e = InputError::file(label, format!("the rail is {length:.0} m long: no track is that long"));
+        e.allowed = Some(format!("a rail at most {MAX_RAIL_LENGTH:.0} m long"));
         return Err(e);
     }
     for w in points.windows(2) {

@@ -5,6 +5,11 @@
 use crate::error::InputError;
 use std::path::Path;
 
+/// Most data rows of a survey file: 200,000 rail points are a 500 m lap
+/// every 2.5 mm (the benchmark's survey has 2,002). Checked while reading,
+/// before the rows fill memory.
+pub const MAX_ROWS: usize = 200_000;
+
 /// One data row: its 1-based line in the file and the requested columns'
 /// values, in the order asked for.
 pub(super) struct Row {
@@ -25,10 +30,10 @@ pub(super) fn read_columns(
     columns: &[(&str, &str)],
     only: Option<(&str, &str)>,
 ) -> Result<Vec<Row>, InputError> {
+    let bytes = crate::input_file::read_bytes(path, label, "survey file")?;
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
-        .from_path(path)
-        .map_err(|e| InputError::file(label, format!("cannot read survey file: {e}")))?;
+        .from_reader(bytes.as_slice());
     let headers = reader.headers().map_err(|e| csv_error(label, &e))?.clone();
     let find = |name: &str| headers.iter().position(|h| h.trim().eq_ignore_ascii_case(name));
     let mut index = Vec::with_capacity(columns.len());
@@ -57,6 +62,11 @@ pub(super) fn read_columns(
             && record.get(i).map(str::trim) != Some(value)
         {
             continue;
+        }
+        if rows.len() == MAX_ROWS {
+            let mut e = InputError::file(label, format!("row {line}: more than {MAX_ROWS} rows"));
+            e.allowed = Some(format!("at most {MAX_ROWS} rows"));
+            return Err(e.at(line, 1));
         }
         let mut values = Vec::with_capacity(index.len());
         for (&i, (name, unit)) in index.iter().zip(columns) {

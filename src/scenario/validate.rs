@@ -6,8 +6,8 @@
 //! is reported; fields are checked in file order.
 
 use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
+use super::validate_track::validate_track;
 use super::{Distribution, LureSpec, RunnersSpec, Scenario, TrackSpec};
-use crate::track::SectionKind;
 use std::f64::consts::PI;
 
 /// Lap length at the running line of the oval `track`, m: two straights and
@@ -100,142 +100,6 @@ pub fn validate(s: &Scenario) -> Check {
     )?;
     super::model::validate_model(&s.model)?;
     super::render::validate_render(&s.render)?;
-    Ok(())
-}
-
-/// The checks a survey's fit needs before it runs: the track width, the
-/// running-line offset, and a finite `home_straight_start`.
-pub(super) fn validate_survey_inputs(t: &TrackSpec) -> Check {
-    in_range("track.width", t.width, Interval::open_closed(0.0, 50.0, "m"))?;
-    in_range(
-        "track.running_line_offset",
-        t.running_line_offset,
-        Interval::open(0.0, t.width, "m (inside the track width)"),
-    )?;
-    if let Some(p) = t.survey.as_ref().and_then(|s| s.home_straight_start) {
-        for v in p {
-            in_range(
-                "track.survey.home_straight_start",
-                v,
-                Interval::closed(-1e6, 1e6, "m (a point near the rail)"),
-            )?;
-        }
-    }
-    Ok(())
-}
-
-fn validate_track(t: &TrackSpec) -> Check {
-    if t.name.trim().is_empty() {
-        return Err(problem("track.name", "must not be empty", "any non-empty text"));
-    }
-    // With a survey the plan-view fields are not used, nor with a camber
-    // file the camber fields.
-    let survey = t.survey.as_ref().and_then(|s| s.loaded.as_ref());
-    if survey.is_none() {
-        in_range(
-            "track.straight_length",
-            t.straight_length,
-            Interval::open_closed(0.0, 2000.0, "m"),
-        )?;
-    }
-    validate_survey_inputs(t)?;
-    if survey.is_none() {
-        in_range(
-            "track.bend_radius",
-            t.bend_radius,
-            Interval::open_closed(
-                t.running_line_offset,
-                1000.0,
-                "m (the inside rail radius must stay positive)",
-            ),
-        )?;
-        in_range(
-            "track.easement_length",
-            t.easement_length,
-            Interval::closed_open(0.0, PI * t.bend_radius, "m (below pi x bend_radius)"),
-        )?;
-        validate_second_bend(t)?;
-    }
-    let (home, shortest) = match survey {
-        Some(l) => {
-            let straights = l.fit.sections.iter().filter(|s| s.kind == SectionKind::Straight);
-            (
-                l.fit.sections[0].length,
-                straights.map(|s| s.length).fold(f64::MAX, f64::min),
-            )
-        }
-        None => (t.straight_length, t.straight_length),
-    };
-    if survey.is_none_or(|l| l.camber.is_none()) {
-        in_range("track.camber_bend", t.camber_bend, Interval::closed(0.0, 30.0, "%"))?;
-        in_range(
-            "track.camber_straight",
-            t.camber_straight,
-            Interval::closed(0.0, 30.0, "%"),
-        )?;
-        in_range(
-            "track.camber_transition_length",
-            t.camber_transition_length,
-            Interval::closed(0.0, shortest / 2.0, "m (at most half a straight)"),
-        )?;
-    }
-    in_range(
-        "track.finish_post",
-        t.finish_post,
-        Interval::closed_open(0.0, home, "m (on the home straight)"),
-    )?;
-    in_range("track.rail_spacing", t.rail_spacing, Interval::closed(0.05, 5.0, "m"))?;
-    in_range(
-        "track.surface_max_edge",
-        t.surface_max_edge,
-        Interval::closed(0.2, 10.0, "m"),
-    )?;
-    let lap = crate::track::plan_lap_length(t).unwrap_or(f64::NAN);
-    for (i, z) in t.surface_zones.iter().enumerate() {
-        let f = |name: &str| format!("track.surface_zones[{i}].{name}");
-        in_range(&f("from"), z.from, Interval::closed_open(0.0, lap, "m (one lap)"))?;
-        in_range(&f("length"), z.length, Interval::open_closed(0.0, lap, "m (one lap)"))?;
-        in_range(&f("hardness"), z.hardness, Interval::open_closed(0.0, 10.0, ""))?;
-        in_range(&f("friction"), z.friction, Interval::open_closed(0.0, 10.0, ""))?;
-    }
-    Ok(())
-}
-
-/// `[track.second_bend]`: its fields' ranges, and that the egg closes.
-fn validate_second_bend(t: &TrackSpec) -> Check {
-    let Some(b) = &t.second_bend else {
-        return Ok(());
-    };
-    let (r2, _, _) = t.second_bend();
-    if let Some(r) = b.radius {
-        in_range(
-            "track.second_bend.radius",
-            r,
-            Interval::open_closed(
-                t.running_line_offset,
-                1000.0,
-                "m (the inside rail radius must stay positive)",
-            ),
-        )?;
-    }
-    if let Some(le) = b.easement_length {
-        in_range(
-            "track.second_bend.easement_length",
-            le,
-            Interval::closed_open(0.0, PI * r2, "m (below pi x the second bend's radius)"),
-        )?;
-    }
-    if let Some(c) = b.camber {
-        in_range("track.second_bend.camber", c, Interval::closed(0.0, 30.0, "%"))?;
-    }
-    if t.is_asymmetric() && crate::track::egg_turnings(t).is_none() {
-        return Err(problem(
-            "track.second_bend",
-            "the two bends cannot be joined by equal tangent straights: an easement is longer \
-             than its bend's turning allows",
-            "easements with 2 x easement_length / radius below each bend's turning angle",
-        ));
-    }
     Ok(())
 }
 

@@ -30,7 +30,7 @@ pub use line::{Across, PROJECTION_MARGIN, Pose, RunningLine, TrackCoord};
 pub use rails::{RailKind, RailPoint, Rails};
 pub use segment::{Segment, SegmentKind};
 pub use start::{RaceLayout, StartBox};
-pub use surface::{Surface, SurfaceHit};
+pub use surface::{MAX_SURFACE_TRIANGLES, Surface, SurfaceHit, surface_triangles};
 
 use crate::scenario::{SurfaceZoneSpec, TrackSpec};
 

@@ -14,6 +14,37 @@ use super::camber::CamberProfile;
 use super::line::{RunningLine, TrackCoord};
 use glam::{DVec2, DVec3};
 
+/// Most triangles a surface may have: ~100 bytes each with its share of
+/// the vertices, its normal, bank angle and barycentric coordinates, so
+/// ~250 MB. The default track has 14,240; a 600 m lap 20 m wide at the
+/// smallest edge, 0.2 m, about 1.7 million. Scenarios past it are refused
+/// before the surface is built ([`surface_triangles`]).
+pub const MAX_SURFACE_TRIANGLES: f64 = 2_500_000.0;
+
+/// The grid of a surface `width` m wide with edges of at most `max_edge`
+/// m, the running line `offset` m from the rail and curving at most
+/// `kappa_max` 1/m: lanes across, their width dn (m) and the largest step
+/// along the running line (m).
+fn grid_steps(width: f64, offset: f64, max_edge: f64, kappa_max: f64) -> (usize, f64, f64) {
+    // Lateral step 0.7·max_edge leaves √(1 − 0.49) ≈ 0.71·max_edge for the
+    // longest along-track edge, which is at the fence, stretched by
+    // 1 + κ_max·(width − d) relative to the running line; a 2 % allowance
+    // covers the height differences the camber adds.
+    let lanes = (width / (0.7 * max_edge)).ceil() as usize;
+    let dn = width / lanes as f64;
+    let stretch = 1.0 + kappa_max * (width - offset).max(0.0);
+    let along = ((max_edge * max_edge - dn * dn).sqrt() / stretch) / 1.02;
+    (lanes, dn, along)
+}
+
+/// How many triangles [`Surface::new`] makes for a lap of `lap` m (the
+/// other arguments as [`grid_steps`]'), as a real number so that no size
+/// overflows: checked against [`MAX_SURFACE_TRIANGLES`] before building.
+pub fn surface_triangles(lap: f64, width: f64, offset: f64, max_edge: f64, kappa_max: f64) -> f64 {
+    let (lanes, _, along) = grid_steps(width, offset, max_edge, kappa_max);
+    2.0 * lanes as f64 * (lap / along).ceil()
+}
+
 /// The triangle under a point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfaceHit {
@@ -71,19 +102,12 @@ impl Surface {
     /// Triangulates the band `0 ≤ n ≤ width` of `line` with edges of at most
     /// `max_edge` m.
     pub fn new(line: &RunningLine, width: f64, camber: &CamberProfile, max_edge: f64) -> Self {
-        // Lateral step 0.7·max_edge leaves √(1 − 0.49) ≈ 0.71·max_edge for the
-        // longest along-track edge, which is at the fence, stretched by
-        // 1 + κ_max·(width − d) relative to the running line; a 2 % allowance
-        // covers the height differences the camber adds.
-        let lanes = (width / (0.7 * max_edge)).ceil() as usize;
-        let dn = width / lanes as f64;
         let kappa_max = line
             .segments()
             .iter()
             .map(|s| s.kappa0.abs().max(s.kappa1.abs()))
             .fold(0.0, f64::max);
-        let stretch = 1.0 + kappa_max * (width - line.offset()).max(0.0);
-        let along = ((max_edge * max_edge - dn * dn).sqrt() / stretch) / 1.02;
+        let (lanes, dn, along) = grid_steps(width, line.offset(), max_edge, kappa_max);
         let stations = (line.lap() / along).ceil() as usize;
         let ds = line.lap() / stations as f64;
         let mut vertices = Vec::with_capacity(stations * (lanes + 1));

@@ -1,6 +1,6 @@
 //! The survey-file fuzzer (`[track.survey]`, issue #24 point 5): seeded
 //! random closed rails — eggs and lobed loops of 20 to 2,000 points, 20 m
-//! to 3 km across, some with centimetres of noise, some clockwise — with
+//! to 100 km across (past 10 km refused by size), some with centimetres of noise, some clockwise — with
 //! a random `smoothing` (a few outside its range), each through
 //! `scenario --check` and the first few accepted through `track --out`.
 //! Each must fit (exit 0) or be refused (exit 2) with a message naming the
@@ -15,7 +15,7 @@ use std::fmt::Write;
 /// A random rail, m: `(points, what it is)` for the failure message.
 fn random_rail(rng: &mut ChaCha8Rng) -> (Vec<(f64, f64)>, String) {
     let n = [20, 50, 200, 600, 2000][rng.random_range(0..5)];
-    let size = [20.0, 100.0, 300.0, 1000.0, 3000.0][rng.random_range(0..5)];
+    let size = [20.0, 100.0, 300.0, 1000.0, 3000.0, 1e5][rng.random_range(0..6)];
     let aspect = rng.random_range(0.3..1.0);
     let t0 = rng.random_range(0.0..TAU);
     let noise = [0.0, 0.0, 0.02, 0.5][rng.random_range(0..4)];
