@@ -53,9 +53,12 @@ pub(super) fn batch_of(dir: &Path, summary: &serde_json::Value) -> Result<Batch,
     let complete = summary["complete"]
         .as_bool()
         .ok_or_else(|| missing("complete", "true or false"))?;
-    let shard = match &summary["shard"] {
-        serde_json::Value::Null => None,
-        s => {
+    // A missing key is not an unsharded batch (`null`): taken for one, the
+    // shard's seeds were blamed on results.csv.
+    let shard = match summary.get("shard") {
+        None => return Err(missing("shard", "null or [I, K] with 1 <= I <= K <= races_requested")),
+        Some(serde_json::Value::Null) => None,
+        Some(s) => {
             let part = |i: usize| s.get(i).and_then(serde_json::Value::as_u64);
             match (part(0), part(1)) {
                 (Some(i), Some(k)) if (1..=k).contains(&i) && k <= races => Some((i, k)),

@@ -262,6 +262,21 @@ fn merge_checks_every_row_and_the_batch_of_every_folder() {
         err.contains("build-missing/summary.json") && err.contains("field `build`"),
         "{err}"
     );
+    // A summary without its `shard` key is blamed on that key, not on the
+    // first row of results.csv the unsharded batch it seemed would lack.
+    let other = dir.join("shard-missing");
+    broken(&s2, &other, "summary.json", |l| {
+        let mut v: serde_json::Value = serde_json::from_str(&l.join("\n")).unwrap();
+        v.as_object_mut().unwrap().remove("shard");
+        *l = vec![serde_json::to_string_pretty(&v).unwrap()];
+    });
+    let err = refused(&[&s1, &other], &out);
+    assert!(
+        err.contains("shard-missing/summary.json: field `shard`: is missing")
+            && err.contains("null or [I, K]")
+            && !err.contains("results.csv"),
+        "{err}"
+    );
     // The two shards of one batch still merge, complete.
     ok(bin()
         .arg("merge")
