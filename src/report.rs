@@ -5,7 +5,7 @@
 //! lateral jerks and whether it fell), the summary figures, the validation rows for this race and the
 //! congestion events of every kind with their severity.
 
-use crate::error::SimError;
+use crate::error::{InputError, SimError};
 use crate::figures::RaceFigures;
 use crate::output::OutputDir;
 use crate::plots::PLOT_FILES;
@@ -27,6 +27,29 @@ fn escape(s: &str) -> String {
 
 /// The replay video a report embeds, next to `report.html`.
 pub const VIDEO_FILE: &str = "race.mp4";
+
+/// Checks that every plot `report.html` embeds is in `dir/plots/`: `render`
+/// rewrites a folder's report, and a folder whose plots were removed is
+/// refused (exit 2, the first missing plot named) before anything is drawn.
+/// The plots are not made again: `render` replays a folder, and the plots
+/// are `race`'s (`race --no-plots` writes no report either).
+pub fn check_plots(dir: &Path) -> Result<(), InputError> {
+    for name in PLOT_FILES {
+        let path = dir.join("plots").join(name);
+        if !path.is_file() {
+            let mut e = InputError::file(
+                path.display().to_string(),
+                format!("missing: report.html embeds the race's plots, and plots/{name} is not a file"),
+            );
+            e.allowed = Some(
+                "the plots/ folder `race` wrote beside report.html (run `race` again, or remove report.html)"
+                    .to_string(),
+            );
+            return Err(e);
+        }
+    }
+    Ok(())
+}
 
 /// Writes `dir/report.html` from the race folder `dir` (after its plots,
 /// and after `race.mp4` where there is one: the page embeds the video
@@ -84,7 +107,8 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
     h.push_str("<h2>Plots</h2>\n");
     for name in PLOT_FILES {
         let path = dir.join("plots").join(name);
-        let bytes = std::fs::read(&path).map_err(|e| SimError::io(&path, e))?;
+        let label = path.display().to_string();
+        let bytes = crate::input_file::read_bytes(&path, &label, "the race folder's plot")?;
         let _ = writeln!(
             h,
             "<img alt=\"{name}\" src=\"data:image/png;base64,{}\">",

@@ -245,5 +245,23 @@ fn damaged_race_folders_are_refused_naming_the_line_and_column() {
     copy(&good, &dir);
     std::fs::write(dir.join("frames"), "not a folder").unwrap();
     assert_refused("frames-file", &dir, &["frames", "is not a folder"]);
+    // A report.html without the plots it embeds (`render` rewrites the
+    // report): refused before anything is drawn, naming the missing plot,
+    // where it exited 1 after rendering.
+    let dir = root.join("report-no-plots");
+    copy(&good, &dir);
+    std::fs::write(dir.join("report.html"), "<html></html>\n").unwrap();
+    assert_refused(
+        "report-no-plots",
+        &dir,
+        &[
+            "report-no-plots/plots/paths.png: missing: report.html embeds the race's plots",
+            "allowed: the plots/ folder `race` wrote beside report.html",
+        ],
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("report.html")).unwrap(),
+        "<html></html>\n"
+    );
     std::fs::remove_dir_all(root).unwrap();
 }

@@ -24,6 +24,10 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     if !args.dir.is_dir() {
         return Err(InputError::file(args.dir.display().to_string(), "no such race folder").into());
     }
+    let has_report = args.dir.join("report.html").is_file();
+    if has_report {
+        greyhound_sim::report::check_plots(&args.dir)?;
+    }
     let plan = args.frames.plan(true);
     // A video alone without ffmpeg: nothing to render, nothing written.
     let Some(options) = plan.options else {
@@ -33,11 +37,7 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     // The render wrote or removed race.mp4 (even when it failed): a
     // report.html of the folder is rewritten to match, embedding the
     // video only if it is there. The render's own error comes first.
-    let report = if args.dir.join("report.html").is_file() {
-        write_report(&args.dir)
-    } else {
-        Ok(())
-    };
+    let report = if has_report { write_report(&args.dir) } else { Ok(()) };
     let frames = rendered?;
     report?;
     if options.pngs {
