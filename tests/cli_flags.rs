@@ -44,3 +44,47 @@ fn negative_and_out_of_range_numbers_name_the_flag_and_range() {
         assert!(!stderr.contains("unexpected argument"), "{args:?}: {stderr}");
     }
 }
+
+/// `inspect` at a time or tick past the race is refused before anything is
+/// simulated, naming the flag and the range: `--time 1e308` once ran the
+/// whole race and then reported tick 18446744073709551615.
+#[test]
+fn inspect_times_past_the_race_are_refused_naming_the_flag_and_range() {
+    // The default scenario: time_limit 60 s, dt 0.01 s.
+    for (args, expect) in [
+        (
+            &["--time", "1e308"][..],
+            "field `--time`: 1e308 s is after the scenario's time limit (allowed: 0 to 60 s",
+        ),
+        (
+            &["--time", "60.5"],
+            "field `--time`: 60.5 s is after the scenario's time limit",
+        ),
+        (
+            &["--time", "NaN"],
+            "field `--time`: NaN s is not a race time (allowed: 0 to 60 s",
+        ),
+        (&["--time", "-0.5"], "field `--time`: -0.5 s is not a race time"),
+        (
+            &["--time", "inf"],
+            "field `--time`: inf s is after the scenario's time limit",
+        ),
+        (
+            &["--tick", "18446744073709551615"],
+            "field `--tick`: tick 18446744073709551615 is after the scenario's time limit (allowed: 0..=6000",
+        ),
+        (
+            &["--tick", "6001"],
+            "(allowed: 0..=6000 (simulation.time_limit 60 s / dt 0.01 s))",
+        ),
+        (
+            &["--watch", "box:1", "--from", "0", "--to", "1e308"],
+            "field `--to`: 1e308 s is after the scenario's time limit",
+        ),
+    ] {
+        let out = common::run_bounded(bin().arg("inspect").args(args), 10.0);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: `{expect}` not in: {stderr}");
+    }
+}

@@ -65,32 +65,51 @@ fn selector(text: &str, runners: usize, flag: &str) -> Result<EntitySelector, Si
     }
 }
 
-fn tick_of(time: f64, dt: f64, flag: &str) -> Result<u64, SimError> {
-    if !time.is_finite() || time < 0.0 {
+/// The last tick a race of time limit `time_limit` (s) in steps of `dt`
+/// (s) can reach: every race has ended by then.
+fn last_tick(time_limit: f64, dt: f64) -> u64 {
+    (time_limit / dt).ceil() as u64
+}
+
+/// The tick of race time `time` (s), refused (naming `flag`) outside
+/// `[0, time_limit]`: a time past it is past every race, and `1e308 / dt`
+/// saturated to tick 18446744073709551615.
+fn tick_of(time: f64, dt: f64, time_limit: f64, flag: &str) -> Result<u64, SimError> {
+    if !(0.0..=time_limit).contains(&time) {
+        let why = if time > time_limit {
+            "after the scenario's time limit"
+        } else {
+            "not a race time"
+        };
         return Err(InputError::field(
             "command line",
             flag,
-            format!("{time} s is not a race time"),
-            "a time >= 0 s",
+            format!("{time:?} s is {why}"),
+            format!("0 to {time_limit} s (simulation.time_limit)"),
         )
         .into());
     }
-    Ok((time / dt).round() as u64)
+    Ok(((time / dt).round() as u64).min(last_tick(time_limit, dt)))
 }
 
-/// Steps `race` to `tick`; an error when the race ends first.
+/// Steps `race` to `tick`; an error naming `flag` when the race ends first
+/// (in seconds for a time flag, in ticks for `--tick`).
 fn run_to(race: &mut Race, tick: u64, flag: &str) -> Result<(), SimError> {
     while race.tick() < tick {
         if !race.step()? && race.tick() < tick {
-            {
-                return Err(InputError::field(
-                    "command line",
-                    flag,
+            let dt = race.time() / race.tick().max(1) as f64;
+            let (what, allowed) = if flag == "--tick" {
+                (
                     format!("tick {tick} is after the end of the race"),
                     format!("0..={} (the race ends at t = {:.2} s)", race.tick(), race.time()),
                 )
-                .into());
-            }
+            } else {
+                (
+                    format!("{:.2} s is after the end of the race", tick as f64 * dt),
+                    format!("0 to {:.2} s (the race ends at tick {})", race.time(), race.tick()),
+                )
+            };
+            return Err(InputError::field("command line", flag, what, allowed).into());
         }
     }
     Ok(())
@@ -136,12 +155,13 @@ pub fn run(args: &InspectArgs) -> Result<(), SimError> {
         scenario.simulation.seed = seed;
     }
     let dt = scenario.simulation.dt;
+    let limit = scenario.simulation.time_limit;
     let runners = scenario.runners.count;
     let mut race = Race::new(&scenario);
     if let Some(watch) = &args.watch {
         let who = selector(watch, runners, "--watch")?;
         let (from, to) = (args.from.unwrap_or(0.0), args.to.unwrap_or(0.0));
-        let (t1, t2) = (tick_of(from, dt, "--from")?, tick_of(to, dt, "--to")?);
+        let (t1, t2) = (tick_of(from, dt, limit, "--from")?, tick_of(to, dt, limit, "--to")?);
         if t2 < t1 {
             return Err(InputError::field(
                 "command line",
@@ -167,8 +187,20 @@ pub fn run(args: &InspectArgs) -> Result<(), SimError> {
     }
     let who = selector(&args.entity, runners, "--entity")?;
     let tick = match (args.tick, args.time) {
-        (Some(t), _) => t,
-        (None, Some(time)) => tick_of(time, dt, "--time")?,
+        (Some(t), _) => {
+            let last = last_tick(limit, dt);
+            if t > last {
+                return Err(InputError::field(
+                    "command line",
+                    "--tick",
+                    format!("tick {t} is after the scenario's time limit"),
+                    format!("0..={last} (simulation.time_limit {limit} s / dt {dt} s)"),
+                )
+                .into());
+            }
+            t
+        }
+        (None, Some(time)) => tick_of(time, dt, limit, "--time")?,
         (None, None) => 0,
     };
     run_to(&mut race, tick, if args.tick.is_some() { "--tick" } else { "--time" })?;
