@@ -43,6 +43,25 @@ fn duplicate_keys_name_the_key_and_table() {
     );
     let e = refused(&dir, "name", &replace_nth("name = ", 0, "name = \"x\"\nname = "));
     assert!(e.contains("duplicate key `name` in the top level"), "{e}");
+    // A table given twice, or as a value and a table, is named by its path
+    // and what it must be (once read "field `.simulation`" in "table `[]`").
+    let table = "field `simulation`: duplicate key `simulation` in the top level: `[simulation]` is given \
+                 twice, or both as a value and as a table (allowed: `simulation` once, as a table `[simulation]`)";
+    let e = refused(&dir, "table-twice", &format!("{DEFAULT}\n[simulation]\ndt = 0.02\n"));
+    assert!(e.contains(table), "{e}");
+    let e = refused(&dir, "value-and-table", &format!("simulation = 3\n{DEFAULT}"));
+    assert!(e.contains(table) && e.contains("value-and-table.toml:81:2:"), "{e}");
+    let e = refused(&dir, "dotted-and-table", &format!("simulation.dt = 0.02\n{DEFAULT}"));
+    assert!(e.contains(table), "{e}");
+    let e = refused(
+        &dir,
+        "survey-twice",
+        &format!("{DEFAULT}\n[track.survey]\nrail = \"a.csv\"\n[ track . survey ]\n"),
+    );
+    assert!(
+        e.contains("field `track.survey`: duplicate key `survey` in table `[track]`: `[track.survey]` is given twice"),
+        "{e}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -124,6 +124,9 @@ fn parse_error(text: &str, file: &str, e: &toml::de::Error) -> InputError {
 /// A key given twice: its name and table, from the text at `span` (the
 /// parser's message names neither).
 fn duplicate_key(text: &str, file: &str, span: std::ops::Range<usize>) -> InputError {
+    if let Some(e) = duplicate_table(text, file, span.start) {
+        return e;
+    }
     let key = text
         .get(span.clone())
         .unwrap_or_default()
@@ -150,6 +153,37 @@ fn duplicate_key(text: &str, file: &str, span: std::ops::Range<usize>) -> InputE
         format!("duplicate key `{key}` in {place}: each key once"),
         "one value per key",
     )
+}
+
+/// A table header at `offset` that repeats a key: `[simulation]` given
+/// twice, or after `simulation = 3` or `simulation.dt = ...`. Its field is
+/// the header's own path (the text before `offset` on its line is only the
+/// `[`, which read as the table `[]` named `.simulation`); `None` when
+/// `offset` is not in a header.
+fn duplicate_table(text: &str, file: &str, offset: usize) -> Option<InputError> {
+    let start = text[..offset.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next()?.trim();
+    if !line.starts_with('[') {
+        return None;
+    }
+    let header = line.split('#').next()?.trim().trim_start_matches('[');
+    let path: String = header
+        .split(']')
+        .next()?
+        .split('.')
+        .map(|p| p.trim().trim_matches('"'))
+        .collect::<Vec<_>>()
+        .join(".");
+    let (place, key) = match path.rsplit_once('.') {
+        Some((parent, key)) => (format!("table `[{parent}]`"), key.to_string()),
+        None => ("the top level".to_string(), path.clone()),
+    };
+    Some(InputError::field(
+        file,
+        &path,
+        format!("duplicate key `{key}` in {place}: `[{path}]` is given twice, or both as a value and as a table"),
+        format!("`{path}` once, as a table `[{path}]`"),
+    ))
 }
 
 fn backticked(msg: &str) -> Option<String> {
