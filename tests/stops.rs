@@ -266,7 +266,11 @@ fn kill_times(seed: u64, n: usize, max_ms: u64) -> Vec<u64> {
 /// The short race scenario (60 m) in `dir`.
 fn short(dir: &Path) -> std::path::PathBuf {
     let file = dir.join("short.toml");
-    std::fs::write(&file, common::DEFAULT.replacen("distance = 525.0", "distance = 60.0", 1)).unwrap();
+    std::fs::write(
+        &file,
+        common::DEFAULT.replacen("distance = 525.0", "distance = 60.0", 1),
+    )
+    .unwrap();
     file
 }
 
@@ -316,9 +320,22 @@ fn kills_at_any_moment_leave_old_new_or_incomplete() {
     let rows = |d: &Path| common::lines_of(&d.join("results.csv")).len();
     for (k, ms) in kill_times(24, 12, 25).into_iter().enumerate() {
         let sig = if k % 2 == 0 { "KILL" } else { "TERM" };
-        run_ok(bin().args(["merge"]).arg(dir.join("old")).arg("--out").arg(&merged).arg("--force"));
+        run_ok(
+            bin()
+                .args(["merge"])
+                .arg(dir.join("old"))
+                .arg("--out")
+                .arg(&merged)
+                .arg("--force"),
+        );
         kill_after(
-            bin().arg("merge").arg(dir.join("s1")).arg(dir.join("s2")).arg("--out").arg(&merged).arg("--force"),
+            bin()
+                .arg("merge")
+                .arg(dir.join("s1"))
+                .arg(dir.join("s2"))
+                .arg("--out")
+                .arg(&merged)
+                .arg("--force"),
             sig,
             ms,
         );
@@ -328,21 +345,34 @@ fn kills_at_any_moment_leave_old_new_or_incomplete() {
             Some(sm) => {
                 assert_eq!(sm["races"], 40, "merge SIG{sig} at {ms} ms");
                 assert_eq!(sm["complete"], true, "merge SIG{sig} at {ms} ms");
-                assert_eq!(rows(&merged), 40 * 8 + 1, "merge SIG{sig} at {ms} ms: a complete summary over other rows");
+                assert_eq!(
+                    rows(&merged),
+                    40 * 8 + 1,
+                    "merge SIG{sig} at {ms} ms: a complete summary over other rows"
+                );
             }
         }
         if sig == "TERM" {
             assert_eq!(temporaries(&merged), Vec::<String>::new(), "merge SIGTERM at {ms} ms");
         }
     }
-    run_ok(bin().arg("merge").arg(dir.join("s1")).arg(dir.join("s2")).arg("--out").arg(&merged).arg("--force"));
+    run_ok(
+        bin()
+            .arg("merge")
+            .arg(dir.join("s1"))
+            .arg(dir.join("s2"))
+            .arg("--out")
+            .arg(&merged)
+            .arg("--force"),
+    );
     assert_eq!(temporaries(&merged), Vec::<String>::new());
 
     // race --force over an older race of another seed.
     let race = dir.join("R");
     let race_cmd = |seed: &str| {
         let mut c = bin();
-        c.args(["race", "--scenario", s, "--seed", seed, "--force", "--out"]).arg(&race);
+        c.args(["race", "--scenario", s, "--seed", seed, "--force", "--out"])
+            .arg(&race);
         c
     };
     for (k, ms) in kill_times(25, 8, 900).into_iter().enumerate() {
@@ -368,7 +398,9 @@ fn kills_at_any_moment_leave_old_new_or_incomplete() {
     // render --video over an older video: the old one or a new one.
     let video = |fps: &str| {
         let mut c = bin();
-        c.arg("render").arg(&race).args(["--video", "--fps", fps, "--size", "64x36"]);
+        c.arg("render")
+            .arg(&race)
+            .args(["--video", "--fps", fps, "--size", "64x36"]);
         c
     };
     run_ok(&mut video("4"));

@@ -24,6 +24,10 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     if !args.dir.is_dir() {
         return Err(InputError::file(args.dir.display().to_string(), "no such race folder").into());
     }
+    let has_report = args.dir.join("report.html").is_file();
+    if has_report {
+        greyhound_sim::report::check_plots(&args.dir)?;
+    }
     let plan = args.frames.plan(true);
     // A video alone without ffmpeg: nothing to render, nothing written.
     let Some(options) = plan.options else {
@@ -38,7 +42,7 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     // stopped render replaced nothing, and the report stays as it was. The
     // render's own error comes first.
     let stopped = stop.load(std::sync::atomic::Ordering::SeqCst);
-    let report = if !stopped && args.dir.join("report.html").is_file() {
+    let report = if !stopped && has_report {
         write_report(&args.dir)
     } else {
         Ok(())

@@ -19,8 +19,7 @@ pub const DEFAULT_SCENARIO_NAME: &str = "<embedded default: assets/scenarios/mea
 /// Reads, parses and validates the scenario file at `path`.
 pub fn load_file(path: &Path) -> Result<Scenario, InputError> {
     let label = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError::file(&label, format!("cannot read scenario file: {e}")))?;
+    let text = crate::input_file::read_text(path, &label, "scenario file")?;
     parse_str(&text, &label)
 }
 
@@ -44,7 +43,7 @@ pub fn parse_str(text: &str, file: &str) -> Result<Scenario, InputError> {
     let mut scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, file, &e))?;
     required_track_fields(&mut scenario.track).map_err(|p| locate_problem(text, file, p))?;
     if scenario.track.survey.is_some() {
-        super::validate::validate_survey_inputs(&scenario.track).map_err(|p| locate_problem(text, file, p))?;
+        super::validate_track::validate_survey_inputs(&scenario.track).map_err(|p| locate_problem(text, file, p))?;
         let base = Path::new(file).parent().unwrap_or(Path::new(""));
         super::survey::load(&mut scenario.track, base).map_err(|e| match e {
             SurveyError::Field(p) => locate_problem(text, file, p),
@@ -125,6 +124,9 @@ fn parse_error(text: &str, file: &str, e: &toml::de::Error) -> InputError {
 /// A key given twice: its name and table, from the text at `span` (the
 /// parser's message names neither).
 fn duplicate_key(text: &str, file: &str, span: std::ops::Range<usize>) -> InputError {
+    if let Some(e) = duplicate_table(text, file, span.start) {
+        return e;
+    }
     let key = text
         .get(span.clone())
         .unwrap_or_default()
@@ -151,6 +153,37 @@ fn duplicate_key(text: &str, file: &str, span: std::ops::Range<usize>) -> InputE
         format!("duplicate key `{key}` in {place}: each key once"),
         "one value per key",
     )
+}
+
+/// A table header at `offset` that repeats a key: `[simulation]` given
+/// twice, or after `simulation = 3` or `simulation.dt = ...`. Its field is
+/// the header's own path (the text before `offset` on its line is only the
+/// `[`, which read as the table `[]` named `.simulation`); `None` when
+/// `offset` is not in a header.
+fn duplicate_table(text: &str, file: &str, offset: usize) -> Option<InputError> {
+    let start = text[..offset.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next()?.trim();
+    if !line.starts_with('[') {
+        return None;
+    }
+    let header = line.split('#').next()?.trim().trim_start_matches('[');
+    let path: String = header
+        .split(']')
+        .next()?
+        .split('.')
+        .map(|p| p.trim().trim_matches('"'))
+        .collect::<Vec<_>>()
+        .join(".");
+    let (place, key) = match path.rsplit_once('.') {
+        Some((parent, key)) => (format!("table `[{parent}]`"), key.to_string()),
+        None => ("the top level".to_string(), path.clone()),
+    };
+    Some(InputError::field(
+        file,
+        &path,
+        format!("duplicate key `{key}` in {place}: `[{path}]` is given twice, or both as a value and as a table"),
+        format!("`{path}` once, as a table `[{path}]`"),
+    ))
 }
 
 fn backticked(msg: &str) -> Option<String> {
