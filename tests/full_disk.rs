@@ -1,7 +1,8 @@
-//! A full disk: `race`, `validate` and `render` on a small tmpfs fail
-//! with exit 1 and the ENOSPC message, and leave no temporary file
-//! (`.NAME.tmp`, `.race.mp4.tmp`) and no hidden `.race-N/` folder (each
-//! once left them). The tmpfs needs root and `mount`; where it cannot be
+//! A full disk: `race`, `validate`, `render`, `track` and `merge` on a
+//! small tmpfs fail with exit 1 and the ENOSPC message, and leave no
+//! temporary file (`.NAME.tmp`, `.race.mp4.tmp`) and no hidden `.race-N/`
+//! folder (each once left them); `track` and `merge` leave nothing new
+//! (they once left a partial set of files, `merge` without a summary). The tmpfs needs root and `mount`; where it cannot be
 //! mounted the test says so and passes without checking.
 #![cfg(target_os = "linux")]
 
@@ -115,6 +116,64 @@ fn a_full_disk_leaves_no_temporary_file() {
         assert_eq!(hidden(&disk.0), Vec::<String>::new(), "render {extra:?}");
         assert!(!disk.0.join("race.mp4").exists(), "a partial video put in place");
     }
+    drop(disk);
+    std::fs::remove_dir_all(root).unwrap();
+}
+
+/// The files (not the manifest) left in `dir`.
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != ".greyhound-sim-manifest.csv")
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn track_and_merge_on_a_full_disk_leave_nothing_new() {
+    let root = scratch("full-track-merge");
+    let Some(disk) = SmallDisk::mount(&root, "track", "48k") else {
+        eprintln!("skipped: cannot mount a tmpfs here (not root?)");
+        std::fs::remove_dir_all(root).unwrap();
+        return;
+    };
+    let out = bin().args(["track", "--out"]).arg(disk.0.join("t")).output().unwrap();
+    assert_full("track", &out);
+    assert_eq!(
+        files(&disk.0.join("t")),
+        Vec::<String>::new(),
+        "track left a partial set"
+    );
+    drop(disk);
+    let scenario = root.join("short.toml");
+    std::fs::write(&scenario, DEFAULT.replacen("distance = 525.0 ", "distance = 60.0 ", 1)).unwrap();
+    for shard in ["1/2", "2/2"] {
+        let o = bin()
+            .args(["batch", "--races", "60", "--shard", shard, "--scenario"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(root.join(shard.replace('/', "-")))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let disk = SmallDisk::mount(&root, "merge", "48k").unwrap();
+    let out = bin()
+        .arg("merge")
+        .arg(root.join("1-2"))
+        .arg(root.join("2-2"))
+        .arg("--out")
+        .arg(disk.0.join("m"))
+        .output()
+        .unwrap();
+    assert_full("merge", &out);
+    assert_eq!(
+        files(&disk.0.join("m")),
+        Vec::<String>::new(),
+        "merge left files without a summary"
+    );
     drop(disk);
     std::fs::remove_dir_all(root).unwrap();
 }

@@ -159,7 +159,10 @@ pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
     // SIGINT or SIGTERM: stop before the next file, no summary, exit 130 or 143.
     let stop = super::signals::install();
     let dirs: Vec<&std::path::Path> = args.dirs.iter().map(PathBuf::as_path).collect();
-    let merged = merge(&dirs, &out, stop)?;
+    // A failure part-way (a full disk, a stop) leaves nothing new.
+    let merged = merge(&dirs, &out, stop).inspect_err(|_| {
+        let _ = out.roll_back();
+    })?;
     outln!(
         "{} races from {} folders -> {}",
         merged.summary.races,

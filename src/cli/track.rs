@@ -27,7 +27,11 @@ pub fn run(args: &TrackArgs) -> Result<(), SimError> {
     let out = OutputDir::for_run(&args.out, args.force)?;
     let track = Track::new(&scenario.track);
     let race = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
-    write_track_files(&out, &track, &race)?;
+    // A failure part-way (a full disk) leaves nothing new, not a partial set.
+    if let Err(e) = write_track_files(&out, &track, &race) {
+        let _ = out.roll_back();
+        return Err(e);
+    }
     outln!(
         "{}: lap {:.2} m at the running line, {} surface triangles, {} rail points -> {}",
         track.name(),

@@ -124,6 +124,8 @@ pub struct Manifest {
     files: BTreeMap<String, Written>,
     dirs: BTreeSet<String>,
     log: Option<File>,
+    /// The files put in place through this manifest in this process.
+    this_run: Vec<String>,
 }
 
 impl Manifest {
@@ -140,6 +142,7 @@ impl Manifest {
             files: BTreeMap::new(),
             dirs: BTreeSet::new(),
             log: None,
+            this_run: Vec::new(),
         };
         match fs::symlink_metadata(&path) {
             Ok(m) if m.is_file() => {
@@ -178,6 +181,7 @@ impl Manifest {
             files: BTreeMap::new(),
             dirs: BTreeSet::new(),
             log: None,
+            this_run: Vec::new(),
         };
         manifest.read(&path).ok().map(|()| manifest)
     }
@@ -244,6 +248,21 @@ impl Manifest {
             sha256: Some(written.sha256.clone()),
         })?;
         self.files.insert(name.to_string(), written);
+        self.this_run.push(name.to_string());
+        Ok(())
+    }
+
+    /// Removes the files put in place in this run that are still as
+    /// written: a failed run leaves nothing new.
+    pub fn roll_back(&mut self) -> Result<(), SimError> {
+        let names = std::mem::take(&mut self.this_run);
+        for name in names {
+            let path = self.folder.join(&name);
+            if self.is_own_file(&name) {
+                fs::remove_file(&path).map_err(|e| SimError::io(&path, e))?;
+                self.record_gone(&name)?;
+            }
+        }
         Ok(())
     }
 
@@ -320,6 +339,7 @@ impl Manifest {
                 files: BTreeMap::new(),
                 dirs: BTreeSet::new(),
                 log: None,
+                this_run: Vec::new(),
             };
             if fresh.read(&on_disk).is_ok() && fresh.is_own_file(name) {
                 self.files = fresh.files;

@@ -116,6 +116,13 @@ impl OutputDir {
         self.manifest().remove_own(select, first)
     }
 
+    /// Removes the files this run put in the folder (still as written), so
+    /// a run that failed part-way leaves nothing new; what the run removed
+    /// first (its own earlier files, by `--force`) stays removed.
+    pub fn roll_back(&self) -> Result<(), SimError> {
+        self.manifest().roll_back()
+    }
+
     /// Whether the file `name` is still as the program wrote it.
     pub fn is_own_file(&self, name: &str) -> bool {
         self.manifest().is_own_file(name)
