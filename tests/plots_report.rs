@@ -192,9 +192,12 @@ fn a_race_folder_written_before_lateral_jerk_still_reads_plots_and_replays() {
     let path = dir.join("summary.json");
     let mut summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let top = summary.as_object_mut().unwrap();
-    for key in ["peak_jerk_mean", "peak_entry_jerk_mean", "sections"] {
+    // Written before lateral jerk, so before content records too: no
+    // `files` in its summary and no manifest.
+    for key in ["peak_jerk_mean", "peak_entry_jerk_mean", "sections", "files"] {
         assert!(top.remove(key).is_some(), "{key}");
     }
+    std::fs::remove_file(dir.join(".greyhound-sim-manifest.csv")).unwrap();
     for r in summary["runners"].as_array_mut().unwrap() {
         let r = r.as_object_mut().unwrap();
         assert!(r.remove("peak_jerk").is_some() && r.remove("peak_entry_jerk").is_some());

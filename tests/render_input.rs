@@ -62,6 +62,9 @@ fn assert_refused(case: &str, dir: &Path, parts: &[&str]) {
 
 type Change = Box<dyn Fn(&mut Vec<String>)>;
 
+/// A change to a whole race folder.
+type FolderChange = Box<dyn Fn(&Path)>;
+
 #[test]
 fn damaged_race_folders_are_refused_naming_the_line_and_column() {
     let root = scratch("damaged");
@@ -286,7 +289,7 @@ fn mixed_or_edited_race_folders_are_refused_naming_the_file() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let other = root.join("other");
     race(&other, 44);
-    let cases: Vec<(&str, Box<dyn Fn(&Path)>, Vec<&str>)> = vec![
+    let cases: Vec<(&str, FolderChange, Vec<&str>)> = vec![
         (
             "race-header-only",
             Box::new(|d| edit(d, "race.csv", |l| l.truncate(1))),

@@ -19,60 +19,13 @@
 
 mod common;
 
+use common::survey::{export, inside_rail, survey_scenario, write_rail};
 use common::{LEGACY as DEFAULT, bin, scratch};
 use greyhound_sim::scenario::{Scenario, load_file};
 use greyhound_sim::track::{SectionKind, Track, TrackCoord};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
-use std::path::{Path, PathBuf};
-
-/// `track --out` of the (legacy) scenario into `dir/export`.
-fn export(dir: &Path) -> PathBuf {
-    let out = dir.join("export");
-    std::fs::create_dir_all(dir).unwrap();
-    let scenario = dir.join("legacy.toml");
-    std::fs::write(&scenario, DEFAULT).unwrap();
-    let o = bin()
-        .arg("track")
-        .arg("--scenario")
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    out
-}
-
-/// The default scenario with `[track.survey]` set to `survey` (TOML keys),
-/// written to `dir/name`.
-fn survey_scenario(dir: &Path, name: &str, survey: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, format!("{DEFAULT}\n[track.survey]\n{survey}\n")).unwrap();
-    path
-}
-
-/// The inside rail's rows `x,y` of an exported `rails.csv`.
-fn inside_rail(export: &Path) -> Vec<(String, String)> {
-    std::fs::read_to_string(export.join("rails.csv"))
-        .unwrap()
-        .lines()
-        .skip(1)
-        .filter(|l| l.starts_with("inside,"))
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            (f[2].to_string(), f[3].to_string())
-        })
-        .collect()
-}
-
-fn write_rail(path: &Path, rows: &[(String, String)]) {
-    let mut text = String::from("x,y\n");
-    for (x, y) in rows {
-        text.push_str(&format!("{x},{y}\n"));
-    }
-    std::fs::write(path, text).unwrap();
-}
+use std::path::Path;
 
 fn default_scenario() -> Scenario {
     greyhound_sim::scenario::parse_str(DEFAULT, "default").unwrap()

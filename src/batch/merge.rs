@@ -14,7 +14,7 @@
 //! `complete: false`, and [`Merged::missing`] says what is missing.
 
 use super::merge_check::{
-    Batch, batch_of, build_of, check_events, check_results, check_sections, same_batch, same_build,
+    Batch, batch_of, build_of, check_counts, check_events, check_results, check_sections, same_batch, same_build,
 };
 use super::rows::{EVENTS_FIELDS, Field, RESULTS_FIELDS, SECTIONS_FIELDS};
 use super::summary::{Accumulator, BatchSummary, Build};
@@ -137,39 +137,39 @@ fn load(dir: &Path) -> Result<Folder, SimError> {
     let batch = batch_of(dir, &summary)?;
     let build = build_of(dir, &summary)?;
     let scenario = read(dir, SCENARIO_FILE)?;
-    let runners = parse_str(&scenario, &dir.join(SCENARIO_FILE).display().to_string())?
-        .runners
-        .count;
+    let parsed = parse_str(&scenario, &dir.join(SCENARIO_FILE).display().to_string())?;
+    let runners = parsed.runners.count;
     let text = read(dir, "results.csv")?;
-    let rows_here = rows(dir, "results.csv", &text, RESULTS_HEADER, &RESULTS_FIELDS)?;
-    check_results(dir, &batch, runners, &rows_here)?;
-    let results: Vec<(u64, u64, String)> = rows_here
+    let result_rows = rows(dir, "results.csv", &text, RESULTS_HEADER, &RESULTS_FIELDS)?;
+    check_results(dir, &batch, runners, parsed.simulation.time_limit, &result_rows)?;
+    let results: Vec<(u64, u64, String)> = result_rows
         .iter()
         .map(|(_, f)| (whole(f[0]), whole(f[1]), format!("{}\n", f.join(","))))
         .collect();
     let seeds: BTreeSet<u64> = results.iter().map(|r| r.0).collect();
     let text = read(dir, "sections.csv")?;
-    let rows_here = rows(dir, "sections.csv", &text, SECTIONS_HEADER, &SECTIONS_FIELDS)?;
+    let section_rows = rows(dir, "sections.csv", &text, SECTIONS_HEADER, &SECTIONS_FIELDS)?;
     let mut sections = Vec::new();
-    for (line, f) in &rows_here {
+    for (line, f) in &section_rows {
         let seed = whole(f[0]);
         if !seeds.contains(&seed) {
             return Err(stray(dir, "sections.csv", *line, seed));
         }
         sections.push((seed, f[1].to_string(), format!("{}\n", f.join(","))));
     }
-    check_sections(dir, &seeds.iter().copied().collect::<Vec<_>>(), &rows_here)?;
+    check_sections(dir, &seeds.iter().copied().collect::<Vec<_>>(), &section_rows)?;
     let text = read(dir, "events.csv")?;
-    let rows_here = rows(dir, "events.csv", &text, EVENTS_HEADER, &EVENTS_FIELDS)?;
-    check_events(dir, runners, &rows_here)?;
+    let event_rows = rows(dir, "events.csv", &text, EVENTS_HEADER, &EVENTS_FIELDS)?;
+    check_events(dir, runners, &event_rows)?;
     let mut events = Vec::new();
-    for (line, f) in &rows_here {
+    for (line, f) in &event_rows {
         let seed = whole(f[0]);
         if !seeds.contains(&seed) {
             return Err(stray(dir, "events.csv", *line, seed));
         }
         events.push((seed, format!("{}\n", f.join(","))));
     }
+    check_counts(dir, &result_rows, &section_rows, &event_rows)?;
     Ok(Folder {
         summary,
         batch,
@@ -236,10 +236,22 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
     };
     for (dir, f) in dirs.iter().zip(&folders).skip(1) {
         if f.scenario != first.scenario {
+            // A survey file's hash (`rail_sha256`, `camber_sha256`) is the
+            // only difference when the same path held different files.
+            let differing = f.scenario.lines().zip(first.scenario.lines()).find(|(a, b)| a != b);
+            let why = match differing {
+                Some((line, _)) if line.contains("_sha256") => format!(
+                    "differs from {}: a survey file was edited, or differs between machines \
+                     (`{}`: its SHA-256 as each shard read it)",
+                    dirs[0].join(SCENARIO_FILE).display(),
+                    line.split('=').next().unwrap_or(line).trim()
+                ),
+                _ => format!("differs from {}", dirs[0].join(SCENARIO_FILE).display()),
+            };
             return Err(InputError::field(
                 dir.join(SCENARIO_FILE).display().to_string(),
                 "scenario",
-                format!("differs from {}", dirs[0].join(SCENARIO_FILE).display()),
+                why,
                 "folders of one batch: the same scenario in every folder",
             )
             .into());

@@ -156,7 +156,13 @@ fn at(file: &str, (line, fields): &Line, i: usize, name: &str, what: String, all
 
 /// The rows of `results.csv`: boxes and places of a race of `runners`,
 /// `runners` rows per seed, and the seeds those of the folder's shard.
-pub(super) fn check_results(dir: &Path, batch: &Batch, runners: usize, rows: &[Line]) -> Result<(), SimError> {
+pub(super) fn check_results(
+    dir: &Path,
+    batch: &Batch,
+    runners: usize,
+    time_limit: f64,
+    rows: &[Line],
+) -> Result<(), SimError> {
     let file = dir.join("results.csv").display().to_string();
     let in_race = format!("1..={runners}");
     let mut expected = batch.seeds.iter();
@@ -168,10 +174,11 @@ pub(super) fn check_results(dir: &Path, batch: &Batch, runners: usize, rows: &[L
         "the seeds{shard} of the batch of {} races from seed {}",
         batch.seeds.races, batch.seeds.first
     );
-    // The seed being read and the boxes seen for it.
+    // The seed being read, the boxes seen for it and its places.
     let mut current: Option<(u64, &Line)> = None;
     let mut seen = vec![false; runners];
-    let close = |current: Option<(u64, &Line)>, seen: &mut [bool]| -> Result<(), SimError> {
+    let mut places: Vec<usize> = Vec::with_capacity(runners);
+    let close = |current: Option<(u64, &Line)>, seen: &mut [bool], places: &mut Vec<usize>| -> Result<(), SimError> {
         if let Some((seed, row)) = current {
             let n = seen.iter().filter(|s| **s).count();
             if n != runners {
@@ -184,15 +191,27 @@ pub(super) fn check_results(dir: &Path, batch: &Batch, runners: usize, rows: &[L
                     format!("{runners} rows per seed, boxes {in_race} once each"),
                 ));
             }
+            places.sort_unstable();
+            if places.iter().enumerate().any(|(i, &p)| p != i + 1) {
+                return Err(at(
+                    &file,
+                    row,
+                    2,
+                    "place",
+                    format!("the places of seed {seed} are {places:?}"),
+                    format!("the finishers placed 1..={} once each", places.len()),
+                ));
+            }
         }
         seen.iter_mut().for_each(|s| *s = false);
+        places.clear();
         Ok(())
     };
     for row in rows {
         let f = &row.1;
         let seed: u64 = f[0].parse().unwrap_or_default();
         if current.is_none_or(|(s, _)| s != seed) {
-            close(current, &mut seen)?;
+            close(current, &mut seen, &mut places)?;
             let next = expected.next();
             if next != Some(seed) {
                 let what = match next {
@@ -235,8 +254,16 @@ pub(super) fn check_results(dir: &Path, batch: &Batch, runners: usize, rows: &[L
             let allowed = "both given, or both empty for a runner that did not finish".to_string();
             return Err(at(&file, row, 3, "finish_time_s", what, allowed));
         }
+        if let Ok(place) = f[2].parse::<usize>() {
+            places.push(place);
+        }
+        if !f[3].is_empty() && f[3].parse::<f64>().is_ok_and(|t| !(0.0..=time_limit).contains(&t)) {
+            let what = format!("{} s is not a finish time of the race", f[3]);
+            let allowed = format!("0..={time_limit} s (the scenario's simulation.time_limit)");
+            return Err(at(&file, row, 3, "finish_time_s", what, allowed));
+        }
     }
-    close(current, &mut seen)?;
+    close(current, &mut seen, &mut places)?;
     if batch.complete
         && let Some(next) = expected.next()
     {
@@ -287,6 +314,75 @@ pub(super) fn check_events(dir: &Path, runners: usize, rows: &[Line]) -> Result<
                 let what = format!("box {text} is not in the race");
                 let allowed = format!("1..={runners}{}", if i == 5 { ", or empty" } else { "" });
                 return Err(at(&file, row, i, name, what, allowed));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One race's bumps (once per pair), checks, crowds and falls.
+type Counts = [u64; 4];
+
+/// Each race's counts in `results.csv` (bumps summed over both runners,
+/// halved), `sections.csv` and `events.csv` agree, or the merge is refused
+/// naming the file and the line of the race's first row there.
+pub(super) fn check_counts(dir: &Path, results: &[Line], sections: &[Line], events: &[Line]) -> Result<(), SimError> {
+    use super::rows::{results_column as r, sections_column as sc};
+    use crate::sim::components::EventKind;
+    let number = |text: &str| text.parse::<u64>().unwrap_or_default();
+    // Per seed: the counts and the line of its first row.
+    let mut from_results: std::collections::BTreeMap<u64, (Counts, usize)> = Default::default();
+    for (line, f) in results {
+        let e = from_results.entry(number(f[r::SEED])).or_insert(([0; 4], *line));
+        e.0[0] += number(f[r::BUMPS]);
+        e.0[1] += number(f[r::CHECKS]);
+        e.0[2] += number(f[r::CROWDS]);
+        e.0[3] += u64::from(f[r::FELL] == "true");
+    }
+    let mut from_sections: std::collections::BTreeMap<u64, (Counts, usize)> = Default::default();
+    for (line, f) in sections {
+        let e = from_sections.entry(number(f[0])).or_insert(([0; 4], *line));
+        for (sum, text) in e.0.iter_mut().zip(&f[sc::EVENTS]) {
+            *sum += number(text);
+        }
+    }
+    let mut from_events: std::collections::BTreeMap<u64, (Counts, usize)> = Default::default();
+    let kinds = [EventKind::Bump, EventKind::Check, EventKind::Crowd, EventKind::Fall];
+    for (line, f) in events {
+        let e = from_events.entry(number(f[0])).or_insert(([0; 4], *line));
+        if let Some(k) = kinds.iter().position(|k| k.name() == f[3]) {
+            e.0[k] += 1;
+        }
+    }
+    let names = ["bumps", "checks", "crowds", "falls"];
+    for (seed, (mut counts, line)) in from_results {
+        let file = dir.join("results.csv").display().to_string();
+        if counts[0] % 2 == 1 {
+            return Err(InputError::field(
+                &file,
+                "bumps",
+                format!("seed {seed}: the runners' bumps sum to {}, an odd number", counts[0]),
+                "each bump in both runners' counts: an even sum per race",
+            )
+            .at(line, 1)
+            .into());
+        }
+        counts[0] /= 2;
+        for (name, other) in [("sections.csv", &from_sections), ("events.csv", &from_events)] {
+            let (theirs, at_line) = other.get(&seed).copied().unwrap_or(([0; 4], 0));
+            if let Some(k) = (0..4).find(|&k| theirs[k] != counts[k]) {
+                let what = format!(
+                    "seed {seed} has {} {} here but {} in {file}:{line}",
+                    theirs[k], names[k], counts[k]
+                );
+                let file = dir.join(name).display().to_string();
+                let err = InputError::field(
+                    &file,
+                    names[k],
+                    what,
+                    "the same per-race counts in results.csv, sections.csv and events.csv",
+                );
+                return Err(if at_line > 0 { err.at(at_line, 1) } else { err }.into());
             }
         }
     }

@@ -127,7 +127,7 @@ fn check_contents(dir: &Path, summary: &serde_json::Value) -> Result<(), SimErro
                 return Err(InputError::file(
                     dir.join(name).display().to_string(),
                     format!(
-                        "edited or from another race: its content is not the one {SUMMARY_FILE} records                          (SHA-256 {want}); re-run the race to replay it"
+                        "edited or from another race: its content is not the one {SUMMARY_FILE} records (SHA-256 {want}); re-run the race to replay it"
                     ),
                 )
                 .into());

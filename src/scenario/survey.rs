@@ -50,9 +50,39 @@ pub struct SurveySpec {
     /// along it, m (default 3, in [0.5, 20]).
     #[serde(default = "default_smoothing")]
     pub smoothing: f64,
+    /// SHA-256 (hex) of the rail file as read: set by the loader and
+    /// written into the scenario as run, so a re-run or a merge of shards
+    /// whose rail file was edited, or differs between machines, is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rail_sha256: Option<String>,
+    /// SHA-256 (hex) of the camber file as read (as `rail_sha256`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camber_sha256: Option<String>,
     /// The files as read and fitted (set by the loader).
     #[serde(skip)]
     pub loaded: Option<Arc<LoadedSurvey>>,
+}
+
+/// The SHA-256 of the survey file at `path`, checked against the one a
+/// scenario as run recorded for it (`field`), and then recorded.
+fn record_hash(path: &Path, label: &str, field: &str, recorded: &mut Option<String>) -> Result<(), SurveyError> {
+    let hash = crate::output::manifest::Written::of_file(path)
+        .map_err(|e| SurveyError::File(InputError::file(label, format!("cannot read the file: {e}"))))?
+        .sha256;
+    if let Some(want) = recorded.as_ref()
+        && *want != hash
+    {
+        return Err(SurveyError::Field(problem(
+            field,
+            format!(
+                "{label} has SHA-256 {hash}, not the {want} this scenario was run with: \
+                 the survey file was edited since, or differs between machines"
+            ),
+            "the SHA-256 of the file the scenario was run with (remove the field to accept the file as it is now)",
+        )));
+    }
+    *recorded = Some(hash);
+    Ok(())
 }
 
 fn default_smoothing() -> f64 {
@@ -66,6 +96,8 @@ impl PartialEq for SurveySpec {
             && self.home_straight_start == o.home_straight_start
             && self.reverse == o.reverse
             && self.smoothing == o.smoothing
+            && self.rail_sha256 == o.rail_sha256
+            && self.camber_sha256 == o.camber_sha256
             && self.loaded.as_ref().map(|l| (&l.rail, &l.camber)) == o.loaded.as_ref().map(|l| (&l.rail, &l.camber))
     }
 }
@@ -111,6 +143,7 @@ pub(super) fn load(track: &mut TrackSpec, base: &Path) -> Result<(), SurveyError
     spec.rail = label.clone();
     let rows = read_columns(&rail_path, &label, &[("x", "m"), ("y", "m")], Some(("rail", "inside")))
         .map_err(SurveyError::File)?;
+    record_hash(&rail_path, &label, "track.survey.rail_sha256", &mut spec.rail_sha256)?;
     let mut points: Vec<Point> = rows
         .iter()
         .map(|r| (r.line, DVec2::new(r.values[0], r.values[1])))
@@ -130,7 +163,9 @@ pub(super) fn load(track: &mut TrackSpec, base: &Path) -> Result<(), SurveyError
             let path = resolve(file);
             let label = path.display().to_string();
             spec.camber = Some(label.clone());
-            Some(read_camber(&path, &label, fit.lap()).map_err(SurveyError::File)?)
+            let samples = read_camber(&path, &label, fit.lap()).map_err(SurveyError::File)?;
+            record_hash(&path, &label, "track.survey.camber_sha256", &mut spec.camber_sha256)?;
+            Some(samples)
         }
         None => None,
     };

@@ -309,7 +309,11 @@ pub fn log_bumps(
             .filter(|(heat, t)| *heat == h.0 && (t.a == b.0 || t.b == b.0));
         for (_, t) in mine {
             cong.bumps += 1;
-            cong.by_section[p.section].bumps += 1;
+            // Where the bump is logged (runner `a`'s section) for both
+            // runners: a pair across a section boundary once counted it in
+            // two sections, half a bump each, lost to the per-race halving.
+            let section = places.iter().find(|x| x.0 == (h.0, t.a)).map_or(p.section, |x| x.1.1);
+            cong.by_section[section].bumps += 1;
             // A bump can bring a runner down only at speed.
             if k.speed >= fall_speed {
                 hazard.add(1.0 - (-(t.severity / scale).powi(2)).exp());

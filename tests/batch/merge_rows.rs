@@ -291,3 +291,99 @@ fn merge_checks_every_row_and_the_batch_of_every_folder() {
     assert_eq!(merged["build"], build, "the merge records the shards' build");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Each race's places are a permutation of its finishers', its times
+/// within its time limit, and its counts in `results.csv`, `sections.csv`
+/// and `events.csv` agree; a folder where they do not is refused naming
+/// the file and the line (issue #24, point 12: each once merged with
+/// `complete: true`, win shares summing to 1.033).
+#[test]
+fn merge_refuses_races_whose_files_disagree() {
+    let dir = scratch("merge-disagree");
+    let sc = super::crowded_short_scenario(&dir);
+    let shard = |out: &str, k: &str| {
+        ok(bin()
+            .args(["batch", "--scenario"])
+            .arg(&sc)
+            .args(["--races", "6", "--seed", "9", "--shard", k, "--out"])
+            .arg(dir.join(out))
+            .output()
+            .unwrap());
+        dir.join(out)
+    };
+    let (s1, s2) = (shard("s1", "1/2"), shard("s2", "2/2"));
+    let out = dir.join("out");
+    // The first results row of a runner that finished (a place and a time).
+    let results = read(&s1.join("results.csv"));
+    let placed = 1
+        + results
+            .lines()
+            .skip(1)
+            .position(|l| l.split(',').nth(2).is_some_and(|p| !p.is_empty()))
+            .unwrap()
+        + 1;
+    let place = |lines: &[String], line: usize| lines[line - 1].split(',').nth(2).unwrap().to_string();
+    let cases: Vec<(&str, &str, Change, Vec<String>)> = vec![
+        (
+            "two-firsts",
+            "results.csv",
+            Box::new(move |l| {
+                // The runner after it gets its place (and a time).
+                let p = place(l, placed);
+                set(l, placed + 1, 2, &p);
+                set(l, placed + 1, 3, "30.000000");
+            }),
+            vec!["results.csv:2:".into(), "field `place`".into(), "once each".into()],
+        ),
+        (
+            "time-1e300",
+            "results.csv",
+            Box::new(move |l| set(l, placed, 3, "1e300")),
+            vec![
+                format!("results.csv:{placed}:"),
+                "field `finish_time_s`".into(),
+                "simulation.time_limit".into(),
+            ],
+        ),
+        (
+            "section-checks",
+            "sections.csv",
+            Box::new(|l| set(l, 2, 3, "99")),
+            vec!["sections.csv:2:".into(), "field `checks`".into(), "99 checks".into()],
+        ),
+        (
+            "event-duplicated",
+            "events.csv",
+            Box::new(|l| {
+                assert!(l.len() > 1, "the crowded start logs events");
+                let first = l[1].clone();
+                l.insert(1, first);
+            }),
+            vec!["events.csv:2:".into(), "in results.csv".into()],
+        ),
+        (
+            "event-deleted",
+            "events.csv",
+            Box::new(|l| drop(l.remove(1))),
+            vec!["events.csv".into(), "in results.csv".into()],
+        ),
+    ];
+    for (case, file, change, parts) in cases {
+        let bad = dir.join(case);
+        broken(&s1, &bad, file, change);
+        let err = refused(&[&bad, &s2], &out);
+        for p in &parts {
+            assert!(err.contains(p.as_str()), "{case}: `{p}` not in {err}");
+        }
+    }
+    // The shards as written merge.
+    ok(bin()
+        .arg("merge")
+        .arg(&s1)
+        .arg(&s2)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap());
+    std::fs::remove_dir_all(dir).unwrap();
+}

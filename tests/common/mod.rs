@@ -6,6 +6,8 @@
 
 #![allow(dead_code)] // each test file uses its own subset
 
+pub mod survey;
+
 use std::path::{Path, PathBuf};
 
 /// The files every race run writes.
@@ -123,7 +125,11 @@ pub fn race_with_every_kind(dir: &std::path::Path) -> Vec<f64> {
             r["finish_time_s"] = serde_json::Value::Null;
         }
     }
+    // Edited by hand, so no longer what the race recorded: the folder is
+    // made one written before content records (no `files`, no manifest).
+    summary.as_object_mut().unwrap().remove("files");
     std::fs::write(&path, serde_json::to_string_pretty(&summary).unwrap()).unwrap();
+    std::fs::remove_file(dir.join(".greyhound-sim-manifest.csv")).unwrap();
     added.iter().map(|a| f64::from(a.3) / 100.0).collect()
 }
 
