@@ -306,3 +306,39 @@ fn the_moving_cameras_zoom_on_the_field_and_show_the_map() {
         "{panel:?} (bodies {bodies:?})"
     );
 }
+
+/// A successful render prints no error: the graphics stack's "error:
+/// XDG_RUNTIME_DIR is invalid or not set" (Mesa's Vulkan device-select
+/// layer looking for a Wayland display) once came with every render on a
+/// machine without a session (issue #24, point 15).
+#[test]
+fn a_successful_render_prints_no_error() {
+    let root = scratch("quiet");
+    let dir = root.join("race");
+    let o = bin()
+        .args(["race", "--no-plots", "--frames"])
+        .args(SMALL)
+        .arg("--out")
+        .arg(&dir)
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(!stderr.contains("error"), "race --frames: {stderr}");
+    let o = bin()
+        .arg("render")
+        .arg(&dir)
+        .args(["--video"])
+        .args(SMALL)
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(!stderr.contains("error"), "render --video: {stderr}");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("race.mp4"));
+    std::fs::remove_dir_all(root).unwrap();
+}

@@ -29,6 +29,7 @@ macro_rules! out {
 mod batch;
 mod frames;
 mod inspect;
+mod quiet_gpu;
 mod race;
 mod render;
 mod signals;
@@ -121,7 +122,16 @@ pub(crate) fn load_scenario(path: Option<&Path>) -> Result<Scenario, SimError> {
 
 /// Parses the command line, runs the command, returns the exit code.
 pub fn run() -> i32 {
+    quiet_gpu::die_with_parent();
     let cli = Cli::parse();
+    let renders = match &cli.command {
+        Command::Render(_) => true,
+        Command::Race(args) => args.renders(),
+        _ => false,
+    };
+    if renders && let Some(code) = quiet_gpu::rerun() {
+        return code;
+    }
     // A check that ran and failed (`validate`): exit 1.
     let mut failed = false;
     let result = match cli.command {

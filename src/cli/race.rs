@@ -36,6 +36,13 @@ pub struct RaceArgs {
     frame_args: FrameArgs,
 }
 
+impl RaceArgs {
+    /// Whether the race renders while it runs (`--frames`, `--video`).
+    pub(crate) fn renders(&self) -> bool {
+        self.frame_args.asked()
+    }
+}
+
 /// Runs the command.
 pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     let mut scenario = load_scenario(args.scenario.as_deref())?;
