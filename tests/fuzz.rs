@@ -12,7 +12,9 @@
 //!
 //! The seeds are fixed, so a failure reproduces; the whole test takes well
 //! under a minute on a debug build. Survey files (`[track.survey]` rails)
-//! are fuzzed in `fuzz/survey.rs`.
+//! are fuzzed in `fuzz/survey.rs`, race folders mixed from two races in
+//! `fuzz/mixer.rs`; the kill loop over `merge`, `race --force` and
+//! `render --video` is in `stops.rs`.
 
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -24,6 +26,9 @@ use common::{DEFAULT, bin, run_bounded, scratch};
 // the survey test binary of its own.
 #[path = "fuzz/survey.rs"]
 mod survey_files;
+
+#[path = "fuzz/mixer.rs"]
+mod race_folder_mixer;
 
 /// Values a hostile user puts in a field.
 const HOSTILE: [&str; 20] = [
