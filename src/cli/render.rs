@@ -55,5 +55,15 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     if options.video {
         outln!("{frames} frames -> {}", args.dir.join("race.mp4").display());
     }
+    // A race stopped early (a fault, a signal) replays to where it
+    // stopped: the replay is of an incomplete race, and says so.
+    let summary = greyhound_sim::race_folder::read_summary(&args.dir)?;
+    if summary["complete"] == false {
+        eprintln!(
+            "note: {} says the race is incomplete ({}): the replay ends where it stopped",
+            args.dir.join("summary.json").display(),
+            summary["error"].as_str().unwrap_or("no reason recorded")
+        );
+    }
     plan.error.map_or(Ok(()), Err)
 }
