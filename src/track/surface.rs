@@ -38,7 +38,7 @@ fn grid_steps(width: f64, offset: f64, max_edge: f64, kappa_max: f64) -> (usize,
 }
 
 /// How many triangles [`Surface::new`] makes for a lap of `lap` m (the
-/// other arguments as [`grid_steps`]'), as a real number so that no size
+/// other arguments as the surface's grid steps), as a real number so that no size
 /// overflows: checked against [`MAX_SURFACE_TRIANGLES`] before building.
 pub fn surface_triangles(lap: f64, width: f64, offset: f64, max_edge: f64, kappa_max: f64) -> f64 {
     let (lanes, _, along) = grid_steps(width, offset, max_edge, kappa_max);
