@@ -55,10 +55,9 @@ fn survey_files_are_recorded_by_content_and_an_edited_one_is_refused() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(
-        stderr.contains("a survey file was edited") && stderr.contains("rail_sha256"),
-        "{stderr}"
-    );
+    // Refused as shard 2's folder is read (its survey file is not the one
+    // shard 1 read): by the scenario's recorded hash, naming the field.
+    assert!(stderr.contains("rail_sha256") && stderr.contains("edited"), "{stderr}");
     // Shard 1's own scenario, re-run against the edited file.
     let o = bin()
         .args(["race", "--no-plots", "--scenario"])
