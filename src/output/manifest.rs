@@ -40,6 +40,9 @@ enum RowKind {
     Dir,
     /// A name the program removed (or gave up as no longer its own).
     Gone,
+    /// The folder held files of unknown origin when the manifest was
+    /// started (a legacy folder: every command writing there since knows).
+    Legacy,
 }
 
 /// One row of the manifest.
@@ -204,6 +207,7 @@ impl Manifest {
                     self.files.remove(&row.name);
                     self.dirs.remove(&row.name);
                 }
+                RowKind::Legacy => self.legacy = true,
             }
         }
         Ok(())
@@ -224,8 +228,12 @@ impl Manifest {
                 .open(&path)
                 .map_err(|e| SimError::io(&path, e))?;
             if fresh {
-                file.write_all(b"kind,name,size,sha256\n")
-                    .map_err(|e| SimError::io(&path, e))?;
+                let head: &[u8] = if self.legacy {
+                    b"kind,name,size,sha256\nlegacy,,,\n"
+                } else {
+                    b"kind,name,size,sha256\n"
+                };
+                file.write_all(head).map_err(|e| SimError::io(&path, e))?;
             }
             self.log = Some(file);
         }
@@ -430,21 +438,28 @@ impl Manifest {
         let path = self.folder.join(MANIFEST_FILE);
         let tmp = self.folder.join(format!("{MANIFEST_FILE}.tmp"));
         let mut text = csv::Writer::from_writer(Vec::new());
-        let rows = (self.files.iter())
-            .map(|(name, w)| Row {
+        let legacy = self.legacy.then_some(Row {
+            kind: RowKind::Legacy,
+            name: String::new(),
+            size: None,
+            sha256: None,
+        });
+        let rows: Vec<Row> = (legacy.into_iter())
+            .chain(self.files.iter().map(|(name, w)| Row {
                 kind: RowKind::File,
                 name: name.clone(),
                 size: Some(w.size),
                 sha256: Some(w.sha256.clone()),
-            })
+            }))
             .chain(self.dirs.iter().map(|name| Row {
                 kind: RowKind::Dir,
                 name: name.clone(),
                 size: None,
                 sha256: None,
-            }));
+            }))
+            .collect();
         let fail = |e: &dyn std::fmt::Display| SimError::Runtime(format!("{}: {e}", path.display()));
-        if self.files.is_empty() && self.dirs.is_empty() {
+        if rows.is_empty() {
             // Only the header: serde's writer writes it with the first row.
             text.write_record(["kind", "name", "size", "sha256"])
                 .map_err(|e| fail(&e))?;

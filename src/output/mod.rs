@@ -358,6 +358,27 @@ mod tests {
     }
 
     #[test]
+    fn a_legacy_folder_stays_legacy_for_every_writer() {
+        let dir = scratch("legacy");
+        fs::create_dir_all(&dir).unwrap();
+        // Written before manifests: no record of it.
+        fs::write(dir.join("old.png"), "old").unwrap();
+        fs::write(dir.join("mine.txt"), "mine").unwrap();
+        let first = OutputDir::for_run(&dir, true).unwrap();
+        first.write_with("a.md", |w| writeln!(w, "a")).unwrap();
+        // A second writer in the same folder (as compare's plot is) may
+        // still replace the program's own old file name there.
+        let second = OutputDir::prepare(&dir, true).unwrap();
+        second.write_with("old.png", |w| writeln!(w, "new")).unwrap();
+        assert_eq!(fs::read_to_string(dir.join("old.png")).unwrap(), "new\n");
+        // A forced run removes what it recorded, and nothing else.
+        OutputDir::for_run(&dir, true).unwrap();
+        assert!(!dir.join("a.md").exists() && !dir.join("old.png").exists());
+        assert_eq!(fs::read_to_string(dir.join("mine.txt")).unwrap(), "mine");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn a_failed_commit_leaves_no_temp_file() {
         let dir = scratch("failed-commit");
         let out = OutputDir::prepare(&dir, false).unwrap();

@@ -74,6 +74,11 @@ const CONGESTION: &str = "checks_and_crowds";
 /// Runs the suite with the release binary `exe`, scratch files under
 /// `work`; prints the table (and writes it to `work/responses.md`).
 pub fn run(exe: &Path, root: &Path, work: &Path) -> Result<(), String> {
+    // The suite's own scratch folder, made afresh: a folder left by an
+    // older build is not one the program's `--force` may clear.
+    if work.is_dir() {
+        std::fs::remove_dir_all(work).map_err(|e| format!("{}: {e}", work.display()))?;
+    }
     std::fs::create_dir_all(work).map_err(|e| format!("{}: {e}", work.display()))?;
     let scenarios = root.join("assets/scenarios");
     let none = scenarios.join("design-transition-none.toml");
