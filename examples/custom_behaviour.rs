@@ -10,11 +10,8 @@
 //! Run: `cargo run --example custom_behaviour` — prints how far the
 //! startle moved each runner compared with the same race without it.
 
-use bevy_ecs::prelude::*;
-use glam::DVec2;
-use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
-use greyhound_sim::sim::Race;
-use greyhound_sim::sim::components::{Kinematics, RaceClock, Running};
+// One `use` for the ECS, `DVec2`, the race and the runner components.
+use greyhound_sim::prelude::*;
 
 /// Where and when the disturbance happens.
 #[derive(Resource, Clone, Copy)]
@@ -57,7 +54,7 @@ pub fn startle(
 /// outside the fence 80 m into the race); returns the largest distance
 /// between each runner's two paths, m, in box order.
 pub fn run(time: f64) -> Vec<f64> {
-    let scenario = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).expect("default scenario");
+    let scenario = Scenario::default_meadows();
     let mut plain = Race::new(&scenario);
     let mut startled = Race::new(&scenario);
     // The point: 3 m outside the fence, 80 m after the start line.

@@ -49,3 +49,25 @@ pub mod scenario;
 pub mod sim;
 pub mod track;
 pub mod validation;
+
+/// The ECS and the vector types of the simulation, at the versions the
+/// crate is built with: a user's crate needs no dependency of its own on
+/// them for a factor and its system (the derives of its own components and
+/// resources, `#[derive(Component)]`, do name `bevy_ecs` themselves).
+pub use bevy_ecs;
+pub use glam;
+
+/// What a new behaviour usually needs, in one `use greyhound_sim::prelude::*;`:
+/// the ECS's prelude (`Query`, `Res`, `With`, ...), `DVec2`, the
+/// [`velocity_factor!`] macro, the race and scenario types, and the runner
+/// components a factor reads.
+pub mod prelude {
+    pub use crate::scenario::Scenario;
+    pub use crate::sim::components::{
+        BoxNumber, Character, Kinematics, RaceClock, RaceProgress, Running, Senses, TrackEntity, TrackGeometry,
+    };
+    pub use crate::sim::{EntitySelector, Race, RaceOutcome, VelocityFactor};
+    pub use crate::velocity_factor;
+    pub use bevy_ecs::prelude::*;
+    pub use glam::DVec2;
+}

@@ -228,14 +228,37 @@ impl Recorder for RaceFiles {
 /// writes `summary.json`, also after a runtime fault (marked incomplete,
 /// the files so far kept); returns the outcome or that fault.
 pub fn run_with_files(
-    race: crate::sim::Race,
+    mut race: crate::sim::Race,
     scenario: &Scenario,
     out: &OutputDir,
     record_every: u32,
 ) -> Result<RaceOutcome, SimError> {
-    let (outcome, result) = run_files(race, out, record_every)?;
+    let (outcome, result) = run_files(&mut race, out, record_every)?;
     write_summary(out, scenario, &outcome, result.as_ref().err())?;
     result.map(|()| outcome)
+}
+
+impl crate::sim::Race {
+    /// Runs the race to its end with its files in the folder `dir` (made
+    /// if needed; a folder that is not empty is refused unless `force`,
+    /// which removes only what an earlier run wrote there): the resolved
+    /// `scenario.toml`, the per-tick CSVs and `summary.json`, as `race
+    /// --no-plots` writes them. `scenario` is the one the race was built
+    /// from. Returns the outcome, or the runtime fault that stopped it (the
+    /// files then kept, marked incomplete).
+    /// The race stays, for its world afterwards.
+    pub fn run_to_folder(
+        &mut self,
+        scenario: &Scenario,
+        dir: &std::path::Path,
+        force: bool,
+    ) -> Result<RaceOutcome, SimError> {
+        let out = OutputDir::for_run(dir, force)?;
+        write_scenario(&out, scenario)?;
+        let (outcome, result) = run_files(self, &out, scenario.outputs.record_every)?;
+        write_summary(&out, scenario, &outcome, result.as_ref().err())?;
+        result.map(|()| outcome)
+    }
 }
 
 /// Runs `race` with its CSV files streamed into `out`, without the
@@ -244,7 +267,7 @@ pub fn run_with_files(
 /// and the race's runtime fault, if any; an error only when the files
 /// cannot be opened.
 pub fn run_files(
-    mut race: crate::sim::Race,
+    race: &mut crate::sim::Race,
     out: &OutputDir,
     record_every: u32,
 ) -> Result<(RaceOutcome, Result<(), SimError>), SimError> {

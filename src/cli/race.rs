@@ -86,7 +86,7 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         let replay = Replay::new(&out, &scenario, options, scenario.simulation.time_limit)?;
         race.add_recorder(Box::new(FrameRecorder::new(replay)))?;
     }
-    let (outcome, result) = run_files(race, &out, scenario.outputs.record_every)?;
+    let (outcome, result) = run_files(&mut race, &out, scenario.outputs.record_every)?;
     // The plots, the report and the video are promised too: summary.json
     // says complete only once they exist. The plots read the folder, so a
     // summary marked incomplete is written for them first; a run stopped

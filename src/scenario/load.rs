@@ -16,6 +16,15 @@ pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../assets/scenarios/mea
 /// How the embedded default scenario is named in messages.
 pub const DEFAULT_SCENARIO_NAME: &str = "<embedded default: assets/scenarios/meadows-525.toml>";
 
+impl Scenario {
+    /// The embedded default scenario, the 525 m race at The Meadows
+    /// (`assets/scenarios/meadows-525.toml`), parsed and validated.
+    pub fn default_meadows() -> Self {
+        parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME)
+            .expect("the embedded default scenario is valid (tested)")
+    }
+}
+
 /// Reads, parses and validates the scenario file at `path`.
 pub fn load_file(path: &Path) -> Result<Scenario, InputError> {
     let label = path.display().to_string();
@@ -28,7 +37,7 @@ pub fn load_file(path: &Path) -> Result<Scenario, InputError> {
 /// field bumps from the first strides. The one copy of the scenario that
 /// the tests of the congestion detectors and the heats use.
 pub fn crowded_start() -> Scenario {
-    let mut s = parse_str(DEFAULT_SCENARIO_TOML, "crowded start").expect("the embedded default is valid");
+    let mut s = Scenario::default_meadows();
     s.boxes.spacing = 0.72;
     s.boxes.angle = 20.0;
     s.model.avoidance_gain = 0.2;

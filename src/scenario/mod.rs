@@ -265,7 +265,7 @@ pub struct RunnersSpec {
     pub rail_offset_habit: Distribution,
     /// Race weight, kg.
     pub mass: Distribution,
-    /// Collision-circle radius, m.
+    /// Half-width of the body's contact capsule, m (`sim::body`).
     pub body_radius: Distribution,
     /// Greyhound minimum speed once running, m/s.
     pub min_speed: f64,

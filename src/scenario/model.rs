@@ -121,7 +121,7 @@ model_constants! {
     /// path ahead, but no closer to the rail than this: dogs follow the
     /// lure along the rail without running into it.
     rail_line_clearance: f64 = 0.5, in Interval::closed(0.0, 5.0, "m");
-    /// First-order steering lag (v3), s: the heading closes the gap to the
+    /// First-order steering lag (v2 turns with it), s: the heading closes the gap to the
     /// sight direction with this time constant. The perception delay
     /// (0.2 s, a reaction time of a few tenths of a second, MODEL.md): a
     /// runner corrects its heading as fast as it perceives its error.

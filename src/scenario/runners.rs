@@ -29,7 +29,7 @@ pub struct RunnerCharacter {
     pub rail_offset_habit: f64,
     /// Mass, kg.
     pub mass: f64,
-    /// Collision-circle radius, m.
+    /// Half-width of the body's contact capsule, m (`sim::body`).
     pub body_radius: f64,
     /// Preferred line.
     pub style: RunningStyle,

@@ -201,6 +201,20 @@ pub struct RaceProgress {
     pub max_abs_yaw_rate: f64,
 }
 
+impl RaceProgress {
+    /// The name of the section the runner is in, as `sections.csv` and
+    /// `events.csv` name it (by race phase: the run from the boxes to the
+    /// first bend is `home_straight`, whatever piece of track it is on).
+    pub fn section_name(&self, geometry: &TrackGeometry) -> &'static str {
+        geometry.track.sections()[self.section].name
+    }
+
+    /// The kind (straight or bend) of that section.
+    pub fn section_kind(&self, geometry: &TrackGeometry) -> crate::track::SectionKind {
+        geometry.track.sections()[self.section].kind
+    }
+}
+
 /// What a runner perceives this tick (written by the sense set).
 #[derive(Component, Debug, Clone, Default, serde::Serialize)]
 pub struct Senses {

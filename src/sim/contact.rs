@@ -38,10 +38,9 @@ use super::components::{
 };
 use super::factor::velocity_factor;
 use super::field::{ByHeat, heat_slot};
-use super::integrate::Moving;
-use crate::angle::signed_angle;
+use super::integrate::{Moving, turn_toward};
 use crate::sim::body::half_spine;
-use crate::sim::tolerance::{DIRECTION_MIN_SPEED, SPINES_CROSS};
+use crate::sim::tolerance::SPINES_CROSS;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 use parry2d::query::closest_points::closest_points_segment_segment_2d;
@@ -210,10 +209,8 @@ pub fn resolve_contacts(
         let mut velocity = before + dv;
         velocity -= k.direction * (m.contact_speed_loss * dv.length()).min(velocity.dot(k.direction).max(0.0));
         let speed = velocity.length();
-        if speed > DIRECTION_MIN_SPEED {
-            let direction = velocity / speed;
-            let turn = signed_angle(k.direction, direction);
-            k.heading += turn;
+        if let Some((heading, direction, turn)) = turn_toward(k.heading, k.direction, velocity, f64::INFINITY) {
+            k.heading = heading;
             k.direction = direction;
             k.yaw_rate += turn / clock.dt;
             forced.swerve += turn / clock.dt;

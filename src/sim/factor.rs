@@ -48,18 +48,27 @@ pub trait VelocityFactor: Component + Default + Send + Sync + 'static {
 /// assert_eq!(GustFactor::NAME, "gust");
 /// ```
 ///
-/// The crate using it needs `bevy_ecs` and `glam` as dependencies (the
-/// component derive names them).
+/// Its paths go through this crate (`greyhound_sim::bevy_ecs`,
+/// `greyhound_sim::glam`), so the crate using it needs no dependency of its
+/// own on either.
 #[macro_export]
 macro_rules! velocity_factor {
     ($(#[$meta:meta])* $ty:ident, $name:literal) => {
         $(#[$meta])*
-        #[derive(bevy_ecs::component::Component, Debug, Clone, Copy, Default, PartialEq)]
-        pub struct $ty(pub glam::DVec2);
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub struct $ty(pub $crate::glam::DVec2);
+
+        // By hand, not derived: the derive names `bevy_ecs` from the
+        // user's own dependencies.
+        impl $crate::bevy_ecs::component::Component for $ty {
+            const STORAGE_TYPE: $crate::bevy_ecs::component::StorageType =
+                $crate::bevy_ecs::component::StorageType::Table;
+            type Mutability = $crate::bevy_ecs::component::Mutable;
+        }
 
         impl $crate::sim::VelocityFactor for $ty {
             const NAME: &'static str = $name;
-            fn velocity(&self) -> glam::DVec2 {
+            fn velocity(&self) -> $crate::glam::DVec2 {
                 self.0
             }
         }

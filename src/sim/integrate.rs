@@ -185,11 +185,8 @@ pub fn apply_limits(
             max_turn,
         };
         let raw = v.length();
-        let (heading, direction) = if raw > DIRECTION_MIN_SPEED {
-            limited_turn(k.heading, k.direction, v / raw, max_turn)
-        } else {
-            (k.heading, k.direction)
-        };
+        let (heading, direction) =
+            turn_toward(k.heading, k.direction, v, max_turn).map_or((k.heading, k.direction), |(h, d, _)| (h, d));
         let speed = raw.clamp(params.min_speed, m.speed_cap_ratio * c.top_speed);
         let velocity = direction * speed;
         change.0 = velocity - wanted;
@@ -317,8 +314,7 @@ pub fn solid_rails(
             let speed = along.length();
             // Sliding along a rail turns the runner with it, but no faster
             // than the hard turn-rate limit.
-            if speed > DIRECTION_MIN_SPEED {
-                let (heading, direction) = limited_turn(start.heading, start.direction, along / speed, start.max_turn);
+            if let Some((heading, direction, _)) = turn_toward(start.heading, start.direction, along, start.max_turn) {
                 k.yaw_rate = (heading - start.heading) / clock.dt;
                 k.heading = heading;
                 k.direction = direction;
@@ -351,16 +347,29 @@ pub fn track_progress_step(
     }
 }
 
+/// Where a runner heading `heading` (rad, unit vector `dir`) points once
+/// it moves at `velocity` (m/s): turned toward the velocity by at most
+/// `max_turn` rad (`f64::INFINITY`: all the way), as `(heading, unit
+/// direction, turn)` (rad, -, rad); `None` at or below
+/// [`DIRECTION_MIN_SPEED`], where the direction of a near-zero velocity is
+/// noise and the runner keeps its own. The one rule for the reducer's
+/// limits, a slide along a rail and a contact's push; the caller sets the
+/// velocity to the direction times its speed.
+pub fn turn_toward(heading: f64, dir: DVec2, velocity: DVec2, max_turn: f64) -> Option<(f64, DVec2, f64)> {
+    let speed = velocity.length();
+    (speed > DIRECTION_MIN_SPEED).then(|| limited_turn(heading, dir, velocity / speed, max_turn))
+}
+
 /// Turns heading `heading` (rad, unit vector `dir`) toward unit vector
-/// `wanted` by at most `max_turn` rad; returns the new heading and its unit
-/// vector (exactly `wanted` when within the limit).
-fn limited_turn(heading: f64, dir: DVec2, wanted: DVec2, max_turn: f64) -> (f64, DVec2) {
+/// `wanted` by at most `max_turn` rad; returns the new heading, its unit
+/// vector (exactly `wanted` when within the limit) and the turn.
+fn limited_turn(heading: f64, dir: DVec2, wanted: DVec2, max_turn: f64) -> (f64, DVec2, f64) {
     let delta = signed_angle(dir, wanted);
     if delta.abs() <= max_turn {
-        (heading + delta, wanted)
+        (heading + delta, wanted, delta)
     } else {
         let step = max_turn.copysign(delta);
-        (heading + step, turn(dir, step))
+        (heading + step, turn(dir, step), step)
     }
 }
 

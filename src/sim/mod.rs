@@ -94,8 +94,8 @@ pub enum ReduceSystems {
     Sum,
     /// Add each user factor (one [`AccumulateSlot`] per factor).
     Accumulate,
-    /// Start, limits, explicit Euler, rails, progress
-    /// ([`IntegrateSystems`]).
+    /// Limits, explicit Euler, contact, rails, progress
+    /// ([`IntegrateSystems`]; the start runs in `Clock`).
     Integrate,
 }
 

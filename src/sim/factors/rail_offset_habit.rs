@@ -34,8 +34,8 @@ velocity_factor!(
     "rail_offset_habit"
 );
 
-/// The rail offset (m) runner `c` wants at distance `lure_distance` (m)
-/// from the lure.
+/// The rail offset (m) a runner of `body_radius` (m) and `habit` wants at
+/// distance `lure_distance` (m) from the lure.
 pub fn wanted_offset(body_radius: f64, habit: f64, lure_distance: f64, min: f64, scale: f64) -> f64 {
     body_radius + habit * min * (lure_distance / scale)
 }
