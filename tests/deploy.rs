@@ -6,24 +6,11 @@
 //! message, and the shard script refuses to run outside a job array.
 //! (`tests/slurm_cluster.rs` runs the Slurm scripts on a real Slurm.)
 
+mod common;
+use common::{bin_path, root, scratch};
 use serde_norway::Value;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_greyhound-sim")
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gs-deploy-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn manifest(name: &str) -> Value {
     let path = root().join("deploy/k8s").join(name);
@@ -107,7 +94,7 @@ fn the_k8s_indexed_job_and_merge_job_parse_and_their_commands_merge_into_one_bat
     let dir = scratch("k8s");
     let tools = dir.join("bin");
     std::fs::create_dir_all(&tools).unwrap();
-    std::os::unix::fs::symlink(bin(), tools.join("greyhound-sim")).unwrap();
+    std::os::unix::fs::symlink(bin_path(), tools.join("greyhound-sim")).unwrap();
     let study = dir.join("study");
     let shard = script(&shards, &study);
     assert!(shard.contains("JOB_COMPLETION_INDEX"), "{shard}");
@@ -156,7 +143,7 @@ fn the_k8s_indexed_job_and_merge_job_parse_and_their_commands_merge_into_one_bat
     }
     sh(&script(&merge, &study), &[("SHARDS", k.to_string())], &tools);
     let one = dir.join("one");
-    let o = Command::new(bin())
+    let o = Command::new(bin_path())
         .args(["batch", "--races", &races, "--out"])
         .arg(&one)
         .output()
@@ -202,7 +189,7 @@ fn slurm_script(script: &str, args: &[&str], vars: &[(&str, &str)]) -> (Option<i
         .args(args)
         .env_remove("SLURM_ARRAY_TASK_ID")
         .envs(vars.iter().copied())
-        .env("GREYHOUND_SIM", bin())
+        .env("GREYHOUND_SIM", bin_path())
         .output()
         .unwrap();
     (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())

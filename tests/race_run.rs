@@ -4,17 +4,13 @@
 use glam::DVec2;
 use greyhound_sim::output::OutputDir;
 use greyhound_sim::race_files::{run_with_files, write_scenario};
-use greyhound_sim::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario, parse_str};
+use greyhound_sim::scenario::Scenario;
 use greyhound_sim::sim::Race;
 use greyhound_sim::sim::components::Runner;
 use std::path::Path;
 
 mod common;
 use common::scratch;
-
-fn default_scenario() -> Scenario {
-    parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).unwrap()
-}
 
 /// Runs `race` on `scenario` into `dir` the way the CLI does.
 fn run_into(race: Race, scenario: &Scenario, dir: &Path) -> Result<(), greyhound_sim::error::SimError> {
@@ -29,7 +25,7 @@ fn read(dir: &Path, name: &str) -> String {
 
 #[test]
 fn same_seed_gives_byte_identical_files_and_another_seed_does_not() {
-    let s = default_scenario();
+    let s = Scenario::default_meadows();
     let (a, b, c) = (scratch("det-a"), scratch("det-b"), scratch("det-c"));
     run_into(Race::new(&s), &s, &a).unwrap();
     run_into(Race::new(&s), &s, &b).unwrap();
@@ -51,7 +47,7 @@ fn same_seed_gives_byte_identical_files_and_another_seed_does_not() {
 
 #[test]
 fn output_columns_ticks_and_summary() {
-    let s = default_scenario();
+    let s = Scenario::default_meadows();
     let dir = scratch("columns");
     run_into(Race::new(&s), &s, &dir).unwrap();
     let runners = read(&dir, "runners.csv");
@@ -174,7 +170,7 @@ fn a_crowded_start_records_bumps() {
 fn a_slow_dog_on_the_rail_checks_the_field_behind_it() {
     // Box 1 leaves first but tops out at 16 m/s; the others dive for the
     // rail and, told not to pass, must brake behind it.
-    let mut s = default_scenario();
+    let mut s = Scenario::default_meadows();
     s.runners.overrides = vec![greyhound_sim::scenario::RunnerOverride {
         box_number: 1,
         top_speed: Some(16.0),
@@ -266,7 +262,7 @@ fn faulty(
 
 #[test]
 fn a_non_finite_factor_stops_the_race_and_is_named() {
-    let s = default_scenario();
+    let s = Scenario::default_meadows();
     let dir = scratch("nan");
     let mut race = Race::new(&s);
     race.add_factor::<Faulty, _>(faulty).unwrap();
@@ -316,7 +312,7 @@ fn swerve(
 
 #[test]
 fn a_user_factor_is_one_system_and_one_call() {
-    let s = default_scenario();
+    let s = Scenario::default_meadows();
     let mut plain = Race::new(&s);
     let mut custom = Race::new(&s);
     custom.add_factor::<Swerve, _>(swerve).unwrap();
@@ -360,7 +356,7 @@ fn an_unordered_conflicting_pair_fails_to_build() {
     // Ambiguity detection is an error: two systems writing the same
     // component with no order between them would make the result depend on
     // the executor, so the schedule refuses to build.
-    let s = default_scenario();
+    let s = Scenario::default_meadows();
     let mut race = Race::new(&s);
     race.add_systems(greyhound_sim::sim::RaceSystems::Factors, (writer_a, writer_b))
         .unwrap();
@@ -390,7 +386,7 @@ fn a_user_system_s_commands_are_applied_every_tick() {
     // The built-in systems queue no commands, so the race skips the
     // end-of-tick command pass until a user adds systems; a user's system
     // must then see its commands applied by the end of each tick.
-    let s = default_scenario();
+    let s = Scenario::default_meadows();
     let mut race = Race::new(&s);
     race.add_systems(greyhound_sim::sim::RaceSystems::Bookkeeping, mark_each_tick)
         .unwrap();
@@ -409,7 +405,7 @@ fn a_user_system_s_commands_are_applied_every_tick() {
 
 #[test]
 fn lateral_jerk_is_recorded_and_its_peaks_reach_the_results() {
-    let s = default_scenario();
+    let s = Scenario::default_meadows();
     let dir = scratch("jerk");
     run_into(Race::new(&s), &s, &dir).unwrap();
     let folder = greyhound_sim::race_folder::RaceFolder::read(&dir).unwrap();

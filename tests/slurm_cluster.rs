@@ -12,6 +12,8 @@
 //! daemons are stopped by the PIDs this test started, and the scratch
 //! folder removed, by a drop guard, so also when the test fails.
 
+mod common;
+use common::{bin_path, root};
 use std::net::TcpListener;
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
@@ -31,14 +33,6 @@ const FILES: [&str; 5] = [
     "scenario.toml",
     "summary.json",
 ];
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_greyhound-sim")
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// Output of a command that ran at all (a missing program is a panic).
 fn output(cmd: &mut Command) -> Output {
@@ -221,7 +215,7 @@ impl Cluster {
     fn slurm(&self, name: &str) -> Command {
         let mut cmd = Command::new(tool(name).unwrap_or_else(|| name.into()));
         cmd.env("SLURM_CONF", &self.conf)
-            .env("GREYHOUND_SIM", bin())
+            .env("GREYHOUND_SIM", bin_path())
             .current_dir(&self.scratch);
         cmd
     }
@@ -419,7 +413,7 @@ fn a_slurm_job_array_and_its_merge_equal_one_batch_and_a_failed_shard_reruns() {
 
     let reference = s.join("reference");
     let o = output(
-        Command::new(bin())
+        Command::new(bin_path())
             .args(["batch", "--races", &RACES.to_string(), "--out"])
             .arg(&reference),
     );

@@ -20,16 +20,12 @@
 mod common;
 
 use common::survey::{export, inside_rail, survey_scenario, write_rail};
-use common::{LEGACY as DEFAULT, bin, scratch};
-use greyhound_sim::scenario::{Scenario, load_file};
+use common::{LEGACY as DEFAULT, bin, legacy_scenario, scratch};
+use greyhound_sim::scenario::load_file;
 use greyhound_sim::track::{SectionKind, Track, TrackCoord};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use std::path::Path;
-
-fn default_scenario() -> Scenario {
-    greyhound_sim::scenario::parse_str(DEFAULT, "default").unwrap()
-}
 
 #[test]
 fn the_exported_default_track_reimports_as_the_same_track() {
@@ -42,7 +38,7 @@ fn the_exported_default_track_reimports_as_the_same_track() {
         "rail = \"export/rails.csv\"\ncamber = \"export/camber.csv\"",
     );
     let surveyed = Track::new(&load_file(&sc).unwrap().track);
-    let parametric = Track::new(&default_scenario().track);
+    let parametric = Track::new(&legacy_scenario().track);
     // Lap within 0.1 %.
     let lap_error = (surveyed.lap() - parametric.lap()).abs() / parametric.lap();
     assert!(lap_error < 1e-3, "lap {} vs {} m", surveyed.lap(), parametric.lap());
@@ -156,7 +152,7 @@ fn a_survey_with_two_centimetres_of_noise_fits_without_curvature_spikes() {
         peak / nominal
     );
     // Still the same track.
-    let parametric = Track::new(&default_scenario().track);
+    let parametric = Track::new(&legacy_scenario().track);
     assert!((track.lap() - parametric.lap()).abs() / parametric.lap() < 1e-3);
     for (a, b) in track.sections().iter().zip(parametric.sections()) {
         assert!(
@@ -372,7 +368,7 @@ fn a_home_straight_start_renumbers_the_lap_from_that_point() {
         ),
     );
     let track = Track::new(&load_file(&sc).unwrap().track);
-    let parametric = Track::new(&default_scenario().track);
+    let parametric = Track::new(&legacy_scenario().track);
     for (a, b) in track.sections().iter().zip(parametric.sections()) {
         assert!(
             (a.start - b.start).abs() < 0.5,
@@ -518,6 +514,6 @@ fn with_a_survey_the_plan_view_fields_may_be_left_out() {
     let (code, out) = check(&write("plan-only.toml", &plan, rail));
     assert_eq!(code, 0, "{out}");
     let no_easement = load_file(&write("no-easement.toml", &plan[2..], "")).unwrap();
-    assert_eq!(no_easement.track, default_scenario().track);
+    assert_eq!(no_easement.track, legacy_scenario().track);
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -4,21 +4,14 @@
 //! straights, semicircular bends: closed forms); the default layout's own
 //! figures are checked in `the_default_is_the_meadows_as_built`.
 
+mod common;
+use common::legacy_scenario;
 use glam::DVec2;
 use greyhound_sim::scenario::{DEFAULT_SCENARIO_TOML, Scenario, parse_str};
 use greyhound_sim::track::{RaceLayout, RailKind, SectionKind, SegmentKind, Track, TrackCoord};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use std::f64::consts::PI;
-
-/// The legacy 486.7 m layout, whose figures have closed forms.
-fn default_scenario() -> Scenario {
-    parse_str(
-        include_str!("../assets/scenarios/legacy-meadows-525-486m.toml"),
-        "legacy",
-    )
-    .unwrap()
-}
 
 #[test]
 fn the_default_is_the_meadows_as_built() {
@@ -61,7 +54,7 @@ fn wrapped_diff(a: f64, b: f64, lap: f64) -> f64 {
 
 #[test]
 fn lap_length_at_the_running_line_is_analytical() {
-    let track = Track::new(&default_scenario().track);
+    let track = Track::new(&legacy_scenario().track);
     let expected = 2.0 * 80.0 + 2.0 * PI * 52.0; // 486.73 m
     assert!(
         (track.lap() - expected).abs() < 0.1,
@@ -82,7 +75,7 @@ fn lap_length_at_the_running_line_is_analytical() {
 
 #[test]
 fn sections_are_in_race_order_with_published_lengths() {
-    let track = Track::new(&default_scenario().track);
+    let track = Track::new(&legacy_scenario().track);
     let names: Vec<_> = track.sections().iter().map(|s| s.name).collect();
     assert_eq!(names, ["home_straight", "first_bend", "back_straight", "second_bend"]);
     for sec in track.sections() {
@@ -98,7 +91,7 @@ fn sections_are_in_race_order_with_published_lengths() {
 
 #[test]
 fn world_track_round_trip_within_a_millimetre() {
-    let track = Track::new(&default_scenario().track);
+    let track = Track::new(&legacy_scenario().track);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut worst: f64 = 0.0;
     for _ in 0..10_000 {
@@ -121,7 +114,7 @@ fn world_track_round_trip_within_a_millimetre() {
 
 #[test]
 fn banking_angles_mid_bend_and_mid_straight() {
-    let track = Track::new(&default_scenario().track);
+    let track = Track::new(&legacy_scenario().track);
     let angle_at = |name: &str| {
         let sec = track.sections().iter().find(|s| s.name == name).unwrap();
         let p = track.to_world(TrackCoord {
@@ -142,7 +135,7 @@ fn banking_angles_mid_bend_and_mid_straight() {
 
 #[test]
 fn surface_triangles_are_small_and_cover_the_track() {
-    let track = Track::new(&default_scenario().track);
+    let track = Track::new(&legacy_scenario().track);
     let surf = track.surface();
     let mut longest: f64 = 0.0;
     for t in surf.triangles() {
@@ -172,7 +165,7 @@ fn surface_triangles_are_small_and_cover_the_track() {
 
 #[test]
 fn rails_are_evenly_spaced_and_indexed() {
-    let track = Track::new(&default_scenario().track);
+    let track = Track::new(&legacy_scenario().track);
     let rails = track.rails();
     for kind in [RailKind::Inside, RailKind::Fence] {
         let pts: Vec<_> = rails.points().iter().filter(|p| p.rail == kind).collect();
@@ -215,7 +208,7 @@ fn rails_are_evenly_spaced_and_indexed() {
 
 #[test]
 fn boxes_sit_on_the_start_line_525_m_before_the_finish() {
-    let s = default_scenario();
+    let s = legacy_scenario();
     let track = Track::new(&s.track);
     let race = RaceLayout::new(&track, s.race.distance, &s.boxes, &s.lure);
     assert_eq!(race.boxes.len(), 8);
@@ -250,7 +243,7 @@ fn boxes_sit_on_the_start_line_525_m_before_the_finish() {
 
 #[test]
 fn clothoid_transitions_have_continuous_heading_and_linear_curvature() {
-    let mut s = default_scenario();
+    let mut s = legacy_scenario();
     s.track.easement_length = 30.0;
     let track = Track::new(&s.track);
     let line = track.line();
@@ -301,7 +294,7 @@ fn clothoid_transitions_have_continuous_heading_and_linear_curvature() {
 
 #[test]
 fn surface_zones_apply_where_they_are() {
-    let mut s = default_scenario();
+    let mut s = legacy_scenario();
     s.track.surface_zones.push(greyhound_sim::scenario::SurfaceZoneSpec {
         from: 480.0,
         length: 20.0,
@@ -318,7 +311,7 @@ fn surface_zones_apply_where_they_are() {
 fn closed_form_projection_agrees_with_newton() {
     // `to_track_near` (closed form on straights and arcs) and `to_track`
     // (index + Newton) agree within 1 µm on points all round the track.
-    let track = Track::new(&default_scenario().track);
+    let track = Track::new(&legacy_scenario().track);
     let line = track.line();
     for i in 0..2000 {
         let s = i as f64 * line.lap() / 2000.0;

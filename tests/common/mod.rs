@@ -21,6 +21,23 @@ pub const RACE_FILES: [&str; 6] = [
 ];
 use std::process::Command;
 
+/// The legacy 486.7 m layout parsed (its figures have closed forms; the
+/// survey round trips run on it).
+pub fn legacy_scenario() -> greyhound_sim::scenario::Scenario {
+    greyhound_sim::scenario::parse_str(LEGACY, "legacy").unwrap()
+}
+
+/// The path of the `greyhound-sim` binary built for these tests (for a
+/// script or a scheduler to run).
+pub fn bin_path() -> &'static str {
+    env!("CARGO_BIN_EXE_greyhound-sim")
+}
+
+/// The package's root folder (the checkout).
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
 /// The `greyhound-sim` binary built for these tests.
 pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
