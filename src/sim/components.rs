@@ -49,8 +49,22 @@ pub struct StartBoxState {
 #[derive(Component, Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, serde::Serialize)]
 pub struct Heat(pub usize);
 
-/// Marks a runner entity.
+/// Marks a runner entity. The per-tick state that starts at its default
+/// comes with it (bevy's required components), so a runner is spawned with
+/// only what needs values of its own (`sim::spawn`).
 #[derive(Component, Debug, Clone, Copy, Default)]
+#[require(
+    Senses,
+    VelocitySum,
+    TickStart,
+    Landing,
+    Forced,
+    FallHazard,
+    crate::sim::factors::RailNeighbourhood,
+    crate::sim::integrate::LimitsChange,
+    crate::sim::integrate::RailsChange,
+    crate::sim::contact::ContactChange
+)]
 pub struct Runner;
 
 /// A runner's box number, 1 at the rail; the stable identity of a runner.

@@ -4,12 +4,11 @@
 //! heats of one scenario in one world (one seed each, one shared track).
 
 use super::components::*;
-use super::contact::{ContactChange, Touching};
+use super::contact::Touching;
 use super::factor::FactorRegistry;
-use super::factors::RailNeighbourhood;
 use super::falls::FALL_STREAM;
 use super::inspect::InspectRegistry;
-use super::integrate::{LimitsChange, RailsChange, RuntimeFault};
+use super::integrate::RuntimeFault;
 use super::jerk::{JerkParams, LateralJerk};
 use super::lure;
 use super::record::{SnapshotEveryTick, TickSnapshot};
@@ -120,8 +119,6 @@ fn spawn_heat(
                 track_direction: track.line().pose(b.coord.s).direction,
                 ..Default::default()
             },
-            Senses::default(),
-            VelocitySum::default(),
             StrideRng {
                 rng,
                 current: 0.0,
@@ -131,18 +128,8 @@ fn spawn_heat(
                 by_section: vec![EventCounts::default(); track.sections().len()],
                 ..Default::default()
             },
-            RailNeighbourhood::default(),
-            (
-                TickStart::default(),
-                Landing::default(),
-                Forced::default(),
-                LimitsChange::default(),
-                ContactChange::default(),
-                RailsChange::default(),
-                FallHazard::default(),
-                FallRng(fall_rng),
-                LateralJerk::new(jerk.stride_ticks, track.sections().len()),
-            ),
+            FallRng(fall_rng),
+            LateralJerk::new(jerk.stride_ticks, track.sections().len()),
         ));
     }
     let start = layout.start_s;
