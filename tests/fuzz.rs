@@ -13,8 +13,8 @@
 //! The seeds are fixed, so a failure reproduces; the whole test takes well
 //! under a minute on a debug build. Survey files (`[track.survey]` rails)
 //! are fuzzed in `fuzz/survey.rs`, race folders mixed from two races in
-//! `fuzz/mixer.rs`; the kill loop over `merge`, `race --force` and
-//! `render --video` is in `stops.rs`.
+//! `fuzz/mixer.rs`, and the kill loop over `merge`, `race --force` and
+//! `render --video` in `fuzz/kills.rs`.
 
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -29,6 +29,9 @@ mod survey_files;
 
 #[path = "fuzz/mixer.rs"]
 mod race_folder_mixer;
+
+#[path = "fuzz/kills.rs"]
+mod kill_loop;
 
 /// Values a hostile user puts in a field.
 const HOSTILE: [&str; 20] = [

@@ -43,6 +43,9 @@ enum RowKind {
     /// The folder held files of unknown origin when the manifest was
     /// started (a legacy folder: every command writing there since knows).
     Legacy,
+    /// A file the program wrote and found changed since: the user's now,
+    /// never overwritten, even in a legacy folder.
+    Kept,
 }
 
 /// One row of the manifest.
@@ -126,6 +129,8 @@ pub struct Manifest {
     legacy: bool,
     files: BTreeMap<String, Written>,
     dirs: BTreeSet<String>,
+    /// Files the program wrote that were changed since (the user's now).
+    kept: BTreeSet<String>,
     log: Option<File>,
     /// The files put in place through this manifest in this process.
     this_run: Vec<String>,
@@ -144,6 +149,7 @@ impl Manifest {
             legacy: false,
             files: BTreeMap::new(),
             dirs: BTreeSet::new(),
+            kept: BTreeSet::new(),
             log: None,
             this_run: Vec::new(),
         };
@@ -183,6 +189,7 @@ impl Manifest {
             legacy: false,
             files: BTreeMap::new(),
             dirs: BTreeSet::new(),
+            kept: BTreeSet::new(),
             log: None,
             this_run: Vec::new(),
         };
@@ -198,6 +205,7 @@ impl Manifest {
                     let (Some(size), Some(sha256)) = (row.size, row.sha256) else {
                         return Err(format!("file row `{}` without its size and hash", row.name));
                     };
+                    self.kept.remove(&row.name);
                     self.files.insert(row.name, Written { size, sha256 });
                 }
                 RowKind::Dir => {
@@ -208,6 +216,10 @@ impl Manifest {
                     self.dirs.remove(&row.name);
                 }
                 RowKind::Legacy => self.legacy = true,
+                RowKind::Kept => {
+                    self.files.remove(&row.name);
+                    self.kept.insert(row.name);
+                }
             }
         }
         Ok(())
@@ -255,6 +267,7 @@ impl Manifest {
             size: Some(written.size),
             sha256: Some(written.sha256.clone()),
         })?;
+        self.kept.remove(name);
         self.files.insert(name.to_string(), written);
         self.this_run.push(name.to_string());
         Ok(())
@@ -287,6 +300,17 @@ impl Manifest {
         })?;
         self.dirs.insert(name.to_string());
         Ok(())
+    }
+
+    fn record_kept(&mut self, name: &str) -> Result<(), SimError> {
+        self.files.remove(name);
+        self.kept.insert(name.to_string());
+        self.append(&Row {
+            kind: RowKind::Kept,
+            name: name.to_string(),
+            size: None,
+            sha256: None,
+        })
     }
 
     fn record_gone(&mut self, name: &str) -> Result<(), SimError> {
@@ -334,7 +358,8 @@ impl Manifest {
         if meta.is_dir() {
             return Err(InputError::file(path.display().to_string(), "is a folder: cannot write a file there").into());
         }
-        if self.legacy || self.is_own_file(name) {
+        let changed_by_user = self.kept.contains(name);
+        if !changed_by_user && (self.legacy || self.is_own_file(name)) {
             return Ok(());
         }
         // Another writer in this process (a second handle on the folder)
@@ -346,10 +371,11 @@ impl Manifest {
                 legacy: false,
                 files: BTreeMap::new(),
                 dirs: BTreeSet::new(),
+                kept: BTreeSet::new(),
                 log: None,
                 this_run: Vec::new(),
             };
-            if fresh.read(&on_disk).is_ok() && fresh.is_own_file(name) {
+            if !changed_by_user && fresh.read(&on_disk).is_ok() && fresh.is_own_file(name) {
                 self.files = fresh.files;
                 self.dirs = fresh.dirs;
                 return Ok(());
@@ -382,6 +408,8 @@ impl Manifest {
                     "greyhound-sim: kept {}: changed since greyhound-sim wrote it",
                     path.display()
                 );
+                self.record_kept(&name)?;
+                continue;
             }
             self.record_gone(&name)?;
         }
@@ -407,7 +435,7 @@ impl Manifest {
 
     /// Removes the manifest file itself when it records nothing.
     fn close_empty(&mut self) -> Result<(), SimError> {
-        if self.files.is_empty() && self.dirs.is_empty() {
+        if self.files.is_empty() && self.dirs.is_empty() && self.kept.is_empty() {
             self.log = None;
             let path = self.folder.join(MANIFEST_FILE);
             remove_non_folder(&path).map_err(|e| SimError::io(&path, e))?;
@@ -453,6 +481,12 @@ impl Manifest {
             }))
             .chain(self.dirs.iter().map(|name| Row {
                 kind: RowKind::Dir,
+                name: name.clone(),
+                size: None,
+                sha256: None,
+            }))
+            .chain(self.kept.iter().map(|name| Row {
+                kind: RowKind::Kept,
                 name: name.clone(),
                 size: None,
                 sha256: None,

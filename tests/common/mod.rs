@@ -6,6 +6,7 @@
 
 #![allow(dead_code)] // each test file uses its own subset
 
+pub mod process;
 pub mod survey;
 
 use std::path::{Path, PathBuf};
