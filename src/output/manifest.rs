@@ -137,14 +137,9 @@ pub struct Manifest {
 }
 
 impl Manifest {
-    /// Reads the manifest of `folder` (none yet: an empty one). `had_files`
-    /// says whether the folder held anything before this run: with files
-    /// but no manifest it is a legacy folder. A manifest that cannot be
-    /// read as one is set aside (named on stderr): then nothing in the
-    /// folder is taken for the program's own.
-    pub fn open(folder: &Path, had_files: bool) -> Result<Self, SimError> {
-        let path = folder.join(MANIFEST_FILE);
-        let mut manifest = Self {
+    /// A manifest of `folder` recording nothing.
+    fn empty(folder: &Path) -> Self {
+        Self {
             folder: folder.to_path_buf(),
             legacy: false,
             files: BTreeMap::new(),
@@ -152,7 +147,17 @@ impl Manifest {
             kept: BTreeSet::new(),
             log: None,
             this_run: Vec::new(),
-        };
+        }
+    }
+
+    /// Reads the manifest of `folder` (none yet: an empty one). `had_files`
+    /// says whether the folder held anything before this run: with files
+    /// but no manifest it is a legacy folder. A manifest that cannot be
+    /// read as one is set aside (named on stderr): then nothing in the
+    /// folder is taken for the program's own.
+    pub fn open(folder: &Path, had_files: bool) -> Result<Self, SimError> {
+        let path = folder.join(MANIFEST_FILE);
+        let mut manifest = Manifest::empty(folder);
         match fs::symlink_metadata(&path) {
             Ok(m) if m.is_file() => {
                 if let Err(why) = manifest.read(&path) {
@@ -184,15 +189,7 @@ impl Manifest {
         if !fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
             return None;
         }
-        let mut manifest = Self {
-            folder: folder.to_path_buf(),
-            legacy: false,
-            files: BTreeMap::new(),
-            dirs: BTreeSet::new(),
-            kept: BTreeSet::new(),
-            log: None,
-            this_run: Vec::new(),
-        };
+        let mut manifest = Manifest::empty(folder);
         manifest.read(&path).ok().map(|()| manifest)
     }
 
@@ -366,15 +363,7 @@ impl Manifest {
         // may have put it there since this one read the manifest.
         let on_disk = self.folder.join(MANIFEST_FILE);
         if fs::symlink_metadata(&on_disk).is_ok_and(|m| m.is_file()) {
-            let mut fresh = Manifest {
-                folder: self.folder.clone(),
-                legacy: false,
-                files: BTreeMap::new(),
-                dirs: BTreeSet::new(),
-                kept: BTreeSet::new(),
-                log: None,
-                this_run: Vec::new(),
-            };
+            let mut fresh = Manifest::empty(&self.folder);
             if !changed_by_user && fresh.read(&on_disk).is_ok() && fresh.is_own_file(name) {
                 self.files = fresh.files;
                 self.dirs = fresh.dirs;

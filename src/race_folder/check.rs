@@ -212,46 +212,10 @@ pub fn check_replay(dir: &Path, scenario: &Scenario) -> Result<ReplayBounds, Sim
                     )));
                 }
                 group = Some((row.tick, runners.line(), 0));
-                match lure.next().transpose()? {
-                    Some(l) if l.tick == row.tick => check_lure(&lure, &l, dt)?,
-                    Some(l) => {
-                        return Err(lure.error(&format!(
-                            "column `tick`: tick {}, but runners.csv:{} records tick {} here \
-                             (the two files record the same ticks, in the same order)",
-                            l.tick,
-                            runners.line(),
-                            row.tick
-                        )));
-                    }
-                    None => {
-                        return Err(lure.error(&format!(
-                            "ends (after line {}) before runners.csv's tick {} at runners.csv:{}",
-                            lure.line(),
-                            row.tick,
-                            runners.line()
-                        )));
-                    }
-                }
-                match race.next().transpose()? {
-                    Some(r) if r.tick == row.tick => check_race_row(&race, &r, dt, count)?,
-                    Some(r) => {
-                        return Err(race.error(&format!(
-                            "column `tick`: tick {}, but runners.csv:{} records tick {} here \
-                             (the two files record the same ticks, in the same order)",
-                            r.tick,
-                            runners.line(),
-                            row.tick
-                        )));
-                    }
-                    None => {
-                        return Err(race.error(&format!(
-                            "ends (after line {}) before runners.csv's tick {} at runners.csv:{}",
-                            race.line(),
-                            row.tick,
-                            runners.line()
-                        )));
-                    }
-                }
+                let l = same_tick(&mut lure, row.tick, runners.line())?;
+                check_lure(&lure, &l, dt)?;
+                let r = same_tick(&mut race, row.tick, runners.line())?;
+                check_race_row(&race, &r, dt, count)?;
                 bounds.ticks += 1;
                 bounds.last_tick = row.tick;
                 bounds.time_s = row.t;
@@ -296,6 +260,27 @@ pub fn check_replay(dir: &Path, scenario: &Scenario) -> Result<ReplayBounds, Sim
     // Last, so a damaged value is named by its line and column first.
     check_contents(dir, &read_summary(dir)?)?;
     Ok(bounds)
+}
+
+/// The next row of `rows` (`lure.csv` or `race.csv`), which records the
+/// same ticks as `runners.csv`: `tick`, the one `runners.csv` records at
+/// its line `line`.
+fn same_tick<T>(rows: &mut Rows<super::Recorded<T>>, tick: u64, line: usize) -> Result<super::Recorded<T>, SimError>
+where
+    super::Recorded<T>: super::Row,
+{
+    match rows.next().transpose()? {
+        Some(r) if r.tick == tick => Ok(r),
+        Some(r) => Err(rows.error(&format!(
+            "column `tick`: tick {}, but runners.csv:{line} records tick {tick} here \
+             (the two files record the same ticks, in the same order)",
+            r.tick
+        ))),
+        None => Err(rows.error(&format!(
+            "ends (after line {}) before runners.csv's tick {tick} at runners.csv:{line}",
+            rows.line()
+        ))),
+    }
 }
 
 /// Ends the tick `(tick, first line, rows)`: every box of the race seen once.
