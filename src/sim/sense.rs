@@ -22,6 +22,16 @@
 //! `style_wide_offset` outside it, so a wide runner holds its line into the
 //! bend instead of diving to the rail.
 //!
+//! The lure's bearing. On the straight a runner aims at its line where it
+//! sees the lure, `g` m ahead along the track (the lure gap): the straight
+//! sight line to that point crosses the look-ahead `L/g` of the way across,
+//! so the lateral aim is `(line − n)·b` with `b = w + (1 − w)·L/g` (`w` the
+//! bend demand below, `b = 1` once the lure is within the look-ahead). A
+//! nearer lure draws the field onto its lines sooner and so closer together;
+//! a lure further ahead leaves it spread (the seed paper's 4.3.6: the
+//! lure's separation manages congestion). As the bend asks for more of the
+//! grip the runner takes its line for the bend at the look-ahead instead.
+//!
 //! The neighbours. A runner chasing the lure looks at the lure, not at the
 //! others: it reacts to what it saw `perception_delay` ago, and only within
 //! its forward field of view (`field_of_view`, degrees, about its heading).
@@ -149,7 +159,17 @@ pub fn sense(
         senses.bend_speed = bend_speed(kappa, k.lateral_accel, look, m);
         let lane_change = m.lane_change_straight + (m.lane_change - m.lane_change_straight) * demand;
         senses.line_reach = lane_change * look;
-        let lane = (rail_line - progress.rail_offset).clamp(-senses.line_reach, senses.line_reach);
+        // The lure's bearing (module docs): v2 is the direction to where
+        // the runner sees the lure, so on the straight it closes on its
+        // line as the sight line to the lure does; the bend, as it asks
+        // for grip, makes it take the line at its look-ahead.
+        let to_lure = if senses.lure_gap > look {
+            look / senses.lure_gap
+        } else {
+            1.0
+        };
+        let bearing = demand + (1.0 - demand) * to_lure;
+        let lane = ((rail_line - progress.rail_offset) * bearing).clamp(-senses.line_reach, senses.line_reach);
         let sight = ahead.to_world(progress.rail_offset + lane);
         senses.sight_point = sight;
         let to_sight = sight - k.position;

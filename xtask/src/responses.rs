@@ -13,9 +13,8 @@
 //!   0.8x and 1.2x their defaults must keep the sign of both (the answer
 //!   must not hinge on one constant).
 //! - The lure further ahead (`design-lure-{default,plus5}.toml`, target
-//!   separation 8 -> 13 m): checks + crowds per race fewer. Its sign is
-//!   checked; its interval is reported (at 1,000 races it is not yet clear
-//!   of zero, see the README's design table).
+//!   separation 8 -> 13 m): checks + crowds per race fewer, the 95 %
+//!   interval below zero (the seed paper, 4.3.3 and 4.3.6).
 
 use serde::Deserialize;
 use std::fmt::Write as _;
@@ -113,7 +112,7 @@ pub fn run(exe: &Path, root: &Path, work: &Path) -> Result<(), String> {
         label: "lure 13 m ahead vs 8 m".into(),
         a: scenarios.join("design-lure-default.toml"),
         b: scenarios.join("design-lure-plus5.toml"),
-        checks: vec![(CONGESTION, Require::NegativeSign)],
+        checks: vec![(CONGESTION, Require::IntervalBelowZero)],
     });
 
     let mut table = String::from(
