@@ -4,6 +4,7 @@
 //! and the target's CPU features (`CARGO_CFG_TARGET_FEATURE`, set by
 //! `-C target-cpu` / `-C target-feature`, see `.cargo/config.toml`).
 
+use std::path::Path;
 use std::process::Command;
 
 fn git(args: &[&str]) -> Option<String> {
@@ -14,18 +15,32 @@ fn git(args: &[&str]) -> Option<String> {
 
 fn main() {
     let commit = git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
-    // Rebuild when HEAD moves: HEAD itself (a branch switch), the branch's
-    // ref (a commit) and packed-refs, wherever this checkout keeps them.
+    // Rebuild when HEAD moves: HEAD itself (a branch switch) and the
+    // branch's ref (a commit), wherever this checkout keeps it. Only files
+    // that exist are watched: Cargo re-runs a build script on every build
+    // for a watched path that is missing, and the whole crate recompiles.
+    // A branch whose ref is packed is watched through `packed-refs` and the
+    // folder its loose ref would appear in (the next commit writes it).
+    let mut watch = Vec::new();
     if let Some(head) = git(&["rev-parse", "--git-path", "HEAD"]) {
-        println!("cargo:rerun-if-changed={head}");
+        watch.push(head);
     }
     if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"])
         && let Some(path) = git(&["rev-parse", "--git-path", &branch])
     {
-        println!("cargo:rerun-if-changed={path}");
+        if Path::new(&path).is_file() {
+            watch.push(path);
+        } else {
+            if let Some(packed) = git(&["rev-parse", "--git-path", "packed-refs"]) {
+                watch.push(packed);
+            }
+            if let Some(folder) = Path::new(&path).parent() {
+                watch.push(folder.display().to_string());
+            }
+        }
     }
-    if let Some(packed) = git(&["rev-parse", "--git-path", "packed-refs"]) {
-        println!("cargo:rerun-if-changed={packed}");
+    for path in watch.iter().filter(|p| Path::new(p).exists()) {
+        println!("cargo:rerun-if-changed={path}");
     }
     println!("cargo:rerun-if-changed=build.rs");
     let features = std::env::var("CARGO_CFG_TARGET_FEATURE").unwrap_or_default();

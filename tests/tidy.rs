@@ -41,3 +41,24 @@ fn every_rust_file_has_a_module_doc_and_a_sane_length() {
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+/// The build script watches only paths that exist: Cargo re-runs a build
+/// script whose watched path is missing on every build, and the whole crate
+/// recompiles (#25 point 15).
+#[test]
+fn the_build_script_watches_only_paths_that_exist() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let output = Path::new(env!("OUT_DIR")).parent().unwrap().join("output");
+    let text = std::fs::read_to_string(&output).unwrap();
+    let watched: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("cargo:rerun-if-changed="))
+        .collect();
+    assert!(watched.contains(&"build.rs"), "{text}");
+    for path in &watched {
+        assert!(
+            root.join(path).exists(),
+            "the build script watches {path}, which does not exist"
+        );
+    }
+}

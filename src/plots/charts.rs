@@ -2,12 +2,12 @@
 //! reads the race folder once and writes every plot of the table.
 
 use super::congestion::congestion;
-use super::kinds::{Area, DrawResult, Series, draw_legend_at, legend_line, line_chart, scatter};
+use super::input::{PlotInput, Runner, rug};
+use super::kinds::{Area, DrawResult, draw_legend_at, legend_line, line_chart, scatter};
 use super::{ensure_font, write_png};
 use crate::error::SimError;
 use crate::output::OutputDir;
 use crate::race_folder::RaceFolder;
-use crate::scenario::{Scenario, parse_colour};
 use crate::track::{RailKind, SectionKind, Track};
 use plotters::prelude::*;
 use std::path::Path;
@@ -45,84 +45,8 @@ pub const PLOT_FILES: [&str; PLOTS.len()] = {
     names
 };
 
-/// A runner's series, as plotted.
-struct Runner {
-    box_number: usize,
-    colour: RGBColor,
-    t: Vec<f64>,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    speed: Vec<f64>,
-    yaw: Vec<f64>,
-    /// Lateral jerk, m/s³ (`None` in a folder written before the column).
-    jerk: Vec<Option<f64>>,
-    section: Vec<&'static str>,
-}
-
-fn rug(scenario: &Scenario, box_number: usize) -> RGBColor {
-    let rugs = &scenario.render.rugs;
-    let c = parse_colour(&rugs[(box_number - 1) % rugs.len()].colour).unwrap_or([128, 128, 128]);
-    // A white rug would vanish on a white plot: draw it light grey.
-    if c.iter().all(|&v| v > 0xe0) {
-        RGBColor(0xb0, 0xb0, 0xb0)
-    } else {
-        RGBColor(c[0], c[1], c[2])
-    }
-}
-
-/// What every plot draws from: the race folder, read once, its track, the
-/// runners' series and the runner the yaw-rate plot highlights.
-pub(super) struct PlotInput {
-    pub(super) folder: RaceFolder,
-    pub(super) track: Track,
-    runners: Vec<Runner>,
-    focus: usize,
-}
-
-impl PlotInput {
-    /// A plot's title: `what`, the scenario and the seed.
-    pub(super) fn title(&self, what: &str) -> String {
-        let s = &self.folder.scenario;
-        format!("{what} - {}, seed {}", s.name, s.simulation.seed)
-    }
-
-    /// One line per runner in its rug colour, of the points `f` takes from it.
-    fn by_box(&self, f: &dyn Fn(&Runner) -> Vec<(f64, f64)>) -> Vec<Series> {
-        self.runners
-            .iter()
-            .map(|r| (format!("box {}", r.box_number), r.colour, 2, f(r)))
-            .collect()
-    }
-
-    /// The lure's times, s.
-    fn lure_t(&self) -> Vec<f64> {
-        self.folder.lure.iter().map(|l| l.t).collect()
-    }
-
-    /// A lure series against time, in blue.
-    fn lure_line(&self, label: &str, value: fn(&crate::race_folder::LureRecord) -> f64) -> Vec<Series> {
-        one(label, self.folder.lure.iter().map(|l| (l.t, value(l))).collect())
-    }
-
-    /// A `race.csv` series against time, in blue.
-    fn race_line(&self, label: &str, value: fn(&crate::race_folder::RaceRecord) -> f64) -> Vec<Series> {
-        one(label, self.folder.race.iter().map(|r| (r.t, value(r))).collect())
-    }
-
-    /// The pairs `(a, b)` of the lure rows after `t0`, s.
-    fn after(&self, t0: f64, a: &[f64], b: &[f64]) -> Vec<(f64, f64)> {
-        let lt = self.lure_t();
-        (0..lt.len()).filter(|&i| lt[i] > t0).map(|i| (a[i], b[i])).collect()
-    }
-}
-
 fn zip(a: &[f64], b: &[f64]) -> Vec<(f64, f64)> {
     a.iter().copied().zip(b.iter().copied()).collect()
-}
-
-/// One blue line labelled `label`.
-fn one(label: &str, y: Vec<(f64, f64)>) -> Vec<Series> {
-    vec![(label.to_string(), BLUE, 2, y)]
 }
 
 /// Writes every plot of the race in `dir` into `dir/plots/`; `focus_box`

@@ -5,7 +5,7 @@
 //! beside one of hundreds). Each kind has the colour of its mark in the
 //! replay ([`crate::render::event_colour`]).
 
-use super::charts::PlotInput;
+use super::input::PlotInput;
 use super::kinds::{Area, DrawResult, draw_legend_at, draw_name};
 use crate::render::event_colour;
 use crate::sim::components::{CongestionEvent, EventKind};

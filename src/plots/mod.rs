@@ -7,6 +7,7 @@
 mod charts;
 mod compare;
 mod congestion;
+mod input;
 mod kinds;
 
 pub use charts::{PLOT_FILES, PLOT_SIZE, write_plots};

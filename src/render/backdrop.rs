@@ -8,10 +8,10 @@
 //! pixels); for the pack camera, whose scale changes, the picture is one
 //! textured quad sampled linearly.
 
-use super::camera::View;
 use super::gpu::Gpu;
 use super::mesh::Mesh;
 use super::pipeline::{FORMAT, Pipelines};
+use super::view::View;
 use glam::DVec2;
 use wgpu::util::DeviceExt;
 

@@ -6,11 +6,13 @@
 
 use super::camera::{Camera, CameraKind};
 use super::encode::{EncodeJob, Encoded, FFMPEG_PACKAGE, PngCompression, encode_loop, have_ffmpeg, spawn_ffmpeg};
+use super::frame_state::FrameState;
 use super::frames_folder::{VIDEO_FILE, place_frames, place_video, prepare_outputs};
 use super::marks::{EventMark, MARK_SECONDS};
 use super::mesh::Mesh;
+use super::pose::RunnerPose;
 use super::renderer::FrameRenderer;
-use super::scene::{FrameState, RunnerPose, Scene, frame_mesh, track_mesh};
+use super::scene::{Scene, frame_mesh, track_mesh};
 use super::standings::Standings;
 use crate::error::{InputError, SimError};
 use crate::output::{OutputDir, ScratchDir};

@@ -5,10 +5,12 @@
 //! regenerated only by `cargo xtask golden`.
 
 use super::camera::{Camera, CameraKind};
+use super::frame_state::FrameState;
 use super::marks::EventMark;
 use super::mesh::Mesh;
+use super::pose::RunnerPose;
 use super::renderer::FrameRenderer;
-use super::scene::{FrameState, RunnerPose, Scene, frame_mesh, track_mesh};
+use super::scene::{Scene, frame_mesh, track_mesh};
 use super::standings::{Split, Standings};
 use crate::error::SimError;
 use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};

@@ -5,9 +5,9 @@
 //! board's and heads-up panels. A label moved off its first ring keeps a
 //! thin leader line to what it names.
 
-use super::camera::View;
 use super::mesh::{Mesh, Rgba};
 use super::text::{Atlas, TextSize};
+use super::view::View;
 use glam::DVec2;
 
 /// A screen rectangle, px (x right, y down).

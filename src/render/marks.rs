@@ -5,8 +5,8 @@
 //! [`super::labels`]). The colours are shared with `congestion.png`, so a
 //! kind reads the same in the plot and in the replay.
 
-use super::camera::View;
 use super::mesh::{Mesh, rgb};
+use super::view::View;
 use crate::sim::components::EventKind;
 use glam::DVec2;
 

@@ -4,6 +4,7 @@
 //! white block ([`SOLID_UV`]), text glyphs at their coverage, and a moving
 //! view's track picture at its own texture.
 
+use super::atlas_layout::SOLID_UV;
 use bytemuck::{Pod, Zeroable};
 use glam::DVec2;
 
@@ -19,10 +20,6 @@ pub struct Vertex {
     /// multiplied by the texel there.
     pub uv: [f32; 2],
 }
-
-/// Where flat shapes sample the text atlas: the middle of its solid white
-/// block (see [`super::text::Atlas`]), so they keep their own colour.
-pub const SOLID_UV: [f32; 2] = super::text::solid_uv();
 
 /// RGBA colour, 0-1.
 pub type Rgba = [f32; 4];

@@ -7,9 +7,11 @@
 //! or read from a race folder's files ([`replay_folder`]), so rendering
 //! cannot change a race's results.
 
+mod atlas_layout;
 mod backdrop;
 mod camera;
 mod encode;
+mod frame_state;
 mod frames;
 mod frames_folder;
 mod golden;
@@ -19,26 +21,32 @@ mod marks;
 mod mesh;
 mod overlay;
 mod pipeline;
+mod pose;
 mod renderer;
 mod replay_files;
 mod scene;
 mod standings;
 mod text;
+mod view;
 
+pub use atlas_layout::ATLAS_SIDE;
 pub use backdrop::{Backdrop, PICTURE_MAX_SIDE};
-pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, PACK_MARGIN, PACK_MAX_WIDTH, PACK_MIN_WIDTH, View};
+pub use camera::{Camera, CameraKind, FOLLOW_WIDTH, PACK_MARGIN, PACK_MAX_WIDTH, PACK_MIN_WIDTH};
 pub use encode::{FFMPEG_PACKAGE, PngCompression, X264_PRESET, have_ffmpeg};
+pub use frame_state::{FrameState, Rugs};
 pub use frames::{RenderOptions, Replay};
 pub use golden::{GOLDEN_SIZE, golden_frame};
 pub use gpu::{ADAPTER_PACKAGES, Gpu, gpu};
 pub use marks::{EventMark, MARK_SECONDS, event_colour};
 pub use mesh::{Mesh, Vertex};
 pub use overlay::clock_pen;
+pub use pose::RunnerPose;
 pub use renderer::{FrameRenderer, padded_row_bytes, unpad_rows};
 pub use replay_files::{replay_folder, replay_folder_until};
-pub use scene::{FrameState, Rugs, RunnerPose, Scene, frame_mesh, track_mesh};
+pub use scene::{Scene, frame_mesh, track_mesh};
 pub use standings::{Board, BoardRow, RowStatus, Split, Standings};
-pub use text::{ATLAS_SIDE, Atlas, GlyphBox, TextSize};
+pub use text::{Atlas, GlyphBox, TextSize};
+pub use view::View;
 
 use crate::error::SimError;
 use crate::sim::{Recorder, TickSnapshot};

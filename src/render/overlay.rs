@@ -5,12 +5,12 @@
 //! small map of the whole track with every runner on it and the view's
 //! outline. Each returns its rectangle, so labels keep clear of it.
 
-use super::camera::View;
+use super::frame_state::{FrameState, Rugs};
 use super::labels::PxRect;
 use super::mesh::{Mesh, Rgba, rgb};
-use super::scene::{FrameState, Rugs};
 use super::standings::RowStatus;
 use super::text::{Atlas, TextSize};
+use super::view::View;
 use crate::scenario::RugPattern;
 use crate::track::{RailKind, Track};
 use glam::DVec2;

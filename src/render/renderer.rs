@@ -10,12 +10,13 @@
 //! into a reused buffer. Two buffers are in flight: while frame N is
 //! rendered and copied, frame N−1 is mapped and read.
 
+use super::atlas_layout::ATLAS_SIDE;
 use super::backdrop::{Backdrop, Base, CLEAR, Region, SAMPLES, camera_data, extent, texel_at, texture};
-use super::camera::View;
 use super::gpu::{Gpu, gpu};
 use super::mesh::{Mesh, Vertex};
 use super::pipeline::Pipelines;
-use super::text::{ATLAS_SIDE, Atlas};
+use super::text::Atlas;
+use super::view::View;
 use crate::error::{InputError, SimError};
 use std::sync::mpsc;
 

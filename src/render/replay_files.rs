@@ -4,7 +4,7 @@
 //! does not grow with the race.
 
 use super::frames::{RenderOptions, Replay};
-use super::scene::RunnerPose;
+use super::pose::RunnerPose;
 use crate::error::SimError;
 use crate::output::OutputDir;
 use crate::race_folder::{LureRecord, Rows, RunnerRecord, check_replay, read_scenario};

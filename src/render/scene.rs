@@ -7,53 +7,17 @@
 //! ([`super::overlay`]: heads-up line, running-order board, the moving
 //! cameras' map).
 
-use super::camera::{CameraKind, View};
+use super::camera::CameraKind;
+use super::frame_state::{FrameState, Rugs};
 use super::labels::{Placer, PxRect, tag};
 use super::marks::{EventMark, draw_mark, opacity};
 use super::mesh::{Mesh, Rgba, rgb};
 use super::overlay::{MiniTrack, board, heads_up, minimap};
-use super::standings::Board;
 use super::text::Atlas;
-use crate::scenario::{RenderSpec, RugPattern, parse_colour};
+use super::view::View;
+use crate::scenario::{RenderSpec, RugPattern};
 use crate::track::{RaceLayout, RailKind, Track, TrackCoord};
 use glam::DVec2;
-
-/// One runner in a frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunnerPose {
-    /// Box number.
-    pub box_number: usize,
-    /// Position, m.
-    pub position: DVec2,
-    /// Heading, rad.
-    pub heading: f64,
-    /// Speed, m/s.
-    pub speed: f64,
-    /// Distance run, m.
-    pub distance: f64,
-}
-
-/// An immutable picture of the race at one instant: everything the
-/// renderer reads. Extracted from the simulation (or a race folder), so
-/// rendering cannot change the race.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct FrameState {
-    /// Race time, s.
-    pub time: f64,
-    /// Runners in box order.
-    pub runners: Vec<RunnerPose>,
-    /// Lure position, m.
-    pub lure: DVec2,
-    /// Recent positions of each runner, oldest first (box order), m.
-    pub trails: Vec<Vec<DVec2>>,
-    /// Whether each runner has fallen, box order (drawn greyed from its
-    /// fall on; missing entries: not fallen).
-    pub fallen: Vec<bool>,
-    /// Congestion events to mark (every kind), oldest first.
-    pub marks: Vec<EventMark>,
-    /// The running order, splits and distance to go.
-    pub board: Board,
-}
 
 /// What every frame of one replay shares: the race's layout, the rugs,
 /// the text atlas, the map (moving cameras) and where the board goes.
@@ -152,34 +116,6 @@ pub fn track_mesh(track: &Track, layout: &RaceLayout) -> Mesh {
     m.segment(f0, f1, 0.35, rgb([0xff, 0xff, 0xff], 1.0));
     m.ellipse(f0, DVec2::X, 0.6, 0.6, 16, rgb([0xd3, 0x2f, 0x2f], 1.0));
     m
-}
-
-/// Rug colours by box, parsed once.
-#[derive(Debug, Clone)]
-pub struct Rugs {
-    rugs: Vec<(Rgba, Rgba, RugPattern, Rgba)>,
-    /// Trail length, s.
-    pub trail_seconds: f64,
-}
-
-impl Rugs {
-    /// From a validated `[render]` section.
-    pub fn new(spec: &RenderSpec) -> Self {
-        let c = |s: &str| rgb(parse_colour(s).unwrap_or([255, 0, 255]), 1.0);
-        Self {
-            rugs: spec
-                .rugs
-                .iter()
-                .map(|r| (c(&r.colour), c(&r.second), r.pattern, c(&r.number)))
-                .collect(),
-            trail_seconds: spec.trail_seconds,
-        }
-    }
-
-    /// Rug colour, second colour, pattern and number colour of a box.
-    pub fn of(&self, box_number: usize) -> (Rgba, Rgba, RugPattern, Rgba) {
-        self.rugs[(box_number.max(1) - 1) % self.rugs.len()]
-    }
 }
 
 /// `c` as a fallen runner's: mostly grey (its own lightness, a little of
@@ -337,6 +273,8 @@ fn labels(m: &mut Mesh, state: &FrameState, scene: &Scene, view: &View, panels: 
 #[cfg(test)]
 mod tests {
     use super::super::marks::event_colour;
+    use super::super::pose::RunnerPose;
+    use super::super::standings::Board;
     use super::*;
     use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
     use crate::sim::components::EventKind;

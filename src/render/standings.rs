@@ -10,7 +10,7 @@
 //! (interpolated), as a result is read; it is placed by its finish time, interpolated between
 //! the frames either side of the line, and a fallen runner is placed last.
 
-use super::scene::RunnerPose;
+use super::pose::RunnerPose;
 use crate::track::{BACK_STRAIGHT, FIRST_BEND, RaceLayout, Track};
 
 /// One runner's line on the board.

@@ -9,19 +9,15 @@
 //! (the board and the splits), [`TextSize::Label`] 14 px (runner numbers
 //! and incident labels).
 
-use super::camera::View;
+use super::atlas_layout::{ATLAS_SIDE, SOLID_BLOCK};
 use super::mesh::{Mesh, Rgba};
+use super::view::View;
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use glam::DVec2;
 
 /// The font, embedded.
 const TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-/// Side of the square atlas texture, px.
-pub const ATLAS_SIDE: u32 = 1024;
-/// Side of the solid white block in the atlas's top-left corner, px: flat
-/// shapes sample its middle ([`super::mesh::SOLID_UV`]).
-const SOLID_BLOCK: u32 = 4;
 /// Empty texels between glyphs, so linear sampling never bleeds.
 const GAP: u32 = 2;
 
@@ -202,12 +198,6 @@ impl Atlas {
             x += g.advance.round();
         }
     }
-}
-
-/// Where flat shapes sample the atlas: the middle of the solid block.
-pub const fn solid_uv() -> [f32; 2] {
-    let c = (SOLID_BLOCK / 2) as f32 / ATLAS_SIDE as f32;
-    [c, c]
 }
 
 #[cfg(test)]

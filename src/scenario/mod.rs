@@ -33,7 +33,7 @@ pub use range::TEXT_LIMIT;
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runners::{RunnerCharacter, resolve_runners};
 pub use survey::{LoadedSurvey, SurveySpec, unused_track_fields};
-pub use validate::{DT_RANGE, TICK_LIMIT, oval_lap_length};
+pub use validate::{DT_RANGE, TICK_LIMIT};
 
 use serde::{Deserialize, Serialize};
 

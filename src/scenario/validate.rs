@@ -7,15 +7,7 @@
 
 use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
 use super::validate_track::validate_track;
-use super::{Distribution, LureSpec, RunnersSpec, Scenario, TrackSpec};
-use std::f64::consts::PI;
-
-/// Lap length at the running line of the oval `track`, m: two straights and
-/// two bends, each bend `π·R` of arc plus one easement length (two clothoids
-/// of length `Le` turn `Le / R` together, replacing `Le` of arc).
-pub fn oval_lap_length(track: &TrackSpec) -> f64 {
-    2.0 * track.straight_length + 2.0 * (PI * track.bend_radius + track.easement_length)
-}
+use super::{Distribution, LureSpec, RunnersSpec, Scenario};
 
 /// The most ticks one run may take: a scenario whose `time_limit / dt`
 /// exceeds it is refused (a run of a million ticks already writes ~1 GB).

@@ -51,20 +51,12 @@ pub struct Heat(pub usize);
 
 /// Marks a runner entity. The per-tick state that starts at its default
 /// comes with it (bevy's required components), so a runner is spawned with
-/// only what needs values of its own (`sim::spawn`).
+/// only what needs values of its own (`sim::spawn`). The state of this
+/// file's components is required here; a factor's or correction's own
+/// state is required where the world is built
+/// (`sim::spawn::require_runner_state`), so this file names no factor.
 #[derive(Component, Debug, Clone, Copy, Default)]
-#[require(
-    Senses,
-    VelocitySum,
-    TickStart,
-    Landing,
-    Forced,
-    FallHazard,
-    crate::sim::factors::RailNeighbourhood,
-    crate::sim::integrate::LimitsChange,
-    crate::sim::integrate::RailsChange,
-    crate::sim::contact::ContactChange
-)]
+#[require(Senses, VelocitySum, TickStart, Landing, Forced, FallHazard)]
 pub struct Runner;
 
 /// A runner's box number, 1 at the rail; the stable identity of a runner.

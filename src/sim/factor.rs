@@ -21,9 +21,22 @@
 //! recorders' columns, the inspector and the fault report all read it.
 
 use super::components::VelocitySum;
+use crate::error::SimError;
 use bevy_ecs::prelude::*;
+use bevy_ecs::system::ScheduleSystem;
 use bevy_ecs::world::EntityRef;
 use glam::DVec2;
+
+/// What the built-in factors are registered with (the race): the list in
+/// `sim::factors` names only this, not the race that implements it, so the
+/// factors do not depend on the race that runs them.
+pub(crate) trait RegisterFactor {
+    /// Registers factor `F`, computed by `system`; its slot in the sum.
+    fn register_factor<F: VelocityFactor, M>(
+        &mut self,
+        system: impl IntoScheduleConfigs<ScheduleSystem, M>,
+    ) -> Result<usize, SimError>;
+}
 
 /// A velocity factor component: one change of a runner's velocity this
 /// tick, m/s.

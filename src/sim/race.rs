@@ -5,7 +5,7 @@
 
 use super::components::*;
 use super::contact::ContactChange;
-use super::factor::{FactorRegistry, VelocityFactor, accumulate};
+use super::factor::{FactorRegistry, RegisterFactor, VelocityFactor, accumulate};
 use super::factors::register_built_ins;
 use super::heats::Heats;
 use super::inspect::{self, EntitySelector, InspectRegistry};
@@ -116,36 +116,6 @@ impl Race {
         self.schedule.add_systems(accumulate::<F>.in_set(AccumulateSlot(slot)));
         self.schedule.set_apply_final_deferred(true);
         Ok(self)
-    }
-
-    /// Registers factor `F` and its system, without a summing system (the
-    /// built-ins are summed together); returns its slot.
-    pub(super) fn register_factor<F: VelocityFactor, M>(
-        &mut self,
-        system: impl IntoScheduleConfigs<ScheduleSystem, M>,
-    ) -> Result<usize, SimError> {
-        self.before_first_step(&format!("add factor `{}`", F::NAME))?;
-        let slot = self
-            .world
-            .resource_mut::<FactorRegistry>()
-            .register::<F>()
-            .map_err(SimError::Runtime)?;
-        let runners: Vec<Entity> = self
-            .world
-            .query_filtered::<Entity, With<Runner>>()
-            .iter(&self.world)
-            .collect();
-        for e in runners {
-            self.world.entity_mut(e).insert(F::default());
-        }
-        self.schedule.add_systems(system.in_set(RaceSystems::Factors));
-        self.schedule
-            .configure_sets(AccumulateSlot(slot).in_set(ReduceSystems::Accumulate));
-        if slot > 0 {
-            self.schedule
-                .configure_sets(AccumulateSlot(slot - 1).before(AccumulateSlot(slot)));
-        }
-        Ok(slot)
     }
 
     /// Adds systems that are not factors (a run condition, a recorder of
@@ -383,5 +353,37 @@ impl Race {
             }
         }
         first
+    }
+}
+
+impl RegisterFactor for Race {
+    /// Registers factor `F` and its system, without a summing system (the
+    /// built-ins are summed together); returns its slot.
+    fn register_factor<F: VelocityFactor, M>(
+        &mut self,
+        system: impl IntoScheduleConfigs<ScheduleSystem, M>,
+    ) -> Result<usize, SimError> {
+        self.before_first_step(&format!("add factor `{}`", F::NAME))?;
+        let slot = self
+            .world
+            .resource_mut::<FactorRegistry>()
+            .register::<F>()
+            .map_err(SimError::Runtime)?;
+        let runners: Vec<Entity> = self
+            .world
+            .query_filtered::<Entity, With<Runner>>()
+            .iter(&self.world)
+            .collect();
+        for e in runners {
+            self.world.entity_mut(e).insert(F::default());
+        }
+        self.schedule.add_systems(system.in_set(RaceSystems::Factors));
+        self.schedule
+            .configure_sets(AccumulateSlot(slot).in_set(ReduceSystems::Accumulate));
+        if slot > 0 {
+            self.schedule
+                .configure_sets(AccumulateSlot(slot - 1).before(AccumulateSlot(slot)));
+        }
+        Ok(slot)
     }
 }

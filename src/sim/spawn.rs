@@ -4,11 +4,12 @@
 //! heats of one scenario in one world (one seed each, one shared track).
 
 use super::components::*;
-use super::contact::Touching;
+use super::contact::{ContactChange, Touching};
 use super::factor::FactorRegistry;
+use super::factors::RailNeighbourhood;
 use super::falls::FALL_STREAM;
 use super::inspect::InspectRegistry;
-use super::integrate::RuntimeFault;
+use super::integrate::{LimitsChange, RailsChange, RuntimeFault};
 use super::jerk::{JerkParams, LateralJerk};
 use super::lure;
 use super::record::{SnapshotEveryTick, TickSnapshot};
@@ -25,6 +26,16 @@ use std::sync::Arc;
 /// position `k·2^32` of it.
 pub const STRIDE_STREAM: u64 = 2;
 
+/// Makes every runner come with the per-tick state of the factors and
+/// corrections that keep some (bevy's required components, registered
+/// before the first runner is spawned): a factor with state adds its line.
+fn require_runner_state(world: &mut World) {
+    world.register_required_components::<Runner, RailNeighbourhood>();
+    world.register_required_components::<Runner, LimitsChange>();
+    world.register_required_components::<Runner, RailsChange>();
+    world.register_required_components::<Runner, ContactChange>();
+}
+
 /// A world holding one heat of `scenario` per seed of `seeds` (heat `i`
 /// runs `seeds[i]`), all on `track`, before their first tick. The factor
 /// components are added when the factors are registered.
@@ -36,6 +47,7 @@ pub(super) fn heats_world(scenario: &Scenario, track: Arc<Track>, seeds: &[u64])
         &scenario.lure,
     ));
     let mut world = World::new();
+    require_runner_state(&mut world);
     world.insert_resource(RaceClock {
         tick: 0,
         time: 0.0,

@@ -12,7 +12,7 @@
 //! of the second bend, that stretch counts as second bend). Its `radius` is
 //! `1 / peak` (m).
 
-use super::layout::{BACK_STRAIGHT, FIRST_BEND, HOME_STRAIGHT, SECOND_BEND, Section, SectionKind};
+use super::section::{BACK_STRAIGHT, FIRST_BEND, HOME_STRAIGHT, SECOND_BEND, Section, SectionKind};
 
 /// Spacing of the curvature samples the rule reads, m.
 const STEP: f64 = 0.01;

@@ -14,7 +14,7 @@
 //! itself beside an easement, so the blend is then flat). A surveyed camber
 //! file gives the samples directly.
 
-use super::layout::{Section, SectionKind};
+use super::section::{Section, SectionKind};
 use crate::scenario::TrackSpec;
 
 /// Camber as a function of running-line arc length.

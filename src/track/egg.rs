@@ -17,7 +17,7 @@
 //! The chain starts at the start of the home straight, heading +x, runs
 //! anticlockwise, and is centred on the midpoint of the two bends' centres.
 
-use super::layout::{Section, SectionKind};
+use super::section::{Section, SectionKind};
 use super::segment::{Segment, SegmentKind};
 use crate::scenario::TrackSpec;
 use glam::DVec2;
@@ -106,7 +106,7 @@ pub fn egg(t: &TrackSpec) -> (Vec<Segment>, Vec<Section>) {
     let (b1, b2, t1) = solve(t).expect("a validated egg closes");
     let mut chain = Chain::new(DVec2::ZERO, 0.0);
     let mut sections = Vec::new();
-    let names = super::layout::SECTION_NAMES;
+    let names = super::section::SECTION_NAMES;
     for (i, name) in names.iter().enumerate() {
         let start = chain.s;
         let radius = match i {

@@ -30,8 +30,8 @@
 //! shrinks (`fit/close.rs`). Last, the closed chain is placed by the rigid motion that best fits its
 //! rail to the surveyed points (least squares, weighted by chord length).
 
-use super::layout::Section;
 use super::line::{RunningLine, TrackCoord};
+use super::section::Section;
 use super::segment::Segment;
 use close::{Profile, build, close};
 use glam::DVec2;

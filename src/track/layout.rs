@@ -9,57 +9,18 @@
 //! arc (`π·R − Le`), clothoid (1/R → 0): it still turns π, and it is `Le`
 //! longer than a plain semicircle.
 
+use super::section::*;
 use super::segment::{Segment, SegmentKind};
 use crate::scenario::TrackSpec;
 use glam::DVec2;
-use serde::Serialize;
 use std::f64::consts::PI;
 
-/// Whether a section is straight or curved in plan view.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SectionKind {
-    /// A straight (camber transitions belong to it).
-    Straight,
-    /// A bend, including its easements.
-    Bend,
+/// Lap length at the running line of the oval `track`, m: two straights and
+/// two bends, each bend `π·R` of arc plus one easement length (two clothoids
+/// of length `Le` turn `Le / R` together, replacing `Le` of arc).
+pub fn oval_lap_length(track: &TrackSpec) -> f64 {
+    2.0 * track.straight_length + 2.0 * (PI * track.bend_radius + track.easement_length)
 }
-
-/// A named stretch of track along the running line.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Section {
-    /// Section name: `home_straight`, `first_bend`, `back_straight`, `second_bend`.
-    pub name: &'static str,
-    /// Straight or bend.
-    pub kind: SectionKind,
-    /// Start along the running line from the start of the home straight, m.
-    pub start: f64,
-    /// Length along the running line, m.
-    pub length: f64,
-    /// Radius of the circular part at the running line, m (bends only).
-    pub radius: Option<f64>,
-}
-
-impl Section {
-    /// End along the running line, m.
-    pub fn end(&self) -> f64 {
-        self.start + self.length
-    }
-}
-
-/// Name of the straight the race starts and finishes on.
-pub const HOME_STRAIGHT: &str = "home_straight";
-/// Name of the bend after the home straight.
-pub const FIRST_BEND: &str = "first_bend";
-/// Name of the straight opposite the home straight.
-pub const BACK_STRAIGHT: &str = "back_straight";
-/// Name of the bend back into the home straight.
-pub const SECOND_BEND: &str = "second_bend";
-
-/// Names of the oval's sections, in chain order: the one place the names
-/// are spelled (the files, plots and summaries take them from here or from
-/// [`Track::sections`](super::Track::sections)).
-pub const SECTION_NAMES: [&str; 4] = [HOME_STRAIGHT, FIRST_BEND, BACK_STRAIGHT, SECOND_BEND];
 
 /// The plan view of `t` from its `[track]` fields: the symmetric oval, or
 /// the egg when the two bends differ in radius or easement.

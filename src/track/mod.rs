@@ -17,6 +17,7 @@ mod grid;
 mod layout;
 mod line;
 mod rails;
+mod section;
 mod segment;
 mod start;
 mod surface;
@@ -25,9 +26,9 @@ pub use camber::CamberProfile;
 pub use egg::{egg_lap_length, egg_turnings};
 pub use fit::{SurveyFit, fit_rail};
 pub use grid::UniformGrid;
-pub use layout::{BACK_STRAIGHT, FIRST_BEND, HOME_STRAIGHT, SECOND_BEND, SECTION_NAMES, Section, SectionKind};
 pub use line::{Across, PROJECTION_MARGIN, Pose, RunningLine, TrackCoord};
 pub use rails::{RailKind, RailPoint, Rails};
+pub use section::{BACK_STRAIGHT, FIRST_BEND, HOME_STRAIGHT, SECOND_BEND, SECTION_NAMES, Section, SectionKind};
 pub use segment::{Segment, SegmentKind};
 pub use start::{RaceLayout, StartBox};
 pub use surface::{MAX_SURFACE_TRIANGLES, Surface, SurfaceHit, surface_triangles};
@@ -44,7 +45,7 @@ pub fn plan_lap_length(t: &TrackSpec) -> Option<f64> {
     if t.is_asymmetric() {
         egg::egg_lap_length(t)
     } else {
-        Some(crate::scenario::oval_lap_length(t))
+        Some(layout::oval_lap_length(t))
     }
 }
 use glam::DVec2;

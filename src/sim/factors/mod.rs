@@ -28,9 +28,8 @@ pub use steering::{SteeringFactor, steering};
 pub use stride::{StrideFactor, stride};
 pub use surface::{SurfaceFactor, surface};
 
-use super::Race;
 use super::components::{Kinematics, Running, Senses, VelocitySum};
-use super::factor::VelocityFactor;
+use super::factor::{RegisterFactor, VelocityFactor};
 use crate::error::SimError;
 use crate::scenario::{ModelSpec, RunnerCharacter};
 use bevy_ecs::prelude::*;
@@ -41,7 +40,7 @@ use bevy_ecs::prelude::*;
 macro_rules! built_in_factors {
     ($($ty:ident => $system:ident),+ $(,)?) => {
         /// Registers the built-in factors with `race`, in summation order.
-        pub(crate) fn register_built_ins(race: &mut Race) -> Result<(), SimError> {
+        pub(crate) fn register_built_ins(race: &mut impl RegisterFactor) -> Result<(), SimError> {
             $(race.register_factor::<$ty, _>($system)?;)+
             Ok(())
         }
