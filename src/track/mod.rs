@@ -26,6 +26,7 @@ pub use camber::CamberProfile;
 pub use egg::{egg_lap_length, egg_turnings};
 pub use fit::{SurveyFit, fit_rail};
 pub use grid::UniformGrid;
+pub use layout::oval_lap_length;
 pub use line::{Across, PROJECTION_MARGIN, Pose, RunningLine, TrackCoord};
 pub use rails::{RailKind, RailPoint, Rails};
 pub use section::{BACK_STRAIGHT, FIRST_BEND, HOME_STRAIGHT, SECOND_BEND, SECTION_NAMES, Section, SectionKind};
