@@ -332,18 +332,15 @@ impl RaceFigures {
     /// The real-race figures (module doc) from the summary, the events and
     /// the runners' series.
     fn real_race_figures(&mut self, folder: &RaceFolder, series: &[RunnerSeries]) {
-        let count = |r: &serde_json::Value, key: &str| r[key].as_u64().unwrap_or(0);
         let distance = folder.scenario.race.distance;
-        for r in folder.summary["runners"].as_array().into_iter().flatten() {
-            let fell = r["fell"].as_bool().unwrap_or(false);
-            self.fall |= fell;
-            self.fallen += usize::from(fell);
-            if fell || count(r, "bumps") + count(r, "checks") + count(r, "crowds") > 0 {
+        for r in &folder.summary.runners {
+            self.fall |= r.fell;
+            self.fallen += usize::from(r.fell);
+            if r.fell || r.bumps + r.checks + r.crowds > 0 {
                 self.interfered += 1;
             }
-            if !r["place"].is_null() {
-                let path = r["path_length_m"].as_f64().unwrap_or(f64::NAN);
-                self.path_excess.push(path / distance - 1.0);
+            if r.place.is_some() {
+                self.path_excess.push(r.path_length_m / distance - 1.0);
             }
         }
         self.incidents = folder.events.len();
@@ -375,8 +372,9 @@ impl RaceFigures {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::race_folder::{RaceRecord, Recorded, RunnerRecord};
-    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
+    use crate::race_folder::{RaceRecord, RaceSummary, Recorded, RunnerRecord};
+    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, RunningStyle, parse_str};
+    use crate::sim::RunnerResult;
     use crate::sim::components::{CongestionEvent, EventKind};
     use crate::sim::record::{RaceRow, RunnerRow};
     use glam::DVec2;
@@ -402,7 +400,7 @@ mod tests {
     /// at 0.1 rad/s, except where `row` says otherwise (box, t → speed,
     /// |yaw rate|, finished).
     fn folder(
-        summary: serde_json::Value,
+        summary: RaceSummary,
         events: Vec<CongestionEvent>,
         row: impl Fn(usize, f64) -> Option<(f64, f64, bool)>,
     ) -> RaceFolder {
@@ -459,17 +457,55 @@ mod tests {
         }
     }
 
-    fn summary_runner(b: usize, counts: [u64; 3], fell: bool, path: f64) -> serde_json::Value {
-        serde_json::json!({
-            "box": b, "place": if fell { None } else { Some(b) },
-            "bumps": counts[0], "checks": counts[1], "crowds": counts[2],
-            "fell": fell, "path_length_m": path,
-        })
+    fn summary_runner(b: usize, counts: [u32; 3], fell: bool, path: f64) -> RunnerResult {
+        RunnerResult {
+            box_number: b,
+            name: format!("runner {b}"),
+            place: (!fell).then_some(b),
+            finish_time_s: (!fell).then_some(30.0),
+            top_speed_mps: 19.5,
+            bumps: counts[0],
+            checks: counts[1],
+            crowds: counts[2],
+            fell,
+            path_length_m: path,
+            style: RunningStyle::Railer,
+            max_abs_yaw_rate: 0.4,
+            peak_jerk: f64::NAN,
+            peak_entry_jerk: f64::NAN,
+            by_section: Vec::new(),
+            jerk_by_section: Vec::new(),
+        }
+    }
+
+    /// A summary holding only `runners` (the rest as a default race's).
+    fn made_up_summary(runners: Vec<RunnerResult>) -> RaceSummary {
+        RaceSummary {
+            scenario: DEFAULT_SCENARIO_NAME.into(),
+            seed: 1,
+            dt: DT,
+            race_distance_m: 525.0,
+            ticks: TICKS,
+            time_s: TICKS as f64 * DT,
+            winner_time_s: Some(30.0),
+            complete: true,
+            error: None,
+            all_finished: false,
+            bumps: 0,
+            checks: 0,
+            crowds: 0,
+            falls: 0,
+            peak_jerk_mean: f64::NAN,
+            peak_entry_jerk_mean: f64::NAN,
+            sections: Vec::new(),
+            files: None,
+            runners,
+        }
     }
 
     #[test]
     fn real_race_figures_from_a_made_up_folder() {
-        let runners: Vec<serde_json::Value> = (1..=8)
+        let runners: Vec<RunnerResult> = (1..=8)
             .map(|b| match b {
                 1 | 4 => summary_runner(b, [1, 0, 0], false, 530.25),
                 2 => summary_runner(b, [0, 1, 0], false, 520.0),
@@ -485,7 +521,7 @@ mod tests {
             event(EventKind::Crowd, 1.0, 5, Some(6), HOME_STRAIGHT),
             event(EventKind::Crowd, 8.0, 5, Some(7), HOME_STRAIGHT),
         ];
-        let f = RaceFigures::from_folder(&folder(serde_json::json!({ "runners": runners }), events, |b, t| {
+        let f = RaceFigures::from_folder(&folder(made_up_summary(runners), events, |b, t| {
             let between = |a: f64, z: f64| t > a - 1e-9 && t < z - 1e-9;
             match b {
                 // Box 1 swerves at 0.8 rad/s from 2.0 s to 2.8 s after its

@@ -12,9 +12,9 @@
 
 use crate::error::SimError;
 use crate::output::{AtomicFile, OutputDir};
+use crate::race_summary::{RaceSummary, SectionSummary};
 use crate::scenario::{RunnerOverride, Scenario, resolve_runners};
 use crate::sim::{RaceOutcome, Recorder, TickSnapshot};
-use serde::Serialize;
 use std::io::Write;
 
 /// `runners.csv`: one row per runner per recorded tick.
@@ -276,62 +276,6 @@ pub fn run_files(
     Ok((race.outcome(), result))
 }
 
-/// `summary.json`.
-#[derive(Debug, Serialize)]
-pub struct Summary<'a> {
-    /// Scenario name.
-    pub scenario: &'a str,
-    /// Seed used.
-    pub seed: u64,
-    /// Time step, s.
-    pub dt: f64,
-    /// Race distance, m.
-    pub race_distance_m: f64,
-    /// Ticks simulated.
-    pub ticks: u64,
-    /// Race time simulated, s.
-    pub time_s: f64,
-    /// Winning time, s.
-    pub winner_time_s: Option<f64>,
-    /// False when a runtime fault stopped the race early.
-    pub complete: bool,
-    /// The fault, when incomplete.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub error: Option<String>,
-    /// Whether every runner finished.
-    pub all_finished: bool,
-    /// Bumps in the race.
-    pub bumps: u32,
-    /// Checks in the race.
-    pub checks: u32,
-    /// Crowding episodes in the race.
-    pub crowds: u32,
-    /// Falls in the race.
-    pub falls: u32,
-    /// Mean over the runners of their `peak_jerk`, m/s³.
-    pub peak_jerk_mean: f64,
-    /// Mean over the runners of their `peak_entry_jerk`, m/s³.
-    pub peak_entry_jerk_mean: f64,
-    /// Per section, in track order.
-    pub sections: Vec<SectionSummary>,
-    /// The SHA-256 (hex) of each file of the race as written
-    /// ([`RACE_DATA_FILES`]): a reader refuses a folder whose files do not
-    /// match (edited, or from another race).
-    pub files: std::collections::BTreeMap<&'static str, String>,
-    /// Per-runner results in box order.
-    pub runners: &'a [crate::sim::RunnerResult],
-}
-
-/// One section of a race's `summary.json`.
-#[derive(Debug, Serialize)]
-pub struct SectionSummary {
-    /// Section name.
-    pub section: &'static str,
-    /// Mean over the runners that entered it (finished or not) of each
-    /// one's peak |lateral jerk| there, m/s³; `null` when none did.
-    pub jerk_peak_mean: Option<f64>,
-}
-
 /// Writes `summary.json`.
 pub fn write_summary(
     out: &OutputDir,
@@ -339,8 +283,8 @@ pub fn write_summary(
     outcome: &RaceOutcome,
     error: Option<&SimError>,
 ) -> Result<(), SimError> {
-    let summary = Summary {
-        scenario: &scenario.name,
+    let summary = RaceSummary {
+        scenario: scenario.name.clone(),
         seed: scenario.simulation.seed,
         dt: scenario.simulation.dt,
         race_distance_m: scenario.race.distance,
@@ -358,14 +302,16 @@ pub fn write_summary(
         peak_entry_jerk_mean: outcome.mean_peak_entry_jerk(),
         sections: (outcome.sections.iter().enumerate())
             .map(|(i, &section)| SectionSummary {
-                section,
+                section: section.to_string(),
                 jerk_peak_mean: outcome.jerk_peak_mean(i),
             })
             .collect(),
-        files: (RACE_DATA_FILES.iter())
-            .filter_map(|&name| out.written_sha256(name).map(|h| (name, h)))
-            .collect(),
-        runners: &outcome.runners,
+        files: Some(
+            (RACE_DATA_FILES.iter())
+                .filter_map(|&name| out.written_sha256(name).map(|h| (name.to_string(), h)))
+                .collect(),
+        ),
+        runners: outcome.runners.clone(),
     };
     out.write_with(SUMMARY_FILE, |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;

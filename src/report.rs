@@ -9,8 +9,9 @@ use crate::error::{InputError, SimError};
 use crate::figures::RaceFigures;
 use crate::output::OutputDir;
 use crate::plots::PLOT_FILES;
-use crate::race_folder::RaceFolder;
+use crate::race_folder::{RaceFolder, RaceSummary};
 use crate::render::event_colour;
+use crate::sim::RunnerResult;
 use crate::sim::components::{CongestionEvent, EventKind};
 use crate::validation::{tolerance_text, validate};
 use base64::Engine;
@@ -60,18 +61,18 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
     let figures = RaceFigures::from_folder(&folder);
     let rows = validate(std::slice::from_ref(&figures));
     let mut h = String::new();
-    let name = escape(summary["scenario"].as_str().unwrap_or(""));
+    let name = escape(&summary.scenario);
     let _ = write!(
         h,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name} - race report</title>\
          <style>body{{font-family:sans-serif;margin:2em;max-width:1250px}}table{{border-collapse:collapse;margin:1em 0}}\
          td,th{{border:1px solid #999;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%;display:block;margin:1em 0}}\
          .fail{{color:#b00;font-weight:bold}}tr.fell td{{background:#eee;color:#555}}</style></head><body>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
-        summary["seed"],
-        summary["dt"],
-        summary["race_distance_m"],
-        summary["ticks"],
-        summary["winner_time_s"].as_f64().unwrap_or(f64::NAN)
+        summary.seed,
+        json(&summary.dt),
+        json(&summary.race_distance_m),
+        summary.ticks,
+        summary.winner_time_s.unwrap_or(f64::NAN)
     );
     if dir.join(VIDEO_FILE).is_file() {
         // Relative: the page and the video move together, and nothing is
@@ -135,44 +136,51 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
 }
 
 /// A number of `digits` decimals, or `-` where the summary has none (a
-/// fallen runner's finish time).
-fn cell(v: &serde_json::Value, digits: usize) -> String {
-    v.as_f64().map_or("-".into(), |x| format!("{x:.digits$}"))
+/// fallen runner's finish time, a figure older folders lack).
+fn cell(v: impl Into<Option<f64>>, digits: usize) -> String {
+    v.into()
+        .filter(|x| !x.is_nan())
+        .map_or("-".into(), |x| format!("{x:.digits$}"))
+}
+
+/// `v` as `summary.json` writes it (`525.0`, not `525`; a style's name).
+fn json(v: &impl serde::Serialize) -> String {
+    serde_json::to_string(v)
+        .unwrap_or_default()
+        .trim_matches('"')
+        .to_string()
 }
 
 /// The result table: runners by place (those without one, fallen or not
 /// finished, last), with style, time, top speed, path length, congestion
 /// counts and peak lateral jerks (`-` in a folder written before them); a
 /// fallen runner's row says so.
-fn result_table(h: &mut String, summary: &serde_json::Value) {
+fn result_table(h: &mut String, summary: &RaceSummary) {
     h.push_str(
         "<h2>Result</h2>\n<table><tr><th>place</th><th>box</th><th>style</th><th>time (s)</th>\
          <th>top speed (m/s)</th><th>path (m)</th><th>bumps</th><th>checks</th><th>crowds</th>\
          <th>peak jerk (m/s³)</th><th>first-bend entry jerk (m/s³)</th><th>fell</th></tr>\n",
     );
-    let mut runners: Vec<&serde_json::Value> = summary["runners"]
-        .as_array()
-        .map(|a| a.iter().collect())
-        .unwrap_or_default();
-    runners.sort_by_key(|r| r["place"].as_u64().unwrap_or(u64::MAX));
+    let mut runners: Vec<&RunnerResult> = summary.runners.iter().collect();
+    runners.sort_by_key(|r| r.place.unwrap_or(usize::MAX));
     for r in runners {
-        let fell = r["fell"].as_bool().unwrap_or(false);
+        let fell = r.fell;
         let _ = writeln!(
             h,
             "<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
              <td>{}</td><td>{}</td><td>{}</td></tr>",
             if fell { " class=\"fell\"" } else { "" },
-            r["place"].as_u64().map_or("-".into(), |p| p.to_string()),
-            r["box"],
-            escape(r["style"].as_str().unwrap_or("-")),
-            cell(&r["finish_time_s"], 3),
-            cell(&r["top_speed_mps"], 2),
-            cell(&r["path_length_m"], 1),
-            r["bumps"],
-            r["checks"],
-            r["crowds"],
-            cell(&r["peak_jerk"], 2),
-            cell(&r["peak_entry_jerk"], 2),
+            r.place.map_or("-".into(), |p| p.to_string()),
+            r.box_number,
+            escape(&json(&r.style)),
+            cell(r.finish_time_s, 3),
+            cell(r.top_speed_mps, 2),
+            cell(r.path_length_m, 1),
+            r.bumps,
+            r.checks,
+            r.crowds,
+            cell(r.peak_jerk, 2),
+            cell(r.peak_entry_jerk, 2),
             if fell { "fell" } else { "" }
         );
     }
@@ -192,12 +200,12 @@ fn severity_meaning(kind: EventKind) -> &'static str {
 /// The congestion events: the race's totals by kind, then one row per
 /// event in time order, its kind in the colour of its mark in the plot
 /// and replay, with its severity.
-fn events_table(h: &mut String, summary: &serde_json::Value, events: &[CongestionEvent]) {
+fn events_table(h: &mut String, summary: &RaceSummary, events: &[CongestionEvent]) {
     h.push_str("<h2>Congestion events</h2>\n");
     let _ = writeln!(
         h,
         "<p>Bumps {}, checks {}, crowds {}, falls {}.</p>",
-        summary["bumps"], summary["checks"], summary["crowds"], summary["falls"]
+        summary.bumps, summary.checks, summary.crowds, summary.falls
     );
     if events.is_empty() {
         h.push_str("<p>No congestion events.</p>\n");

@@ -415,10 +415,10 @@ fn lateral_jerk_is_recorded_and_its_peaks_reach_the_results() {
     let n = greyhound_sim::sim::jerk::stride_ticks(s.model.stride_frequency, s.simulation.dt, max_ticks);
     assert_eq!(n, 29);
     let half = 0.5 * n as f64 * s.simulation.dt;
-    let results = summary["runners"].as_array().unwrap();
+    let results = &summary.runners;
     let mut peaks = Vec::new();
     for (runner, result) in folder.runners.iter().zip(results) {
-        let finish = result["finish_time_s"].as_f64().unwrap();
+        let finish = result.finish_time_s.unwrap();
         let js: Vec<(f64, f64)> = runner.series(|r| (r.t, r.lateral_jerk.expect("the column is written")));
         assert!(js.iter().all(|(_, j)| j.is_finite()), "box {}", runner.box_number);
         // Zero until the runner has run a stride (it leaves its box after
@@ -429,10 +429,7 @@ fn lateral_jerk_is_recorded_and_its_peaks_reach_the_results() {
             .filter(|(t, _)| t - half < finish)
             .map(|(_, j)| j.abs())
             .fold(0.0, f64::max);
-        let (result_peak, entry) = (
-            result["peak_jerk"].as_f64().unwrap(),
-            result["peak_entry_jerk"].as_f64().unwrap(),
-        );
+        let (result_peak, entry) = (result.peak_jerk, result.peak_entry_jerk);
         // The file's six decimals.
         assert!(
             (peak - result_peak).abs() <= 1e-6,
@@ -450,17 +447,17 @@ fn lateral_jerk_is_recorded_and_its_peaks_reach_the_results() {
         peaks.push((result_peak, entry));
     }
     let mean = |f: fn(&(f64, f64)) -> f64| peaks.iter().map(f).sum::<f64>() / peaks.len() as f64;
-    assert!((summary["peak_jerk_mean"].as_f64().unwrap() - mean(|p| p.0)).abs() < 1e-9);
-    assert!((summary["peak_entry_jerk_mean"].as_f64().unwrap() - mean(|p| p.1)).abs() < 1e-9);
+    assert!((summary.peak_jerk_mean - mean(|p| p.0)).abs() < 1e-9);
+    assert!((summary.peak_entry_jerk_mean - mean(|p| p.1)).abs() < 1e-9);
     // The 525 m race enters every section; a section's mean of the
     // runners' peaks there is at most the largest peak.
-    let sections = summary["sections"].as_array().unwrap();
-    let names: Vec<&str> = sections.iter().map(|x| x["section"].as_str().unwrap()).collect();
+    let sections = &summary.sections;
+    let names: Vec<&str> = sections.iter().map(|x| x.section.as_str()).collect();
     assert_eq!(names, greyhound_sim::track::SECTION_NAMES);
     let largest = peaks.iter().map(|p| p.0).fold(0.0, f64::max);
     for x in sections {
-        let j = x["jerk_peak_mean"].as_f64().unwrap();
-        assert!(j > 0.0 && j <= largest, "{x}");
+        let j = x.jerk_peak_mean.unwrap();
+        assert!(j > 0.0 && j <= largest, "{x:?}");
     }
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -14,7 +14,8 @@
 //! `complete: false`, and [`Merged::missing`] says what is missing.
 
 use super::merge_check::{
-    Batch, batch_of, build_of, check_counts, check_events, check_results, check_sections, same_batch, same_build,
+    Batch, batch_of, check_counts, check_events, check_results, check_sections, read_batch_summary, same_batch,
+    same_build,
 };
 use super::rows::{EVENTS_FIELDS, Field, RESULTS_FIELDS, SECTIONS_FIELDS};
 use super::summary::{Accumulator, BatchSummary, Build};
@@ -39,7 +40,7 @@ pub struct Merged {
 
 /// One folder's files, checked.
 struct Folder {
-    summary: serde_json::Value,
+    summary: BatchSummary,
     /// The batch it says it belongs to.
     batch: Batch,
     /// The build that ran it.
@@ -131,11 +132,9 @@ fn stray(dir: &Path, name: &str, line: usize, seed: u64) -> SimError {
 }
 
 fn load(dir: &Path) -> Result<Folder, SimError> {
-    let summary_path = dir.join("summary.json").display().to_string();
-    let summary: serde_json::Value = serde_json::from_str(&read(dir, "summary.json")?)
-        .map_err(|e| InputError::file(format!("{summary_path}:{}:{}", e.line(), e.column()), e.to_string()))?;
+    let summary = read_batch_summary(dir, &read(dir, "summary.json")?)?;
     let batch = batch_of(dir, &summary)?;
-    let build = build_of(dir, &summary)?;
+    let build = summary.build.clone();
     let scenario = read(dir, SCENARIO_FILE)?;
     let parsed = parse_str(&scenario, &dir.join(SCENARIO_FILE).display().to_string())?;
     let runners = parsed.runners.count;
@@ -187,17 +186,10 @@ fn missing(dirs: &[&Path], folders: &[Folder]) -> Vec<String> {
     let mut why: Vec<String> = dirs
         .iter()
         .zip(folders)
-        .filter(|(_, f)| f.summary["complete"].as_bool() != Some(true))
+        .filter(|(_, f)| !f.summary.complete)
         .map(|(d, _)| format!("{} was stopped before its last race", d.display()))
         .collect();
-    let shard = |f: &Folder| {
-        let s = f.summary["shard"].as_array()?;
-        Some((
-            s.first()?.as_u64()?,
-            s.get(1)?.as_u64()?,
-            f.summary["first_seed"].as_u64()?,
-        ))
-    };
+    let shard = |f: &Folder| f.summary.shard.map(|(i, k)| (i, k, f.summary.first_seed));
     let shards: Vec<Option<(u64, u64, u64)>> = folders.iter().map(shard).collect();
     if let Some(Some((_, k, first))) = shards.first()
         && shards
@@ -297,11 +289,7 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
     // A stable sort: each race's events keep the order it logged them.
     let mut events: Vec<&(u64, String)> = folders.iter().flat_map(|f| &f.events).collect();
     events.sort_by_key(|e| e.0);
-    let runners = folders
-        .iter()
-        .map(|f| f.summary["boxes"].as_array().map_or(0, Vec::len))
-        .max()
-        .unwrap_or(0);
+    let runners = folders.iter().map(|f| f.summary.boxes.len()).max().unwrap_or(0);
     let missing = missing(dirs, &folders);
 
     let mut acc = Accumulator::new(runners, &names);
@@ -314,7 +302,7 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
     for (_, line) in &events {
         acc.add_events(line);
     }
-    let scenario_name = first.summary["scenario"].as_str().unwrap_or_default();
+    let scenario_name = first.summary.scenario.as_str();
     let seeds = super::Seeds {
         shard: None,
         ..first.batch.seeds

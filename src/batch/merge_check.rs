@@ -10,7 +10,7 @@
 //! stopped). Every refusal is an [`InputError`] (exit 2) naming the file,
 //! line:column and field, or both folders and the field.
 
-use super::{Build, Seeds};
+use super::{BatchSummary, Build, Seeds};
 use crate::error::{InputError, SimError};
 use crate::track::SECTION_NAMES;
 use std::path::Path;
@@ -28,48 +28,59 @@ pub(super) struct Batch {
     pub(super) complete: bool,
 }
 
-/// The batch recorded in the folder `dir`'s `summary.json`.
-pub(super) fn batch_of(dir: &Path, summary: &serde_json::Value) -> Result<Batch, SimError> {
+/// What the fields of a batch's `summary.json` that `merge` reads must be
+/// (the others are checked by their types).
+const SUMMARY_ALLOWED: [(&str, &str); 5] = [
+    ("first_seed", "a whole number >= 0"),
+    ("races_requested", "a whole number >= 0"),
+    ("complete", "true or false"),
+    ("shard", SHARD_ALLOWED),
+    (
+        "build",
+        "an object with the strings version, commit, target and target_features",
+    ),
+];
+
+const SHARD_ALLOWED: &str = "null or [I, K] with 1 <= I <= K <= races_requested";
+
+/// The folder `dir`'s `summary.json` (its `text`), typed: an error names
+/// the field (`shard`, `build.commit`, `boxes[2].win_share.lo`), what it
+/// is, and what a batch of this version writes there.
+pub(super) fn read_batch_summary(dir: &Path, text: &str) -> Result<BatchSummary, SimError> {
     let file = dir.join("summary.json").display().to_string();
-    let missing = |field: &str, allowed: &str| -> SimError {
+    Ok(crate::json_file::parse(
+        &file,
+        text,
+        "a batch of this version",
+        &SUMMARY_ALLOWED,
+    )?)
+}
+
+/// The batch recorded in the folder `dir`'s `summary`: its shard within
+/// the batch's races, and its seeds within 64 bits.
+pub(super) fn batch_of(dir: &Path, summary: &BatchSummary) -> Result<Batch, SimError> {
+    let file = dir.join("summary.json").display().to_string();
+    let refuse = |field: &str, value: String, allowed: &str| -> SimError {
         InputError::field(
             &file,
             field,
-            format!(
-                "is {}, not what a batch of this version writes",
-                summary.get(field).map_or("missing".into(), |v| v.to_string())
-            ),
+            format!("is {value}, not what a batch of this version writes"),
             allowed,
         )
         .into()
     };
-    let whole = |field: &str| {
-        summary[field]
-            .as_u64()
-            .ok_or_else(|| missing(field, "a whole number >= 0"))
-    };
-    let first = whole("first_seed")?;
-    let races = whole("races_requested")?;
-    let complete = summary["complete"]
-        .as_bool()
-        .ok_or_else(|| missing("complete", "true or false"))?;
-    // A missing key is not an unsharded batch (`null`): taken for one, the
-    // shard's seeds were blamed on results.csv.
-    let shard = match summary.get("shard") {
-        None => return Err(missing("shard", "null or [I, K] with 1 <= I <= K <= races_requested")),
-        Some(serde_json::Value::Null) => None,
-        Some(s) => {
-            let part = |i: usize| s.get(i).and_then(serde_json::Value::as_u64);
-            match (part(0), part(1)) {
-                (Some(i), Some(k)) if (1..=k).contains(&i) && k <= races => Some((i, k)),
-                _ => return Err(missing("shard", "null or [I, K] with 1 <= I <= K <= races_requested")),
-            }
-        }
-    };
-    super::check_seed_range(first, races).map_err(|_| missing("races_requested", "seeds that fit in 64 bits"))?;
+    let (first, races) = (summary.first_seed, summary.races_requested);
+    let shard = summary.shard;
+    if let Some((i, k)) = shard
+        && !((1..=k).contains(&i) && k <= races)
+    {
+        return Err(refuse("shard", format!("[{i}, {k}]"), SHARD_ALLOWED));
+    }
+    super::check_seed_range(first, races)
+        .map_err(|_| refuse("races_requested", races.to_string(), "seeds that fit in 64 bits"))?;
     Ok(Batch {
         seeds: Seeds { races, first, shard },
-        complete,
+        complete: summary.complete,
     })
 }
 
@@ -100,22 +111,6 @@ pub(super) fn same_batch(dirs: &[&Path], batches: &[Batch]) -> Result<(), SimErr
         }
     }
     Ok(())
-}
-
-/// The build recorded in the folder `dir`'s `summary.json` (`build`).
-pub(super) fn build_of(dir: &Path, summary: &serde_json::Value) -> Result<Build, SimError> {
-    serde_json::from_value(summary["build"].clone()).map_err(|e| {
-        InputError::field(
-            dir.join("summary.json").display().to_string(),
-            "build",
-            format!(
-                "is {} ({e}), not what a batch of this version writes",
-                summary.get("build").map_or("missing".into(), |v| v.to_string())
-            ),
-            "an object with the strings version, commit, target and target_features",
-        )
-        .into()
-    })
 }
 
 /// Every folder run by the same build as the first: the same version,

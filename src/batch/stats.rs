@@ -1,18 +1,21 @@
 //! Confidence intervals.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// z for a two-sided 95 % interval.
 pub const Z95: f64 = 1.959_963_984_540_054;
 
 /// An estimate with its 95 % confidence interval.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
-    /// Point estimate.
+    /// Point estimate (NaN, written `null`, where there is none).
+    #[serde(deserialize_with = "crate::json_number::nan_if_null")]
     pub value: f64,
     /// Lower end of the 95 % interval.
+    #[serde(deserialize_with = "crate::json_number::nan_if_null")]
     pub lo: f64,
     /// Upper end of the 95 % interval.
+    #[serde(deserialize_with = "crate::json_number::nan_if_null")]
     pub hi: f64,
 }
 

@@ -56,7 +56,7 @@ pub struct Accumulator {
 }
 
 /// Per box: win share and mean place.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BoxSummary {
     /// Box number.
     #[serde(rename = "box")]
@@ -68,7 +68,7 @@ pub struct BoxSummary {
 }
 
 /// Per section: events of each kind per race.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SectionSummary {
     /// Section name.
     pub section: String,
@@ -87,7 +87,7 @@ pub struct SectionSummary {
 }
 
 /// The share of one box's runners interfered with.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BoxShare {
     /// Box number.
     #[serde(rename = "box")]
@@ -97,7 +97,7 @@ pub struct BoxShare {
 }
 
 /// The share of one running style's runners interfered with.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StyleShare {
     /// `railer`, `middle` or `wide`.
     pub style: String,
@@ -108,7 +108,7 @@ pub struct StyleShare {
 }
 
 /// Runners interfered with: at least one bump, check or crowd, or a fall.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Interference {
     /// Share of all runners (Wilson 95 % interval).
     pub share: Estimate,
@@ -122,7 +122,7 @@ pub struct Interference {
 /// with its distribution-free 95 % interval between two order statistics
 /// (`null` ends where too few bumps bound it); from a histogram, within
 /// 0.05 % of the order statistics ([`Histogram`]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeveritySummary {
     /// Bumps in the batch (once per pair).
     pub bumps: u64,
@@ -173,7 +173,7 @@ impl Build {
 }
 
 /// The batch summary.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BatchSummary {
     /// Scenario name.
     pub scenario: String,
@@ -185,14 +185,16 @@ pub struct BatchSummary {
     pub races_requested: u64,
     /// First seed of the batch.
     pub first_seed: u64,
-    /// Shard `[i, k]`, if one.
+    /// Shard `[i, k]`, if one. Written `null` for none, and required: a
+    /// summary without the key is not taken for an unsharded batch.
+    #[serde(deserialize_with = "crate::json_number::present")]
     pub shard: Option<(u64, u64)>,
     /// False when stopped early (Ctrl-C); `races` says how many ran.
     pub complete: bool,
     /// Why a merge is not the whole batch (a shard not given, a shard
     /// stopped early); left out when there is nothing to say (every batch,
     /// and a complete merge).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub missing: Vec<String>,
     /// The program that ran the races (a merge: the shards' build).
     pub build: Build,

@@ -58,11 +58,11 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     // A race stopped early (a fault, a signal) replays to where it
     // stopped: the replay is of an incomplete race, and says so.
     let summary = greyhound_sim::race_folder::read_summary(&args.dir)?;
-    if summary["complete"] == false {
+    if !summary.complete {
         eprintln!(
             "note: {} says the race is incomplete ({}): the replay ends where it stopped",
             args.dir.join("summary.json").display(),
-            summary["error"].as_str().unwrap_or("no reason recorded")
+            summary.error.as_deref().unwrap_or("no reason recorded")
         );
     }
     plan.error.map_or(Ok(()), Err)

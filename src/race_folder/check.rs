@@ -9,7 +9,7 @@
 //!
 //! [`InputError`]: crate::error::InputError
 
-use super::{LureRecord, RaceRecord, Rows, RunnerRecord, read_summary};
+use super::{LureRecord, RaceRecord, RaceSummary, Rows, RunnerRecord, read_summary};
 use crate::error::{InputError, SimError};
 use crate::output::manifest::{Manifest, Written};
 use crate::race_files::SUMMARY_FILE;
@@ -115,14 +115,13 @@ fn check_race_row(rows: &Rows<RaceRecord>, r: &RaceRecord, dt: f64, count: usize
 /// `summary.json` records (`files`, its SHA-256) has that content, and
 /// `summary.json` itself is as the folder's manifest records it (where
 /// one lists it). Folders written before either record pass unchecked.
-fn check_contents(dir: &Path, summary: &serde_json::Value) -> Result<(), SimError> {
+fn check_contents(dir: &Path, summary: &RaceSummary) -> Result<(), SimError> {
     let differs = |name: &str, want: &str| {
         let path = dir.join(name);
         Written::of_file(&path).map_or(true, |w| w.sha256 != want)
     };
-    if let Some(files) = summary["files"].as_object() {
-        for (name, hash) in files {
-            let want = hash.as_str().unwrap_or_default();
+    if let Some(files) = &summary.files {
+        for (name, want) in files {
             if differs(name, want) {
                 return Err(InputError::file(
                     dir.join(name).display().to_string(),
@@ -146,29 +145,32 @@ fn check_contents(dir: &Path, summary: &serde_json::Value) -> Result<(), SimErro
     Ok(())
 }
 
-/// `summary.json`'s `ticks` and `complete`, checked against the scenario.
-fn summary_ticks(dir: &Path, scenario: &Scenario) -> Result<(u64, bool), SimError> {
-    let summary = read_summary(dir)?;
+/// `summary.json`'s `ticks`, checked against the scenario.
+fn summary_ticks(dir: &Path, scenario: &Scenario, summary: &RaceSummary) -> Result<u64, SimError> {
     let file = dir.join(SUMMARY_FILE).display().to_string();
     let bound = ((scenario.simulation.time_limit / scenario.simulation.dt).ceil() as u64).min(TICK_LIMIT);
-    let ticks = summary["ticks"].as_u64().filter(|t| *t <= bound).ok_or_else(|| {
-        InputError::field(
+    if summary.ticks > bound {
+        return Err(InputError::field(
             &file,
             "ticks",
-            format!("{} is not a tick count of this scenario", summary["ticks"]),
+            format!("{} is not a tick count of this scenario", summary.ticks),
             format!("0..={bound} (time_limit / dt)"),
         )
-    })?;
-    let complete = summary["complete"]
-        .as_bool()
-        .ok_or_else(|| InputError::field(&file, "complete", "missing or not true/false", "true or false"))?;
-    Ok((ticks, complete))
+        .into());
+    }
+    Ok(summary.ticks)
 }
 
 /// Checks the files of the race folder `dir` (its scenario already read)
 /// that a replay reads.
 pub fn check_replay(dir: &Path, scenario: &Scenario) -> Result<ReplayBounds, SimError> {
-    let (summary_ticks, complete) = summary_ticks(dir, scenario)?;
+    check_replay_with(dir, scenario, &read_summary(dir)?)
+}
+
+/// [`check_replay`] with the folder's `summary.json` already read.
+pub fn check_replay_with(dir: &Path, scenario: &Scenario, summary: &RaceSummary) -> Result<ReplayBounds, SimError> {
+    let summary_ticks = summary_ticks(dir, scenario, summary)?;
+    let complete = summary.complete;
     let every = u64::from(scenario.outputs.record_every.max(1));
     let expected_last = summary_ticks / every * every;
     let dt = scenario.simulation.dt;
@@ -258,7 +260,7 @@ pub fn check_replay(dir: &Path, scenario: &Scenario) -> Result<ReplayBounds, Sim
     }
     check_events(dir, count, bounds.last_tick)?;
     // Last, so a damaged value is named by its line and column first.
-    check_contents(dir, &read_summary(dir)?)?;
+    check_contents(dir, summary)?;
     Ok(bounds)
 }
 

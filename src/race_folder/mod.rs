@@ -14,12 +14,13 @@ mod check;
 mod csv;
 mod rows;
 
-pub use check::{ReplayBounds, check_replay};
+pub use check::{ReplayBounds, check_replay, check_replay_with};
 pub use csv::{Cells, Header, Row, Rows};
 pub use rows::{LureRecord, RaceRecord, Recorded, RunnerColumns, RunnerRecord};
 
 use crate::error::{InputError, SimError};
 use crate::race_files::{RUNNERS_FILE, SCENARIO_FILE, SUMMARY_FILE};
+pub use crate::race_summary::RaceSummary;
 use crate::scenario::{Scenario, load_file};
 use crate::sim::components::CongestionEvent;
 use std::path::{Path, PathBuf};
@@ -48,7 +49,7 @@ pub struct RaceFolder {
     /// Its resolved scenario (`scenario.toml`).
     pub scenario: Scenario,
     /// `summary.json`.
-    pub summary: serde_json::Value,
+    pub summary: RaceSummary,
     /// The factors of `runners.csv`, in summation order.
     pub factor_names: Vec<String>,
     /// Every runner's rows, one entry per box of the scenario, in box order.
@@ -67,8 +68,8 @@ impl RaceFolder {
     /// so no reader meets a damaged or mixed-up folder.
     pub fn read(dir: &Path) -> Result<Self, SimError> {
         let scenario = read_scenario(dir)?;
-        check_replay(dir, &scenario)?;
         let summary = read_summary(dir)?;
+        check_replay_with(dir, &scenario, &summary)?;
         let count = scenario.runners.count;
         let mut runners: Vec<RunnerRows> = (1..=count)
             .map(|box_number| RunnerRows {
@@ -102,16 +103,12 @@ impl RaceFolder {
 
     /// The winner's box from `summary.json` (place 1), if any finished.
     pub fn winner_box(&self) -> Option<usize> {
-        self.summary["runners"]
-            .as_array()
-            .and_then(|rs| rs.iter().find(|r| r["place"] == 1))
-            .and_then(|r| r["box"].as_u64())
-            .map(|b| b as usize)
+        self.summary.winner()
     }
 
     /// The winning time from `summary.json`, s (NaN when none finished).
     pub fn winner_time(&self) -> f64 {
-        self.summary["winner_time_s"].as_f64().unwrap_or(f64::NAN)
+        self.summary.winner_time_s.unwrap_or(f64::NAN)
     }
 }
 
@@ -136,18 +133,14 @@ pub fn read_scenario(dir: &Path) -> Result<Scenario, SimError> {
     Ok(load_file(&dir.join(SCENARIO_FILE))?)
 }
 
-/// The folder's `summary.json`.
-pub fn read_summary(dir: &Path) -> Result<serde_json::Value, SimError> {
+/// The folder's `summary.json`, typed; an error names the file, the
+/// field by its path (`runners[2].place`) and, for a wrong value, its line
+/// and column.
+pub fn read_summary(dir: &Path) -> Result<RaceSummary, SimError> {
     let path = dir.join(SUMMARY_FILE);
     let label = path.display().to_string();
     let text = crate::input_file::read_text(&path, &label, &format!("the race folder's {SUMMARY_FILE}"))?;
-    serde_json::from_str(&text).map_err(|e| {
-        InputError::file(
-            format!("{label}:{}:{}", e.line(), e.column()),
-            format!("not a summary written by greyhound-sim: {e}"),
-        )
-        .into()
-    })
+    Ok(crate::json_file::parse(&label, &text, "a race of this version", &[])?)
 }
 
 #[cfg(test)]

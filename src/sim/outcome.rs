@@ -8,10 +8,10 @@ use super::components::{
 use super::jerk::LateralJerk;
 use crate::scenario::RunningStyle;
 use bevy_ecs::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One runner's result.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunnerResult {
     /// Box number.
     #[serde(rename = "box")]
@@ -23,6 +23,7 @@ pub struct RunnerResult {
     /// Finish time, s; `None` if it did not finish.
     pub finish_time_s: Option<f64>,
     /// Highest speed, m/s.
+    #[serde(deserialize_with = "crate::json_number::nan_if_null")]
     pub top_speed_mps: f64,
     /// Bumps it took part in.
     pub bumps: u32,
@@ -34,16 +35,26 @@ pub struct RunnerResult {
     pub fell: bool,
     /// Length of the path it actually ran, m (to its finish; to where it
     /// stopped if it fell or the race ended first).
+    #[serde(deserialize_with = "crate::json_number::nan_if_null")]
     pub path_length_m: f64,
     /// Its running style.
     pub style: RunningStyle,
     /// Largest |yaw rate| before finishing, rad/s.
+    #[serde(deserialize_with = "crate::json_number::nan_if_null")]
     pub max_abs_yaw_rate: f64,
     /// Largest |lateral jerk| before finishing, m/s³ (`sim::jerk`).
+    #[serde(
+        default = "crate::json_number::nan",
+        deserialize_with = "crate::json_number::nan_if_null"
+    )]
     pub peak_jerk: f64,
     /// Largest |lateral jerk| in the first bend's entry window on its first
     /// pass (±25 m of where the bend's curvature reaches half its arc
     /// value), m/s³; 0 if it never got there.
+    #[serde(
+        default = "crate::json_number::nan",
+        deserialize_with = "crate::json_number::nan_if_null"
+    )]
     pub peak_entry_jerk: f64,
     /// Its events by section, in the track's section order (one entry per
     /// section).
