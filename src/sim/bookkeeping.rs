@@ -20,6 +20,7 @@ use super::components::{
 };
 use crate::track::SectionKind;
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryData;
 
 /// Clears the per-tick event lists and advances the clock.
 pub fn begin_tick(mut clock: ResMut<RaceClock>, mut logs: ResMut<RaceLogs>) {
@@ -74,28 +75,29 @@ pub fn sections_and_finishes(
     }
 }
 
+/// A running runner as the check detector reads it, and its congestion and hazard to write.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct CheckedRunner {
+    heat: &'static Heat,
+    box_number: &'static BoxNumber,
+    kinematics: &'static Kinematics,
+    race_progress: &'static RaceProgress,
+    forced: &'static Forced,
+    congestion: &'static mut Congestion,
+    fall_hazard: &'static mut FallHazard,
+}
+
 /// Detects checks: sustained speed drops forced on the runner (its braking
 /// for others and its contacts), and swerves forced faster than
 /// `check_swerve_rate`. A braking check on a bend at speed adds to the
 /// runner's fall hazard.
-#[allow(clippy::type_complexity)]
 pub fn detect_checks(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<
-        (
-            &Heat,
-            &BoxNumber,
-            &Kinematics,
-            &RaceProgress,
-            &Forced,
-            &mut Congestion,
-            &mut FallHazard,
-        ),
-        With<Running>,
-    >,
+    mut runners: Query<CheckedRunner, With<Running>>,
     mut checks: Local<Vec<(usize, CongestionEvent)>>,
 ) {
     let sections = track.track.sections();
@@ -104,7 +106,16 @@ pub fn detect_checks(
     let recovered = m.check_recovery_share * m.check_speed_drop;
     // One runner at a time, then sorted into heat and box order.
     checks.clear();
-    for (h, b, k, p, forced, mut cong, mut hazard) in &mut runners {
+    for CheckedRunnerItem {
+        heat: h,
+        box_number: b,
+        kinematics: k,
+        race_progress: p,
+        forced,
+        congestion: mut cong,
+        fall_hazard: mut hazard,
+    } in &mut runners
+    {
         let mut check = |severity: f64, cong: &mut Congestion| {
             cong.checks += 1;
             cong.by_section[p.section].checks += 1;

@@ -42,6 +42,7 @@ use super::integrate::{Moving, turn_toward};
 use crate::sim::body::half_spine;
 use crate::sim::tolerance::SPINES_CROSS;
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryData;
 use glam::DVec2;
 use parry2d::query::closest_points::closest_points_segment_segment_2d;
 use parry2d::shape::SegmentPointLocation;
@@ -112,25 +113,26 @@ fn spine_contact(offset: DVec2, ha: DVec2, hb: DVec2, half: f64) -> (f64, DVec2)
     }
 }
 
+/// A moving runner as the contact model reads it, and what it writes.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct ContactRunner {
+    heat: &'static Heat,
+    box_number: &'static BoxNumber,
+    character: &'static Character,
+    kinematics: &'static mut Kinematics,
+    landing: &'static mut Landing,
+    contact_change: &'static mut ContactChange,
+    forced: &'static mut Forced,
+}
+
 /// Finds the pairs in contact after the Euler step and resolves them.
-#[allow(clippy::type_complexity)]
 pub fn resolve_contacts(
     params: Res<RaceParams>,
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut touching: ResMut<Touching>,
-    mut runners: Query<
-        (
-            &Heat,
-            &BoxNumber,
-            &Character,
-            &mut Kinematics,
-            &mut Landing,
-            &mut ContactChange,
-            &mut Forced,
-        ),
-        Moving,
-    >,
+    mut runners: Query<ContactRunner, Moving>,
     mut scratch: Local<ContactScratch>,
 ) {
     let m = &params.model;
@@ -139,14 +141,22 @@ pub fn resolve_contacts(
         list.clear();
     }
     field.rebuild(
-        runners.iter().map(|(h, b, c, k, ..)| Body {
-            heat: h.0,
-            box_number: b.0,
-            position: k.position,
-            velocity: k.velocity,
-            direction: k.direction,
-            mass: c.0.mass,
-        }),
+        runners.iter().map(
+            |ContactRunnerReadOnlyItem {
+                 heat: h,
+                 box_number: b,
+                 character: c,
+                 kinematics: k,
+                 ..
+             }| Body {
+                heat: h.0,
+                box_number: b.0,
+                position: k.position,
+                velocity: k.velocity,
+                direction: k.direction,
+                mass: c.0.mass,
+            },
+        ),
         |f| (f.heat, f.box_number),
     );
     let prediction = 0.5 * m.body_width;
@@ -198,7 +208,16 @@ pub fn resolve_contacts(
         }
     }
     let line = track.track.line();
-    for (h, b, _, mut k, mut landing, mut change, mut forced) in &mut runners {
+    for ContactRunnerItem {
+        heat: h,
+        box_number: b,
+        character: _,
+        kinematics: mut k,
+        mut landing,
+        contact_change: mut change,
+        mut forced,
+    } in &mut runners
+    {
         let mine = pushes.iter().filter(|p| p.0 == (h.0, b.0));
         let (dv, dp) = mine.fold((DVec2::ZERO, DVec2::ZERO), |acc, p| (acc.0 + p.1, acc.1 + p.2));
         if dv == DVec2::ZERO && dp == DVec2::ZERO {
@@ -229,25 +248,29 @@ pub fn resolve_contacts(
     }
 }
 
+/// A runner as the bump log reads it, and its congestion and hazard to write.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct BumpingRunner {
+    heat: &'static Heat,
+    box_number: &'static BoxNumber,
+    kinematics: &'static Kinematics,
+    race_progress: &'static RaceProgress,
+    congestion: &'static mut Congestion,
+    fall_hazard: &'static mut FallHazard,
+}
+
 /// Logs a bump for each pair that first overlaps this tick (in heat and
 /// box order, at the lower box's place) and keeps each heat's pairs in
 /// contact (within half a body width) in its log; a bump counts for both
 /// runners and adds to their fall hazard.
-#[allow(clippy::type_complexity)]
 pub fn log_bumps(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     touching: Res<Touching>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<(
-        &Heat,
-        &BoxNumber,
-        &Kinematics,
-        &RaceProgress,
-        &mut Congestion,
-        &mut FallHazard,
-    )>,
+    mut runners: Query<BumpingRunner>,
     mut scratch: Local<BumpScratch>,
 ) {
     let sections = track.track.sections();
@@ -278,11 +301,12 @@ pub fn log_bumps(
         return;
     }
     places.clear();
-    places.extend(
-        runners
-            .iter()
-            .map(|(h, b, _, p, ..)| ((h.0, b.0), (p.distance, p.section))),
-    );
+    places.extend(runners.iter().map(|r| {
+        (
+            (r.heat.0, r.box_number.0),
+            (r.race_progress.distance, r.race_progress.section),
+        )
+    }));
     for &(heat, t) in bumped.iter() {
         let Some(&(_, (distance, section))) = places.iter().find(|x| x.0 == (heat, t.a)) else {
             continue;
@@ -300,7 +324,15 @@ pub fn log_bumps(
         });
     }
     let (scale, fall_speed) = (params.model.fall_bump_scale, params.model.fall_min_speed);
-    for (h, b, k, p, mut cong, mut hazard) in &mut runners {
+    for BumpingRunnerItem {
+        heat: h,
+        box_number: b,
+        kinematics: k,
+        race_progress: p,
+        congestion: mut cong,
+        fall_hazard: mut hazard,
+    } in &mut runners
+    {
         let mine = bumped
             .iter()
             .filter(|(heat, t)| *heat == h.0 && (t.a == b.0 || t.b == b.0));

@@ -23,6 +23,7 @@ use super::components::{
 };
 use super::field::ByHeat;
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryData;
 
 /// One runner as the crowding test sees it.
 #[derive(Debug, Clone, Copy)]
@@ -35,14 +36,24 @@ struct Lane {
     distance: f64,
 }
 
+/// A runner as crowding reads it, and its congestion record to write.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct CrowdingRunner {
+    heat: &'static Heat,
+    box_number: &'static BoxNumber,
+    race_progress: &'static RaceProgress,
+    running: Has<Running>,
+    congestion: &'static mut Congestion,
+}
+
 /// Finds the crowded runners and logs each new crowding episode.
-#[allow(clippy::type_complexity)]
 pub fn detect_crowding(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<(&Heat, &BoxNumber, &RaceProgress, Has<Running>, &mut Congestion), With<Runner>>,
+    mut runners: Query<CrowdingRunner, With<Runner>>,
     mut scratch: Local<CrowdScratch>,
 ) {
     let m = &params.model;
@@ -50,17 +61,31 @@ pub fn detect_crowding(
     let sections = track.track.sections();
     let CrowdScratch { field, crowds } = &mut *scratch;
     field.rebuild(
-        runners.iter().map(|(h, b, p, ..)| Lane {
-            heat: h.0,
-            box_number: b.0,
-            n: p.rail_offset,
-            distance: p.distance,
-        }),
+        runners.iter().map(
+            |CrowdingRunnerReadOnlyItem {
+                 heat: h,
+                 box_number: b,
+                 race_progress: p,
+                 ..
+             }| Lane {
+                heat: h.0,
+                box_number: b.0,
+                n: p.rail_offset,
+                distance: p.distance,
+            },
+        ),
         |l| (l.heat, l.box_number),
     );
     crowds.clear();
     let half = 0.5 * m.body_width;
-    for (h, b, p, running, mut cong) in &mut runners {
+    for CrowdingRunnerItem {
+        heat: h,
+        box_number: b,
+        race_progress: p,
+        running,
+        congestion: mut cong,
+    } in &mut runners
+    {
         if !running || p.finish_time.is_some() {
             continue;
         }

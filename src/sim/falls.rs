@@ -24,37 +24,49 @@ use super::components::{
 };
 use super::factor::FactorRegistry;
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryData;
 use rand::RngExt;
 
 /// Random stream of the per-runner fall draws; box `k` uses word position
 /// `k·2^32` of it.
 pub const FALL_STREAM: u64 = 3;
 
+/// A running runner as the fall draw reads it, and what a fall writes.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct FallingRunner {
+    entity: Entity,
+    heat: &'static Heat,
+    box_number: &'static BoxNumber,
+    kinematics: &'static Kinematics,
+    race_progress: &'static RaceProgress,
+    fall_hazard: &'static mut FallHazard,
+    rng: &'static mut FallRng,
+    congestion: &'static mut Congestion,
+}
+
 /// Draws the falls of this tick and resets every hazard.
-#[allow(clippy::type_complexity)]
 pub fn falls(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     mut commands: Commands,
     mut logs: ResMut<RaceLogs>,
-    mut runners: Query<
-        (
-            Entity,
-            &Heat,
-            &BoxNumber,
-            &Kinematics,
-            &RaceProgress,
-            &mut FallHazard,
-            &mut FallRng,
-            &mut Congestion,
-        ),
-        With<Running>,
-    >,
+    mut runners: Query<FallingRunner, With<Running>>,
     mut fallen: Local<Vec<(usize, CongestionEvent)>>,
 ) {
     let sections = track.track.sections();
     fallen.clear();
-    for (entity, h, b, k, p, mut hazard, mut rng, mut cong) in &mut runners {
+    for FallingRunnerItem {
+        entity,
+        heat: h,
+        box_number: b,
+        kinematics: k,
+        race_progress: p,
+        fall_hazard: mut hazard,
+        mut rng,
+        congestion: mut cong,
+    } in &mut runners
+    {
         if hazard.survive >= 1.0 {
             continue;
         }

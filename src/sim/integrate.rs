@@ -45,6 +45,7 @@ use super::factors::{AvoidanceFactor, CamberFactor, G, RailAvoidanceFactor, Surf
 use super::tolerance::{DIRECTION_MIN_SPEED, TIME_EPSILON};
 use crate::angle::{signed_angle, turn};
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryData;
 use bevy_ecs::schedule::SystemSet;
 use glam::DVec2;
 
@@ -143,29 +144,45 @@ pub fn start_runners(
     }
 }
 
+/// A running runner as the limits read it (its sum of factors, the reflex factors), and what they write.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct LimitedRunner {
+    heat: &'static Heat,
+    character: &'static Character,
+    velocity_sum: &'static VelocitySum,
+    senses: &'static Senses,
+    reflexes: (
+        &'static AvoidanceFactor,
+        &'static RailAvoidanceFactor,
+        &'static CamberFactor,
+        &'static SurfaceFactor,
+    ),
+    kinematics: &'static mut Kinematics,
+    tick_start: &'static mut TickStart,
+    limits_change: &'static mut LimitsChange,
+}
+
 /// Limits the summed velocity: the heading turns toward it by at most the
 /// hard turn limit, the speed is clamped to the runner's range.
-#[allow(clippy::type_complexity)]
 pub fn apply_limits(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     mut fault: ResMut<RuntimeFault>,
-    mut runners: Query<
-        (
-            &Heat,
-            &Character,
-            &VelocitySum,
-            &Senses,
-            (&AvoidanceFactor, &RailAvoidanceFactor, &CamberFactor, &SurfaceFactor),
-            &mut Kinematics,
-            &mut TickStart,
-            &mut LimitsChange,
-        ),
-        With<Running>,
-    >,
+    mut runners: Query<LimitedRunner, With<Running>>,
 ) {
     let m = &params.model;
-    for (heat, Character(c), sum, senses, reflexes, mut k, mut start, mut change) in &mut runners {
+    for LimitedRunnerItem {
+        heat,
+        character: Character(c),
+        velocity_sum: sum,
+        senses,
+        reflexes,
+        kinematics: mut k,
+        tick_start: mut start,
+        limits_change: mut change,
+    } in &mut runners
+    {
         let wanted = sum.0;
         if !wanted.is_finite() {
             fault.report(clock.tick, heat.0, c.box_number, format!("velocity sum {wanted}"));
@@ -286,17 +303,34 @@ pub fn euler_step(
     }
 }
 
+/// A moving runner as the solid rails read it, and what they write.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct RailedRunner {
+    character: &'static Character,
+    tick_start: &'static TickStart,
+    kinematics: &'static mut Kinematics,
+    landing: &'static mut Landing,
+    rails_change: &'static mut RailsChange,
+}
+
 /// The inside rail and the fence are solid: a body past either is put back
 /// against it and loses its velocity into it.
-#[allow(clippy::type_complexity)]
 pub fn solid_rails(
     clock: Res<RaceClock>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut runners: Query<(&Character, &TickStart, &mut Kinematics, &mut Landing, &mut RailsChange), Moving>,
+    mut runners: Query<RailedRunner, Moving>,
 ) {
     let line = track.track.line();
     let width = track.track.width();
-    for (Character(c), start, mut k, mut landing, mut change) in &mut runners {
+    for RailedRunnerItem {
+        character: Character(c),
+        tick_start: start,
+        kinematics: mut k,
+        mut landing,
+        rails_change: mut change,
+    } in &mut runners
+    {
         let (lo, hi) = (c.body_radius, width - c.body_radius);
         let n = landing.coord.n;
         if (lo..=hi).contains(&n) {

@@ -53,26 +53,36 @@ use super::components::{
 use super::factors::G;
 use super::field::{ByHeat, heat_slot};
 use crate::angle::signed_angle;
-use crate::scenario::{ModelSpec, RunningStyle};
+use crate::scenario::{ModelSpec, RunnerCharacter, RunningStyle};
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryData;
 use glam::{DVec2, DVec3};
 
 use crate::track::TrackCoord;
 
-/// Writes [`Senses`] for every runner.
-#[allow(clippy::type_complexity)]
+/// A runner as the sense set reads it, and its [`Senses`] to write.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct SensingRunner {
+    heat: &'static Heat,
+    kinematics: &'static Kinematics,
+    character: &'static Character,
+    progress: &'static RaceProgress,
+    senses: &'static mut Senses,
+}
+
+/// Writes [`Senses`] for every runner: the ground under it, its sight
+/// point, and the others as it perceives them.
 pub fn sense(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
     lures: Query<(&Heat, &LureState), With<Lure>>,
-    mut runners: Query<(&Heat, &Kinematics, &Character, &RaceProgress, &mut Senses), With<Runner>>,
+    mut runners: Query<SensingRunner, With<Runner>>,
     mut scratch: Local<SenseScratch>,
 ) {
     let m = &params.model;
     let geometry = *track;
-    let track = &geometry.track;
-    let layout = &geometry.layout;
     let SenseScratch {
         history,
         filled,
@@ -89,121 +99,164 @@ pub fn sense(
     }
     let now = clock.tick as usize % history.len();
     history[now].rebuild(
-        runners.iter().map(|(h, k, c, _, _)| FieldEntry {
-            heat: h.0,
-            box_number: c.0.box_number,
-            position: k.position,
-            velocity: k.velocity,
-            direction: k.direction,
+        runners.iter().map(|r| FieldEntry {
+            heat: r.heat.0,
+            box_number: r.character.0.box_number,
+            position: r.kinematics.position,
+            velocity: r.kinematics.velocity,
+            direction: r.kinematics.direction,
         }),
         |f| (f.heat, f.box_number),
     );
     *filled = (*filled + 1).min(history.len());
     let seen = &history[(now + history.len() - (*filled - 1)) % history.len()];
-    let half_view_cos = (0.5 * m.field_of_view).to_radians().cos();
-    for (heat, k, Character(c), progress, senses) in &mut runners {
+    // What the runner saw of the others `delay` ago, carried forward
+    // at the velocity it saw them at: an estimate that misses whatever
+    // they did since (braking, swerving, being bumped).
+    let view = View {
+        lag: delay.min(*filled - 1) as f64 * clock.dt,
+        radius_squared: m.avoidance_radius * m.avoidance_radius,
+        half_view_cos: (0.5 * m.field_of_view).to_radians().cos(),
+    };
+    for r in &mut runners {
         // One change mark for the whole write.
-        let senses = senses.into_inner();
+        let senses = r.senses.into_inner();
         // A heat without its lure (a user removed it) senses nothing.
-        let Some(lure) = lure_of.get(heat.0).copied().flatten() else {
+        let Some(lure) = lure_of.get(r.heat.0).copied().flatten() else {
             continue;
         };
-        let coord = TrackCoord {
-            s: progress.s,
-            n: progress.rail_offset,
-        };
-        match track.surface().locate(k.position, coord) {
-            Some(hit) => {
-                senses.surface_normal = hit.normal;
-                senses.bank_angle = hit.bank_angle;
-                senses.surface_triangle = Some(hit.triangle);
-            }
-            None => {
-                senses.surface_normal = DVec3::Z;
-                senses.bank_angle = 0.0;
-                senses.surface_triangle = None;
-            }
-        }
-        let condition = track.condition_at(progress.s);
-        senses.hardness = condition.hardness;
-        senses.friction = condition.friction;
-        senses.outward = -progress.track_direction.perp();
+        let (k, c, progress) = (r.kinematics, &r.character.0, r.progress);
+        sense_ground(senses, geometry, k, progress);
         senses.lure_distance = k.position.distance(lure.position);
         senses.lure_gap = lure.distance - progress.distance;
+        sense_sight_point(senses, geometry, m, k, c, progress);
+        sense_neighbours(senses, seen.heat(r.heat.0), &view, k, c.box_number);
+    }
+}
 
-        let look = (k.speed * m.sight_time).clamp(m.sight_min, m.sight_max);
-        let look = if senses.lure_gap > 1.0 {
-            look.min(senses.lure_gap)
-        } else {
-            look
-        };
-        let rail_line = preferred_line(layout.lure_offset, c.body_radius, c.style, m);
-        senses.preferred_line = rail_line;
-        // A runner takes its line as it sees the bend ahead: the more of
-        // its grip the curvature at its sight point will ask at its speed,
-        // `w = v²·κ_n / (μ·g)` (capped at 1), the more it moves toward its
-        // preferred line, from `lane_change_straight` (nothing ahead) to
-        // `lane_change`; a clothoid shows the bend gradually, a step all at
-        // once. In the start phase the bend that matters is the first bend:
-        // boxes that stand on the previous bend's exit do not make the field
-        // cross to lines for it.
-        let first_bend_in_sight = progress.distance + look >= layout.start_run;
-        let ahead = track.line().across(progress.s + look);
-        let kappa = if first_bend_in_sight {
-            ahead.curvature(progress.rail_offset)
-        } else {
-            0.0
-        };
-        let demand = (k.speed * k.speed * kappa.abs() / (m.grip * G)).min(1.0);
-        senses.bend_demand = demand;
-        senses.bend_speed = bend_speed(kappa, k.lateral_accel, look, m);
-        let lane_change = m.lane_change_straight + (m.lane_change - m.lane_change_straight) * demand;
-        senses.line_reach = lane_change * look;
-        // The lure's bearing (module docs): v2 is the direction to where
-        // the runner sees the lure, so on the straight it closes on its
-        // line as the sight line to the lure does; the bend, as it asks
-        // for grip, makes it take the line at its look-ahead.
-        let to_lure = if senses.lure_gap > look {
-            look / senses.lure_gap
-        } else {
-            1.0
-        };
-        let bearing = demand + (1.0 - demand) * to_lure;
-        let lane = ((rail_line - progress.rail_offset) * bearing).clamp(-senses.line_reach, senses.line_reach);
-        let sight = ahead.to_world(progress.rail_offset + lane);
-        senses.sight_point = sight;
-        let to_sight = sight - k.position;
-        senses.sight_heading = k.heading + signed_angle(k.direction, to_sight);
-        senses.sight_direction = to_sight.normalize_or(k.direction);
+/// The surface under the runner (triangle, normal, bank), its zone's
+/// hardness and friction, and the track's outward normal there.
+fn sense_ground(senses: &mut Senses, geometry: &TrackGeometry, k: &Kinematics, progress: &RaceProgress) {
+    let track = &geometry.track;
+    let coord = TrackCoord {
+        s: progress.s,
+        n: progress.rail_offset,
+    };
+    match track.surface().locate(k.position, coord) {
+        Some(hit) => {
+            senses.surface_normal = hit.normal;
+            senses.bank_angle = hit.bank_angle;
+            senses.surface_triangle = Some(hit.triangle);
+        }
+        None => {
+            senses.surface_normal = DVec3::Z;
+            senses.bank_angle = 0.0;
+            senses.surface_triangle = None;
+        }
+    }
+    let condition = track.condition_at(progress.s);
+    senses.hardness = condition.hardness;
+    senses.friction = condition.friction;
+    senses.outward = -progress.track_direction.perp();
+}
 
-        senses.neighbours.clear();
-        // What the runner saw of the others `delay` ago, carried forward
-        // at the velocity it saw them at: an estimate that misses whatever
-        // they did since (braking, swerving, being bumped).
-        let lag = delay.min(*filled - 1) as f64 * clock.dt;
-        let r2 = m.avoidance_radius * m.avoidance_radius;
-        for f in seen.heat(heat.0) {
-            let offset = f.position + f.velocity * lag - k.position;
-            let d2 = offset.length_squared();
-            if f.box_number == c.box_number || d2 > r2 {
-                continue;
-            }
-            // In view: within half the field of view of its heading,
-            // `ahead ≥ cos(fov/2)·|offset|`, compared in squares.
-            let ahead = offset.dot(k.direction);
-            let in_view = if half_view_cos >= 0.0 {
-                ahead >= 0.0 && ahead * ahead >= half_view_cos * half_view_cos * d2
-            } else {
-                ahead >= 0.0 || ahead * ahead <= half_view_cos * half_view_cos * d2
-            };
-            if in_view {
-                senses.neighbours.push(Neighbour {
-                    box_number: f.box_number,
-                    offset,
-                    velocity: f.velocity,
-                    direction: f.direction,
-                });
-            }
+/// The sight point (module docs) and what the runner makes of the bend it
+/// shows: its preferred line, the bend demand and the speed for it, the
+/// lateral reach toward its line, the sight heading and direction. Needs
+/// `senses.lure_gap`.
+fn sense_sight_point(
+    senses: &mut Senses,
+    geometry: &TrackGeometry,
+    m: &ModelSpec,
+    k: &Kinematics,
+    c: &RunnerCharacter,
+    progress: &RaceProgress,
+) {
+    let layout = &geometry.layout;
+    let look = (k.speed * m.sight_time).clamp(m.sight_min, m.sight_max);
+    let look = if senses.lure_gap > 1.0 {
+        look.min(senses.lure_gap)
+    } else {
+        look
+    };
+    let rail_line = preferred_line(layout.lure_offset, c.body_radius, c.style, m);
+    senses.preferred_line = rail_line;
+    // A runner takes its line as it sees the bend ahead: the more of
+    // its grip the curvature at its sight point will ask at its speed,
+    // `w = v²·κ_n / (μ·g)` (capped at 1), the more it moves toward its
+    // preferred line, from `lane_change_straight` (nothing ahead) to
+    // `lane_change`; a clothoid shows the bend gradually, a step all at
+    // once. In the start phase the bend that matters is the first bend:
+    // boxes that stand on the previous bend's exit do not make the field
+    // cross to lines for it.
+    let first_bend_in_sight = progress.distance + look >= layout.start_run;
+    let ahead = geometry.track.line().across(progress.s + look);
+    let kappa = if first_bend_in_sight {
+        ahead.curvature(progress.rail_offset)
+    } else {
+        0.0
+    };
+    let demand = (k.speed * k.speed * kappa.abs() / (m.grip * G)).min(1.0);
+    senses.bend_demand = demand;
+    senses.bend_speed = bend_speed(kappa, k.lateral_accel, look, m);
+    let lane_change = m.lane_change_straight + (m.lane_change - m.lane_change_straight) * demand;
+    senses.line_reach = lane_change * look;
+    // The lure's bearing (module docs): v2 is the direction to where
+    // the runner sees the lure, so on the straight it closes on its
+    // line as the sight line to the lure does; the bend, as it asks
+    // for grip, makes it take the line at its look-ahead.
+    let to_lure = if senses.lure_gap > look {
+        look / senses.lure_gap
+    } else {
+        1.0
+    };
+    let bearing = demand + (1.0 - demand) * to_lure;
+    let lane = ((rail_line - progress.rail_offset) * bearing).clamp(-senses.line_reach, senses.line_reach);
+    let sight = ahead.to_world(progress.rail_offset + lane);
+    senses.sight_point = sight;
+    let to_sight = sight - k.position;
+    senses.sight_heading = k.heading + signed_angle(k.direction, to_sight);
+    senses.sight_direction = to_sight.normalize_or(k.direction);
+}
+
+/// How a runner perceives the others this tick: the delay it sees them
+/// with, how far it looks, and its field of view.
+struct View {
+    /// The perception delay in effect, s (less at the start, before the
+    /// ring holds that much).
+    lag: f64,
+    /// The avoidance radius squared, m².
+    radius_squared: f64,
+    /// cos of half the field of view (negative beyond 180°).
+    half_view_cos: f64,
+}
+
+/// The others of the runner's heat (`field`, as seen `view.lag` ago) within
+/// its avoidance radius and field of view, carried forward over the delay.
+fn sense_neighbours(senses: &mut Senses, field: &[FieldEntry], view: &View, k: &Kinematics, own_box: usize) {
+    senses.neighbours.clear();
+    let cos2 = view.half_view_cos * view.half_view_cos;
+    for f in field {
+        let offset = f.position + f.velocity * view.lag - k.position;
+        let d2 = offset.length_squared();
+        if f.box_number == own_box || d2 > view.radius_squared {
+            continue;
+        }
+        // In view: within half the field of view of its heading,
+        // `ahead ≥ cos(fov/2)·|offset|`, compared in squares.
+        let ahead = offset.dot(k.direction);
+        let in_view = if view.half_view_cos >= 0.0 {
+            ahead >= 0.0 && ahead * ahead >= cos2 * d2
+        } else {
+            ahead >= 0.0 || ahead * ahead <= cos2 * d2
+        };
+        if in_view {
+            senses.neighbours.push(Neighbour {
+                box_number: f.box_number,
+                offset,
+                velocity: f.velocity,
+                direction: f.direction,
+            });
         }
     }
 }

@@ -24,6 +24,7 @@ use crate::sim::components::{Kinematics, RaceClock, RaceParams, RaceProgress, Ru
 use crate::sim::factor::velocity_factor;
 use crate::sim::tolerance::RAIL_DISTANCE2_MIN;
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryData;
 use glam::DVec2;
 
 velocity_factor!(
@@ -45,27 +46,34 @@ pub struct RailNeighbourhood {
     points: Vec<DVec2>,
 }
 
+/// A runner as v6 reads it, its cached rail points and its factor.
+#[derive(QueryData)]
+#[query_data(mutable)]
+pub struct RailAvoidingRunner {
+    kinematics: &'static Kinematics,
+    race_progress: &'static RaceProgress,
+    neighbourhood: &'static mut RailNeighbourhood,
+    factor: &'static mut RailAvoidanceFactor,
+}
+
 /// Writes [`RailAvoidanceFactor`] for every runner.
-#[allow(clippy::type_complexity)]
 pub fn rail_avoidance(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
     track: Single<&TrackGeometry, With<TrackEntity>>,
-    mut runners: Query<
-        (
-            &Kinematics,
-            &RaceProgress,
-            &mut RailNeighbourhood,
-            &mut RailAvoidanceFactor,
-        ),
-        With<Running>,
-    >,
+    mut runners: Query<RailAvoidingRunner, With<Running>>,
 ) {
     let m = &params.model;
     let rails = track.track.rails();
     let width = track.track.width();
     let r2 = m.rail_radius * m.rail_radius;
-    for (k, progress, mut near, mut f) in &mut runners {
+    for RailAvoidingRunnerItem {
+        kinematics: k,
+        race_progress: progress,
+        neighbourhood: mut near,
+        factor: mut f,
+    } in &mut runners
+    {
         // The rail and fence are the curves n = 0 and n = width, so a runner
         // farther than the radius from both has no rail point in range
         // (a small allowance covers the sampling between points).
