@@ -189,23 +189,47 @@ fn pooled_ratio(parts: &[(f64, f64)]) -> (f64, (f64, f64)) {
 /// The validation rows for the races `races` (each race's figures): the
 /// paper's figures first, then the real-race figures of `REAL-RACES.md`.
 pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
-    let per = |f: fn(&RaceFigures) -> f64| races.iter().map(f).collect::<Vec<f64>>();
-    let parts = |f: fn(&RaceFigures) -> (usize, usize)| {
-        races
-            .iter()
-            .map(|r| {
-                let (y, x) = f(r);
-                (y as f64, x as f64)
-            })
-            .collect::<Vec<_>>()
-    };
-    let fig = |figure, unit, published, source, tolerance| Figure {
+    let mut rows = paper_rows(races);
+    rows.extend(real_race_rows(races));
+    rows
+}
+
+/// One figure of every race.
+fn per(races: &[RaceFigures], f: fn(&RaceFigures) -> f64) -> Vec<f64> {
+    races.iter().map(f).collect()
+}
+
+/// A (numerator, denominator) count of every race, as reals.
+fn parts(races: &[RaceFigures], f: fn(&RaceFigures) -> (usize, usize)) -> Vec<(f64, f64)> {
+    races
+        .iter()
+        .map(|r| {
+            let (y, x) = f(r);
+            (y as f64, x as f64)
+        })
+        .collect()
+}
+
+/// A figure: what it is, its unit, the published value and source, and the
+/// range accepted.
+fn fig(
+    figure: &'static str,
+    unit: &'static str,
+    published: &'static str,
+    source: &'static str,
+    tolerance: (f64, f64),
+) -> Figure {
+    Figure {
         figure,
         unit,
         published,
         source,
         tolerance,
-    };
+    }
+}
+
+/// The rows of the seed paper's figures (sections 4.1-4.3).
+fn paper_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
     vec![
         fig(
             "top speed (field mean)",
@@ -214,9 +238,9 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.1.2",
             (19.0, 20.0),
         )
-        .mean_of(per(|r| mean(&r.top_speed))),
+        .mean_of(per(races, |r| mean(&r.top_speed))),
         fig("time to 95 % of top speed", "s", "~5", "seed paper 4.1.2", (3.0, 5.5))
-            .mean_of(per(|r| mean(&r.time_to_95))),
+            .mean_of(per(races, |r| mean(&r.time_to_95))),
         // The field's median runner, as the contact-model issue defines the
         // figure: one runner checked at the start does not make it.
         fig(
@@ -226,7 +250,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper, abstract (minimum average, first 5 s)",
             (3.9, 5.0),
         )
-        .mean_of(per(|r| crate::figures::median(&r.accel_5s))),
+        .mean_of(per(races, |r| crate::figures::median(&r.accel_5s))),
         fig(
             "loss of speed after top speed",
             "m/s^2",
@@ -236,7 +260,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
         )
         // A runner that fell before a second past its top speed has no
         // slope (NaN): the mean is over the others.
-        .mean_of(per(|r| {
+        .mean_of(per(races, |r| {
             let finite: Vec<f64> = r.decel.iter().copied().filter(|x| x.is_finite()).collect();
             mean(&finite)
         })),
@@ -247,7 +271,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.1.3",
             (0.32, 0.42),
         )
-        .mean_of(per(|r| r.bend_yaw[0])),
+        .mean_of(per(races, |r| r.bend_yaw[0])),
         fig(
             "yaw rate mid second bend",
             "rad/s",
@@ -255,8 +279,8 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.1.3",
             (0.32, 0.42),
         )
-        .mean_of(per(|r| r.bend_yaw[1])),
-        fig("early yaw spike", "rad/s", "~0.4", "seed paper 4.1.3", (0.3, 0.6)).mean_of(per(|r| r.early_spike)),
+        .mean_of(per(races, |r| r.bend_yaw[1])),
+        fig("early yaw spike", "rad/s", "~0.4", "seed paper 4.1.3", (0.3, 0.6)).mean_of(per(races, |r| r.early_spike)),
         fig(
             "early yaw spike time (over the run from the boxes)",
             "s",
@@ -264,7 +288,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.1.3",
             (1.5, 3.4),
         )
-        .mean_of(per(|r| r.early_spike_time)),
+        .mean_of(per(races, |r| r.early_spike_time)),
         fig(
             "centroid distance at the finish minus at 3 s",
             "m",
@@ -272,7 +296,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.3.1",
             (0.0, f64::INFINITY),
         )
-        .mean_of(per(|r| r.centroid_at_win - r.centroid_3s)),
+        .mean_of(per(races, |r| r.centroid_at_win - r.centroid_3s)),
         fig(
             "r(lure speed, separation) after 3 s",
             "",
@@ -280,7 +304,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.3.3",
             (-1.0, 0.0),
         )
-        .mean_of(per(|r| r.lure_speed_separation_r)),
+        .mean_of(per(races, |r| r.lure_speed_separation_r)),
         fig(
             "r(separation, mean distance from lure) after 2 s",
             "",
@@ -288,7 +312,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.3.6",
             (0.0, 1.0),
         )
-        .mean_of(per(|r| r.separation_mean_distance_r)),
+        .mean_of(per(races, |r| r.separation_mean_distance_r)),
         fig(
             "min(mean distance from lure - separation) after 2 s",
             "m",
@@ -296,7 +320,14 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.3.6",
             (0.0, f64::INFINITY),
         )
-        .mean_of(per(|r| r.lure_margin_min)),
+        .mean_of(per(races, |r| r.lure_margin_min)),
+    ]
+}
+
+/// The rows of the real races' figures (`REAL-RACES.md`: stewards' reports,
+/// race records, tracking).
+fn real_race_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    vec![
         fig(
             "runners interfered with (bump, check, crowd or fall)",
             "share of runners",
@@ -304,7 +335,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             QRIC,
             (0.35, 0.60),
         )
-        .pooled(parts(|r| (r.interfered, r.runners)), true),
+        .pooled(parts(races, |r| (r.interfered, r.runners)), true),
         fig(
             "incidents in the first bend",
             "share of incidents",
@@ -312,7 +343,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             QRIC,
             (0.45, 0.75),
         )
-        .pooled(parts(|r| (r.incidents_first_bend, r.incidents)), true),
+        .pooled(parts(races, |r| (r.incidents_first_bend, r.incidents)), true),
         fig(
             "incidents in the home straight (start, run to the first bend, run home)",
             "share of incidents",
@@ -320,7 +351,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             QRIC,
             (0.15, 0.40),
         )
-        .pooled(parts(|r| (r.incidents_home_straight, r.incidents)), true),
+        .pooled(parts(races, |r| (r.incidents_home_straight, r.incidents)), true),
         fig(
             "races with a fall",
             "share of races",
@@ -328,7 +359,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "Australian Racing Greyhound, \"Falls And Interference - A Year On\" (2012)",
             (0.02, 0.10),
         )
-        .pooled(parts(|r| (usize::from(r.fall), 1)), true),
+        .pooled(parts(races, |r| (usize::from(r.fall), 1)), true),
         fig(
             "mean distance from the pack centroid at 7 s",
             "m",
@@ -336,7 +367,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "seed paper 4.3.1 (actual race)",
             (1.5, 2.5),
         )
-        .mean_of(per(|r| r.centroid_7s)),
+        .mean_of(per(races, |r| r.centroid_7s)),
         fig(
             "path length over the race distance, minus 1 (finishers)",
             "",
@@ -359,7 +390,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             (0.0, 0.0),
         )
         .pooled(
-            parts(|r| {
+            parts(races, |r| {
                 (
                     r.path_excess.iter().filter(|&&e| e < -SHORT_PATH).count(),
                     r.path_excess.len(),
@@ -374,7 +405,7 @@ pub fn validate(races: &[RaceFigures]) -> Vec<ValidationRow> {
             "Eager et al., Animals 2021, 11(9):2687",
             (0.0, YAW_TOLERANCE),
         )
-        .pooled(parts(|r| (r.yaw_violations, r.moving_ticks)), true),
+        .pooled(parts(races, |r| (r.yaw_violations, r.moving_ticks)), true),
     ]
 }
 
