@@ -39,8 +39,10 @@ use super::components::{
 use super::factor::velocity_factor;
 use super::field::{ByHeat, heat_slot};
 use super::integrate::{Moving, turn_toward};
+use crate::scenario::ModelSpec;
 use crate::sim::body::half_spine;
 use crate::sim::tolerance::SPINES_CROSS;
+use crate::track::RunningLine;
 use bevy_ecs::prelude::*;
 use bevy_ecs::query::QueryData;
 use glam::DVec2;
@@ -159,53 +161,9 @@ pub fn resolve_contacts(
         ),
         |f| (f.heat, f.box_number),
     );
-    let prediction = 0.5 * m.body_width;
-    let reach = m.body_length + prediction;
-    let half = half_spine(m.body_length, m.body_width);
     pushes.clear();
     for group in field.heats() {
-        for (i, a) in group.iter().enumerate() {
-            for b in &group[i + 1..] {
-                let offset = b.position - a.position;
-                if offset.length_squared() > reach * reach {
-                    continue;
-                }
-                // Two capsules of one width touch where their spines come
-                // within that width: the gap and the normal are the spines'
-                // closest points' (exact, no iterative contact query).
-                // Spines that cross are pushed apart along the centres' line.
-                let (spines, n) = spine_contact(offset, a.direction, b.direction, half);
-                let gap = spines - m.body_width;
-                if gap >= prediction {
-                    continue;
-                }
-                let v_n = (b.velocity - a.velocity).dot(n);
-                let list = heat_slot(&mut touching.0, a.heat, Vec::new());
-                list.push(Touch {
-                    a: a.box_number,
-                    b: b.box_number,
-                    gap,
-                    severity: if gap < 0.0 { (-v_n).max(0.0) } else { 0.0 },
-                    position: a.position + 0.5 * offset,
-                });
-                if gap >= 0.0 {
-                    continue;
-                }
-                let (wa, wb) = (1.0 / a.mass, 1.0 / b.mass);
-                // A share of the impulse that resolves the approach, and of
-                // the overlap, each tick of the contact's duration.
-                let share = (clock.dt / m.contact_time).min(1.0);
-                let j = if v_n < 0.0 {
-                    -(1.0 + m.contact_restitution) * v_n / (wa + wb) * share
-                } else {
-                    0.0
-                };
-                // The overlap is undone along the normal, shared by inverse mass.
-                let depth = -gap * share;
-                pushes.push(((a.heat, a.box_number), -n * (j * wa), -n * (depth * wa / (wa + wb))));
-                pushes.push(((b.heat, b.box_number), n * (j * wb), n * (depth * wb / (wa + wb))));
-            }
-        }
+        find_contacts(group, m, clock.dt, &mut touching.0, pushes);
     }
     let line = track.track.line();
     for ContactRunnerItem {
@@ -224,28 +182,101 @@ pub fn resolve_contacts(
             change.0 = DVec2::ZERO;
             continue;
         }
-        let before = k.velocity;
-        let mut velocity = before + dv;
-        velocity -= k.direction * (m.contact_speed_loss * dv.length()).min(velocity.dot(k.direction).max(0.0));
-        let speed = velocity.length();
-        if let Some((heading, direction, turn)) = turn_toward(k.heading, k.direction, velocity, f64::INFINITY) {
-            k.heading = heading;
-            k.direction = direction;
-            k.yaw_rate += turn / clock.dt;
-            forced.swerve += turn / clock.dt;
-        }
-        forced.braking += (k.speed - speed).max(0.0);
-        k.speed = speed;
-        k.velocity = k.direction * speed;
-        change.0 = k.velocity - before;
-        if dp != DVec2::ZERO {
-            k.position += dp;
-            if let Some((coord, track_direction)) = line.project_near(k.position, landing.coord.s) {
-                landing.coord = coord;
-                landing.track_direction = track_direction;
+        change.0 = take_push(&mut k, &mut landing, &mut forced, (dv, dp), m, clock.dt, line);
+    }
+}
+
+/// A push into a pair, for each runner of it: `((heat, box), Δv m/s, Δp m)`.
+type Push = ((usize, usize), DVec2, DVec2);
+
+/// The pairs of `group` (one heat's bodies) near or touching: each pair
+/// within the prediction distance is recorded in `touching` (its heat's
+/// list); an overlapping pair gets its impulse (restitution
+/// `contact_restitution`, spread over `contact_time`) and the overlap's
+/// undoing, shared by inverse mass, as one push for each runner.
+fn find_contacts(group: &[Body], m: &ModelSpec, dt: f64, touching: &mut Vec<Vec<Touch>>, pushes: &mut Vec<Push>) {
+    let prediction = 0.5 * m.body_width;
+    let reach = m.body_length + prediction;
+    let half = half_spine(m.body_length, m.body_width);
+    for (i, a) in group.iter().enumerate() {
+        for b in &group[i + 1..] {
+            let offset = b.position - a.position;
+            if offset.length_squared() > reach * reach {
+                continue;
             }
+            // Two capsules of one width touch where their spines come
+            // within that width: the gap and the normal are the spines'
+            // closest points' (exact, no iterative contact query).
+            // Spines that cross are pushed apart along the centres' line.
+            let (spines, n) = spine_contact(offset, a.direction, b.direction, half);
+            let gap = spines - m.body_width;
+            if gap >= prediction {
+                continue;
+            }
+            let v_n = (b.velocity - a.velocity).dot(n);
+            let list = heat_slot(touching, a.heat, Vec::new());
+            list.push(Touch {
+                a: a.box_number,
+                b: b.box_number,
+                gap,
+                severity: if gap < 0.0 { (-v_n).max(0.0) } else { 0.0 },
+                position: a.position + 0.5 * offset,
+            });
+            if gap >= 0.0 {
+                continue;
+            }
+            let (wa, wb) = (1.0 / a.mass, 1.0 / b.mass);
+            // A share of the impulse that resolves the approach, and of
+            // the overlap, each tick of the contact's duration.
+            let share = (dt / m.contact_time).min(1.0);
+            let j = if v_n < 0.0 {
+                -(1.0 + m.contact_restitution) * v_n / (wa + wb) * share
+            } else {
+                0.0
+            };
+            // The overlap is undone along the normal, shared by inverse mass.
+            let depth = -gap * share;
+            pushes.push(((a.heat, a.box_number), -n * (j * wa), -n * (depth * wa / (wa + wb))));
+            pushes.push(((b.heat, b.box_number), n * (j * wb), n * (depth * wb / (wa + wb))));
         }
     }
+}
+
+/// A runner takes its pushes' sum `(Δv, Δp)`: the velocity change (less
+/// `contact_speed_loss` of its size along the heading), the heading turned
+/// onto the new velocity (counted as a forced swerve, the speed lost as
+/// forced braking), and the position moved (its track coordinates with
+/// it). Returns the change of velocity, m/s.
+fn take_push(
+    k: &mut Kinematics,
+    landing: &mut Landing,
+    forced: &mut Forced,
+    (dv, dp): (DVec2, DVec2),
+    m: &ModelSpec,
+    dt: f64,
+    line: &RunningLine,
+) -> DVec2 {
+    let before = k.velocity;
+    let mut velocity = before + dv;
+    velocity -= k.direction * (m.contact_speed_loss * dv.length()).min(velocity.dot(k.direction).max(0.0));
+    let speed = velocity.length();
+    if let Some((heading, direction, turn)) = turn_toward(k.heading, k.direction, velocity, f64::INFINITY) {
+        k.heading = heading;
+        k.direction = direction;
+        k.yaw_rate += turn / dt;
+        forced.swerve += turn / dt;
+    }
+    forced.braking += (k.speed - speed).max(0.0);
+    k.speed = speed;
+    k.velocity = k.direction * speed;
+    if dp != DVec2::ZERO {
+        k.position += dp;
+        if let Some((coord, track_direction)) = line.project_near(k.position, landing.coord.s) {
+            landing.coord = coord;
+            landing.track_direction = track_direction;
+        }
+    }
+    k.velocity - before
 }
 
 /// A runner as the bump log reads it, and its congestion and hazard to write.
@@ -365,5 +396,5 @@ pub struct BumpScratch {
 pub struct ContactScratch {
     field: ByHeat<Body>,
     /// `((heat, box), Δv m/s, Δp m)` for each runner in each contact.
-    pushes: Vec<((usize, usize), DVec2, DVec2)>,
+    pushes: Vec<Push>,
 }
