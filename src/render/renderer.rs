@@ -71,6 +71,17 @@ pub struct FrameRenderer {
     spare: Vec<Vec<u8>>,
 }
 
+impl Drop for FrameRenderer {
+    /// A renderer dropped with frames in flight (a render stopped by a
+    /// signal or an error) waits for the GPU to finish them: work left
+    /// running in the driver's threads while the process exits can crash
+    /// it there (a stopped render died of SIGSEGV after its message, under
+    /// load, instead of exiting 130).
+    fn drop(&mut self) {
+        let _ = self.gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}
+
 impl FrameRenderer {
     /// A renderer for `width × height` frames whose every frame starts with
     /// `static_mesh` seen as `backdrop` says, its text from `atlas`.
