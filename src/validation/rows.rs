@@ -1,0 +1,222 @@
+//! The validation table's rows: the seed paper's figures (sections
+//! 4.1-4.3) and the real races' (`REAL-RACES.md`), each a figure with its
+//! unit, published value, source and accepted range, and how the races'
+//! figures make its estimate and interval.
+
+use super::{Figure, QRIC, SHORT_FIGURE, ValidationRow, YAW_FIGURE, YAW_TOLERANCE, mean};
+use crate::figures::{RaceFigures, SHORT_PATH};
+
+/// One figure of every race.
+fn per(races: &[RaceFigures], f: fn(&RaceFigures) -> f64) -> Vec<f64> {
+    races.iter().map(f).collect()
+}
+
+/// A (numerator, denominator) count of every race, as reals.
+fn parts(races: &[RaceFigures], f: fn(&RaceFigures) -> (usize, usize)) -> Vec<(f64, f64)> {
+    races
+        .iter()
+        .map(|r| {
+            let (y, x) = f(r);
+            (y as f64, x as f64)
+        })
+        .collect()
+}
+
+/// A figure: what it is, its unit, the published value and source, and the
+/// range accepted.
+fn fig(
+    figure: &'static str,
+    unit: &'static str,
+    published: &'static str,
+    source: &'static str,
+    tolerance: (f64, f64),
+) -> Figure {
+    Figure {
+        figure,
+        unit,
+        published,
+        source,
+        tolerance,
+    }
+}
+
+/// The rows of the seed paper's figures (sections 4.1-4.3).
+pub(super) fn paper_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    vec![
+        fig(
+            "top speed (field mean)",
+            "m/s",
+            "19.4-19.5",
+            "seed paper 4.1.2",
+            (19.0, 20.0),
+        )
+        .mean_of(per(races, |r| mean(&r.top_speed))),
+        fig("time to 95 % of top speed", "s", "~5", "seed paper 4.1.2", (3.0, 5.5))
+            .mean_of(per(races, |r| mean(&r.time_to_95))),
+        // The field's median runner, as the contact-model issue defines the
+        // figure: one runner checked at the start does not make it.
+        fig(
+            "mean acceleration over the first 5 s (field median)",
+            "m/s^2",
+            ">= 3.9",
+            "seed paper, abstract (minimum average, first 5 s)",
+            (3.9, 5.0),
+        )
+        .mean_of(per(races, |r| crate::figures::median(&r.accel_5s))),
+        fig(
+            "loss of speed after top speed",
+            "m/s^2",
+            "0.13",
+            "seed paper 4.1.2",
+            (0.07, 0.20),
+        )
+        // A runner that fell before a second past its top speed has no
+        // slope (NaN): the mean is over the others.
+        .mean_of(per(races, |r| {
+            let finite: Vec<f64> = r.decel.iter().copied().filter(|x| x.is_finite()).collect();
+            mean(&finite)
+        })),
+        fig(
+            "yaw rate mid first bend",
+            "rad/s",
+            "0.37",
+            "seed paper 4.1.3",
+            (0.32, 0.42),
+        )
+        .mean_of(per(races, |r| r.bend_yaw[0])),
+        fig(
+            "yaw rate mid second bend",
+            "rad/s",
+            "0.37",
+            "seed paper 4.1.3",
+            (0.32, 0.42),
+        )
+        .mean_of(per(races, |r| r.bend_yaw[1])),
+        fig("early yaw spike", "rad/s", "~0.4", "seed paper 4.1.3", (0.3, 0.6)).mean_of(per(races, |r| r.early_spike)),
+        fig(
+            "early yaw spike time (over the run from the boxes)",
+            "s",
+            "2.84 (1.49 in the real race)",
+            "seed paper 4.1.3",
+            (1.5, 3.4),
+        )
+        .mean_of(per(races, |r| r.early_spike_time)),
+        fig(
+            "centroid distance at the finish minus at 3 s",
+            "m",
+            "> 0 (pack spreads)",
+            "seed paper 4.3.1",
+            (0.0, f64::INFINITY),
+        )
+        .mean_of(per(races, |r| r.centroid_at_win - r.centroid_3s)),
+        fig(
+            "r(lure speed, separation) after 3 s",
+            "",
+            "< 0 (inverse)",
+            "seed paper 4.3.3",
+            (-1.0, 0.0),
+        )
+        .mean_of(per(races, |r| r.lure_speed_separation_r)),
+        fig(
+            "r(separation, mean distance from lure) after 2 s",
+            "",
+            "> 0 (proportional)",
+            "seed paper 4.3.6",
+            (0.0, 1.0),
+        )
+        .mean_of(per(races, |r| r.separation_mean_distance_r)),
+        fig(
+            "min(mean distance from lure - separation) after 2 s",
+            "m",
+            "> 0 (always greater)",
+            "seed paper 4.3.6",
+            (0.0, f64::INFINITY),
+        )
+        .mean_of(per(races, |r| r.lure_margin_min)),
+    ]
+}
+
+/// The rows of the real races' figures (`REAL-RACES.md`: stewards' reports,
+/// race records, tracking).
+pub(super) fn real_race_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    vec![
+        fig(
+            "runners interfered with (bump, check, crowd or fall)",
+            "share of runners",
+            "about half (34 of 64)",
+            QRIC,
+            (0.35, 0.60),
+        )
+        .pooled(parts(races, |r| (r.interfered, r.runners)), true),
+        fig(
+            "incidents in the first bend",
+            "share of incidents",
+            "~60 %",
+            QRIC,
+            (0.45, 0.75),
+        )
+        .pooled(parts(races, |r| (r.incidents_first_bend, r.incidents)), true),
+        fig(
+            "incidents in the home straight (start, run to the first bend, run home)",
+            "share of incidents",
+            "~25 % leaving the boxes and to the first bend",
+            QRIC,
+            (0.15, 0.40),
+        )
+        .pooled(parts(races, |r| (r.incidents_home_straight, r.incidents)), true),
+        fig(
+            "races with a fall",
+            "share of races",
+            "5.5 % (12 months); 6 % (27 of 425)",
+            "Australian Racing Greyhound, \"Falls And Interference - A Year On\" (2012)",
+            (0.02, 0.10),
+        )
+        .pooled(parts(races, |r| (usize::from(r.fall), 1)), true),
+        fig(
+            "mean distance from the pack centroid at 7 s",
+            "m",
+            "about 2 (tight until ~7 s)",
+            "seed paper 4.3.1 (actual race)",
+            (1.5, 2.5),
+        )
+        .mean_of(per(races, |r| r.centroid_7s)),
+        fig(
+            "path length over the race distance, minus 1 (finishers)",
+            "",
+            "0.005-0.04 (598 and 620 m in a 595 m race)",
+            "IsoLynx tracking, Mount Gambier GRC",
+            (0.005, 0.04),
+        )
+        .pooled(
+            races
+                .iter()
+                .map(|r| (r.path_excess.iter().sum::<f64>(), r.path_excess.len() as f64))
+                .collect(),
+            false,
+        ),
+        fig(
+            SHORT_FIGURE,
+            "share of finishers",
+            "none",
+            "IsoLynx tracking, Mount Gambier GRC",
+            (0.0, 0.0),
+        )
+        .pooled(
+            parts(races, |r| {
+                (
+                    r.path_excess.iter().filter(|&&e| e < -SHORT_PATH).count(),
+                    r.path_excess.len(),
+                )
+            }),
+            true,
+        ),
+        fig(
+            YAW_FIGURE,
+            "share of moving runner-ticks",
+            "> 0.4 only briefly, except in bumps",
+            "Eager et al., Animals 2021, 11(9):2687",
+            (0.0, YAW_TOLERANCE),
+        )
+        .pooled(parts(races, |r| (r.yaw_violations, r.moving_ticks)), true),
+    ]
+}
