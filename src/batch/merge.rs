@@ -17,11 +17,11 @@ use super::merge_check::{
     Batch, batch_of, check_counts, check_events, check_results, check_sections, read_batch_summary, same_batch,
     same_build,
 };
-use super::rows::{EVENTS_FIELDS, Field, RESULTS_FIELDS, SECTIONS_FIELDS};
 use super::summary::{Accumulator, BatchSummary, Build};
-use super::{EVENTS_HEADER, RESULTS_HEADER, SCENARIO_FILE, SECTIONS_HEADER};
+use super::{EVENTS_HEADER, EventRow, RESULTS_HEADER, ResultRow, SCENARIO_FILE, SECTIONS_HEADER, SectionRow};
 use crate::error::{InputError, SimError};
 use crate::output::OutputDir;
+use crate::race_folder::{Located, Row, Rows};
 use crate::scenario::parse_str;
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::Read;
@@ -46,20 +46,17 @@ struct Folder {
     /// The build that ran it.
     build: Build,
     scenario: String,
-    /// `(seed, box, line)`.
-    results: Vec<(u64, u64, String)>,
-    /// `(seed, section name, line)`.
-    sections: Vec<(u64, String, String)>,
-    /// `(seed, line)`, in the folder's order (each race's in the order logged).
-    events: Vec<(u64, String)>,
+    results: Vec<ResultRow>,
+    sections: Vec<SectionRow>,
+    /// In the folder's order (each race's in the order logged).
+    events: Vec<EventRow>,
 }
 
 fn read(dir: &Path, name: &str) -> Result<String, SimError> {
     let p = dir.join(name);
     let label = p.display().to_string();
     let what = format!("the batch folder's {name}");
-    // A regular file, read whole but not bounded: a shard's results.csv
-    // grows with its races.
+    // A regular file, read whole: summary.json and scenario.toml are small.
     let mut text = String::new();
     crate::input_file::open(&p, &label, &what)?
         .read_to_string(&mut text)
@@ -67,68 +64,39 @@ fn read(dir: &Path, name: &str) -> Result<String, SimError> {
     Ok(text)
 }
 
-/// Rows of a CSV file after its header, split into fields, each checked
-/// against its column's type (`fields`, in header order); a header other
-/// than `header`, a row with another number of fields or a field that does
-/// not parse is an error naming the file, line and column (1-based, in
-/// characters) and the column's name.
-fn rows<'a>(
+/// Every row of `R`'s file in `dir`, typed, with where each stood: a
+/// header other than the batch's, a row with another number of fields or a
+/// field that does not parse is an error naming the file, line and column
+/// (1-based, in characters) and the column's name.
+fn rows<R: Row>(dir: &Path) -> Result<Vec<Located<R>>, SimError> {
+    Rows::<R>::open(dir)?.located().collect()
+}
+
+/// Every row of `rows` from a race of `seeds` (the folder's results.csv),
+/// or an error naming `name`:line of `dir` of the first that is not.
+fn of_seeds<R>(
     dir: &Path,
     name: &str,
-    text: &'a str,
-    header: &str,
-    fields: &[Field],
-) -> Result<Vec<(usize, Vec<&'a str>)>, SimError> {
-    let file = dir.join(name).display().to_string();
-    let mut lines = text.lines();
-    if lines.next() != Some(header) {
-        return Err(InputError::field(file, "header", "is not a batch file's header", header).into());
+    rows: &[Located<R>],
+    seeds: &BTreeSet<u64>,
+    seed: impl Fn(&R) -> u64,
+) -> Result<(), SimError> {
+    match rows.iter().find(|r| !seeds.contains(&seed(&r.row))) {
+        Some(r) => Err(InputError::field(
+            dir.join(name).display().to_string(),
+            "seed",
+            format!("seed {} has no rows in results.csv", seed(&r.row)),
+            "the seeds of the folder's results.csv",
+        )
+        .at(r.line, 1)
+        .into()),
+        None => Ok(()),
     }
-    let names: Vec<&str> = header.split(',').collect();
-    let width = names.len();
-    lines
-        .enumerate()
-        .map(|(i, line)| {
-            let fields_here: Vec<&str> = line.split(',').collect();
-            if fields_here.len() != width {
-                return Err(
-                    InputError::file(file.clone(), format!("{} fields, not {width}", fields_here.len()))
-                        .at(i + 2, 1)
-                        .into(),
-                );
-            }
-            let mut column = 1;
-            for ((text, field), name) in fields_here.iter().zip(fields).zip(&names) {
-                if let Err(allowed) = field.check(text) {
-                    return Err(
-                        InputError::field(file.clone(), *name, format!("`{text}` does not parse"), allowed)
-                            .at(i + 2, column)
-                            .into(),
-                    );
-                }
-                column += text.chars().count() + 1;
-            }
-            Ok((i + 2, fields_here))
-        })
-        .collect()
 }
 
-/// A field [`rows`] checked to be a whole number.
-fn whole(text: &str) -> u64 {
-    text.parse().unwrap_or_default()
-}
-
-/// An error naming `name`:`line` of `dir`: a row of a race the folder's
-/// `results.csv` does not have.
-fn stray(dir: &Path, name: &str, line: usize, seed: u64) -> SimError {
-    InputError::field(
-        dir.join(name).display().to_string(),
-        "seed",
-        format!("seed {seed} has no rows in results.csv"),
-        "the seeds of the folder's results.csv",
-    )
-    .at(line, 1)
-    .into()
+/// The rows without where they stood.
+fn unlocated<R>(rows: Vec<Located<R>>) -> Vec<R> {
+    rows.into_iter().map(|r| r.row).collect()
 }
 
 fn load(dir: &Path) -> Result<Folder, SimError> {
@@ -138,45 +106,24 @@ fn load(dir: &Path) -> Result<Folder, SimError> {
     let scenario = read(dir, SCENARIO_FILE)?;
     let parsed = parse_str(&scenario, &dir.join(SCENARIO_FILE).display().to_string())?;
     let runners = parsed.runners.count;
-    let text = read(dir, "results.csv")?;
-    let result_rows = rows(dir, "results.csv", &text, RESULTS_HEADER, &RESULTS_FIELDS)?;
-    check_results(dir, &batch, runners, parsed.simulation.time_limit, &result_rows)?;
-    let results: Vec<(u64, u64, String)> = result_rows
-        .iter()
-        .map(|(_, f)| (whole(f[0]), whole(f[1]), format!("{}\n", f.join(","))))
-        .collect();
-    let seeds: BTreeSet<u64> = results.iter().map(|r| r.0).collect();
-    let text = read(dir, "sections.csv")?;
-    let section_rows = rows(dir, "sections.csv", &text, SECTIONS_HEADER, &SECTIONS_FIELDS)?;
-    let mut sections = Vec::new();
-    for (line, f) in &section_rows {
-        let seed = whole(f[0]);
-        if !seeds.contains(&seed) {
-            return Err(stray(dir, "sections.csv", *line, seed));
-        }
-        sections.push((seed, f[1].to_string(), format!("{}\n", f.join(","))));
-    }
-    check_sections(dir, &seeds.iter().copied().collect::<Vec<_>>(), &section_rows)?;
-    let text = read(dir, "events.csv")?;
-    let event_rows = rows(dir, "events.csv", &text, EVENTS_HEADER, &EVENTS_FIELDS)?;
-    check_events(dir, runners, &event_rows)?;
-    let mut events = Vec::new();
-    for (line, f) in &event_rows {
-        let seed = whole(f[0]);
-        if !seeds.contains(&seed) {
-            return Err(stray(dir, "events.csv", *line, seed));
-        }
-        events.push((seed, format!("{}\n", f.join(","))));
-    }
-    check_counts(dir, &result_rows, &section_rows, &event_rows)?;
+    let results = rows::<ResultRow>(dir)?;
+    check_results(dir, &batch, runners, parsed.simulation.time_limit, &results)?;
+    let seeds: BTreeSet<u64> = results.iter().map(|r| r.row.seed).collect();
+    let sections = rows::<SectionRow>(dir)?;
+    of_seeds(dir, "sections.csv", &sections, &seeds, |r| r.seed)?;
+    check_sections(dir, &seeds.iter().copied().collect::<Vec<_>>(), &sections)?;
+    let events = rows::<EventRow>(dir)?;
+    check_events(dir, runners, &events)?;
+    of_seeds(dir, "events.csv", &events, &seeds, |r| r.seed)?;
+    check_counts(dir, &results, &sections, &events)?;
     Ok(Folder {
         summary,
         batch,
         build,
         scenario,
-        results,
-        sections,
-        events,
+        results: unlocated(results),
+        sections: unlocated(sections),
+        events: unlocated(events),
     })
 }
 
@@ -255,7 +202,7 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
     same_build(dirs, &builds)?;
     let mut owner: BTreeMap<u64, usize> = BTreeMap::new();
     for (i, f) in folders.iter().enumerate() {
-        for &(seed, _, _) in &f.results {
+        for seed in f.results.iter().map(|r| r.seed) {
             if let Some(&j) = owner.get(&seed)
                 && j != i
             {
@@ -270,38 +217,32 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
             owner.insert(seed, i);
         }
     }
-    let mut results: Vec<&(u64, u64, String)> = folders.iter().flat_map(|f| &f.results).collect();
-    results.sort_by_key(|r| (r.0, r.1));
+    let mut results: Vec<&ResultRow> = folders.iter().flat_map(|f| &f.results).collect();
+    results.sort_by_key(|r| (r.seed, r.box_number));
     let mut names: Vec<&str> = Vec::new();
     for f in &folders {
-        for (_, name, _) in &f.sections {
-            if !names.contains(&name.as_str()) {
-                names.push(name);
+        for row in &f.sections {
+            if !names.contains(&row.section.as_str()) {
+                names.push(&row.section);
             }
         }
     }
-    let mut sections: Vec<(u64, usize, &str)> = folders
+    let mut sections: Vec<(usize, &SectionRow)> = folders
         .iter()
         .flat_map(|f| &f.sections)
-        .map(|(seed, name, line)| (*seed, names.iter().position(|n| n == name).unwrap_or(0), line.as_str()))
+        .map(|row| (names.iter().position(|n| *n == row.section).unwrap_or(0), row))
         .collect();
-    sections.sort_by_key(|r| (r.0, r.1));
+    sections.sort_by_key(|(i, row)| (row.seed, *i));
     // A stable sort: each race's events keep the order it logged them.
-    let mut events: Vec<&(u64, String)> = folders.iter().flat_map(|f| &f.events).collect();
-    events.sort_by_key(|e| e.0);
+    let mut events: Vec<&EventRow> = folders.iter().flat_map(|f| &f.events).collect();
+    events.sort_by_key(|e| e.seed);
     let runners = folders.iter().map(|f| f.summary.boxes.len()).max().unwrap_or(0);
     let missing = missing(dirs, &folders);
 
     let mut acc = Accumulator::new(runners, &names);
-    for (_, _, line) in &results {
-        acc.add_results(line);
-    }
-    for (_, _, line) in &sections {
-        acc.add_sections(line);
-    }
-    for (_, line) in &events {
-        acc.add_events(line);
-    }
+    results.iter().for_each(|r| acc.add_result(r));
+    sections.iter().for_each(|(_, r)| acc.add_section(r));
+    events.iter().for_each(|r| acc.add_event(r));
     let scenario_name = first.summary.scenario.as_str();
     let seeds = super::Seeds {
         shard: None,
@@ -312,24 +253,32 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
     summary.build = first.build.clone();
     summary.missing.clone_from(&missing);
     stopped()?;
+    let mut text = String::new();
     out.write_with("results.csv", |w| {
         writeln!(w, "{RESULTS_HEADER}")?;
-        results.iter().try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))
+        results.iter().try_for_each(|r| write_row(w, &mut text, |t| r.write(t)))
     })?;
     stopped()?;
     out.write_with("sections.csv", |w| {
         writeln!(w, "{SECTIONS_HEADER}")?;
         sections
             .iter()
-            .try_for_each(|(_, _, line)| w.write_all(line.as_bytes()))
+            .try_for_each(|(_, r)| write_row(w, &mut text, |t| r.write(t)))
     })?;
     stopped()?;
     out.write_with("events.csv", |w| {
         writeln!(w, "{EVENTS_HEADER}")?;
-        events.iter().try_for_each(|(_, line)| w.write_all(line.as_bytes()))
+        events.iter().try_for_each(|r| write_row(w, &mut text, |t| r.write(t)))
     })?;
     out.write_with(SCENARIO_FILE, |w| w.write_all(first.scenario.as_bytes()))?;
     stopped()?;
     summary.write(out)?;
     Ok(Merged { summary, missing })
+}
+
+/// Writes one row's line to `w` through the reused buffer `text`.
+fn write_row(w: &mut dyn std::io::Write, text: &mut String, row: impl FnOnce(&mut String)) -> std::io::Result<()> {
+    text.clear();
+    row(text);
+    w.write_all(text.as_bytes())
 }

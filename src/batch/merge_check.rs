@@ -10,13 +10,11 @@
 //! stopped). Every refusal is an [`InputError`] (exit 2) naming the file,
 //! line:column and field, or both folders and the field.
 
-use super::{BatchSummary, Build, Seeds};
+use super::{BatchSummary, Build, EventRow, ResultRow, SectionRow, Seeds};
 use crate::error::{InputError, SimError};
+use crate::race_folder::Located;
 use crate::track::SECTION_NAMES;
 use std::path::Path;
-
-/// A row of a batch file: its line number and its fields.
-pub(super) type Line<'a> = (usize, Vec<&'a str>);
 
 /// The batch a folder's `summary.json` says it belongs to, and whether it
 /// ran all of its seeds.
@@ -137,16 +135,21 @@ pub(super) fn same_build(dirs: &[&Path], builds: &[Build]) -> Result<(), SimErro
     Ok(())
 }
 
-/// Column (1-based, in characters) of field `i` of `fields`.
-fn column(fields: &[&str], i: usize) -> usize {
-    1 + fields[..i].iter().map(|f| f.chars().count() + 1).sum::<usize>()
+/// An error at field `i` of `row` of `file`.
+fn at<R>(file: &str, row: &Located<R>, i: usize, name: &str, what: String, allowed: String) -> SimError {
+    InputError::field(file, name, what, allowed)
+        .at(row.line, row.column(i))
+        .into()
 }
 
-/// An error at field `i` of the row `(line, fields)` of `file`.
-fn at(file: &str, (line, fields): &Line, i: usize, name: &str, what: String, allowed: String) -> SimError {
-    InputError::field(file, name, what, allowed)
-        .at(*line, column(fields, i))
-        .into()
+/// A finish time as the message gives it: as written for a time in the
+/// race's range, in powers of ten past it.
+fn seconds(t: f64) -> String {
+    if t.abs() < 1e9 {
+        format!("{t}")
+    } else {
+        format!("{t:e}")
+    }
 }
 
 /// The rows of `results.csv`: boxes and places of a race of `runners`,
@@ -156,7 +159,7 @@ pub(super) fn check_results(
     batch: &Batch,
     runners: usize,
     time_limit: f64,
-    rows: &[Line],
+    rows: &[Located<ResultRow>],
 ) -> Result<(), SimError> {
     let file = dir.join("results.csv").display().to_string();
     let in_race = format!("1..={runners}");
@@ -169,43 +172,46 @@ pub(super) fn check_results(
         "the seeds{shard} of the batch of {} races from seed {}",
         batch.seeds.races, batch.seeds.first
     );
-    // The seed being read, the boxes seen for it and its places.
-    let mut current: Option<(u64, &Line)> = None;
+    // The seed being read (its first row), the boxes seen for it and its
+    // places.
+    let mut current: Option<&Located<ResultRow>> = None;
     let mut seen = vec![false; runners];
     let mut places: Vec<usize> = Vec::with_capacity(runners);
-    let close = |current: Option<(u64, &Line)>, seen: &mut [bool], places: &mut Vec<usize>| -> Result<(), SimError> {
-        if let Some((seed, row)) = current {
-            let n = seen.iter().filter(|s| **s).count();
-            if n != runners {
-                return Err(at(
-                    &file,
-                    row,
-                    0,
-                    "seed",
-                    format!("seed {seed} has {n} rows, the race {runners} runners"),
-                    format!("{runners} rows per seed, boxes {in_race} once each"),
-                ));
+    let close =
+        |current: Option<&Located<ResultRow>>, seen: &mut [bool], places: &mut Vec<usize>| -> Result<(), SimError> {
+            if let Some(first) = current {
+                let seed = first.row.seed;
+                let n = seen.iter().filter(|s| **s).count();
+                if n != runners {
+                    return Err(at(
+                        &file,
+                        first,
+                        0,
+                        "seed",
+                        format!("seed {seed} has {n} rows, the race {runners} runners"),
+                        format!("{runners} rows per seed, boxes {in_race} once each"),
+                    ));
+                }
+                places.sort_unstable();
+                if places.iter().enumerate().any(|(i, &p)| p != i + 1) {
+                    return Err(at(
+                        &file,
+                        first,
+                        2,
+                        "place",
+                        format!("the places of seed {seed} are {places:?}"),
+                        format!("the finishers placed 1..={} once each", places.len()),
+                    ));
+                }
             }
-            places.sort_unstable();
-            if places.iter().enumerate().any(|(i, &p)| p != i + 1) {
-                return Err(at(
-                    &file,
-                    row,
-                    2,
-                    "place",
-                    format!("the places of seed {seed} are {places:?}"),
-                    format!("the finishers placed 1..={} once each", places.len()),
-                ));
-            }
-        }
-        seen.iter_mut().for_each(|s| *s = false);
-        places.clear();
-        Ok(())
-    };
-    for row in rows {
-        let f = &row.1;
-        let seed: u64 = f[0].parse().unwrap_or_default();
-        if current.is_none_or(|(s, _)| s != seed) {
+            seen.iter_mut().for_each(|s| *s = false);
+            places.clear();
+            Ok(())
+        };
+    for located in rows {
+        let r = &located.row;
+        let seed = r.seed;
+        if current.is_none_or(|first| first.row.seed != seed) {
             close(current, &mut seen, &mut places)?;
             let next = expected.next();
             if next != Some(seed) {
@@ -213,49 +219,53 @@ pub(super) fn check_results(
                     Some(n) => format!("seed {seed} where {describe} go on with {n}"),
                     None => format!("seed {seed} is past {describe}"),
                 };
-                return Err(at(&file, row, 0, "seed", what, format!("{describe}, in order")));
+                return Err(at(&file, located, 0, "seed", what, format!("{describe}, in order")));
             }
-            current = Some((seed, row));
+            current = Some(located);
         }
-        let b: usize = f[1].parse().unwrap_or_default();
+        let b = r.box_number;
         if !(1..=runners).contains(&b) {
             let what = format!("box {b} is not in the race");
-            return Err(at(&file, row, 1, "box", what, in_race.clone()));
+            return Err(at(&file, located, 1, "box", what, in_race.clone()));
         }
         if std::mem::replace(&mut seen[b - 1], true) {
             let what = format!("box {b} twice for seed {seed}");
             return Err(at(
                 &file,
-                row,
+                located,
                 1,
                 "box",
                 what,
                 format!("each box of {in_race} once per seed"),
             ));
         }
-        if !f[2].is_empty() && !f[2].parse::<usize>().is_ok_and(|p| (1..=runners).contains(&p)) {
-            let what = format!("place {} is not a place of the race", f[2]);
+        if let Some(p) = r.place
+            && !(1..=runners).contains(&p)
+        {
+            let what = format!("place {p} is not a place of the race");
             return Err(at(
                 &file,
-                row,
+                located,
                 2,
                 "place",
                 what,
                 format!("{in_race}, or empty for a runner that did not finish"),
             ));
         }
-        if f[2].is_empty() != f[3].is_empty() {
+        if r.place.is_none() != r.finish_time_s.is_none() {
             let what = "a place without a finish time, or a time without a place".to_string();
             let allowed = "both given, or both empty for a runner that did not finish".to_string();
-            return Err(at(&file, row, 3, "finish_time_s", what, allowed));
+            return Err(at(&file, located, 3, "finish_time_s", what, allowed));
         }
-        if let Ok(place) = f[2].parse::<usize>() {
+        if let Some(place) = r.place {
             places.push(place);
         }
-        if !f[3].is_empty() && f[3].parse::<f64>().is_ok_and(|t| !(0.0..=time_limit).contains(&t)) {
-            let what = format!("{} s is not a finish time of the race", f[3]);
+        if let Some(t) = r.finish_time_s
+            && !(0.0..=time_limit).contains(&t)
+        {
+            let what = format!("{} s is not a finish time of the race", seconds(t));
             let allowed = format!("0..={time_limit} s (the scenario's simulation.time_limit)");
-            return Err(at(&file, row, 3, "finish_time_s", what, allowed));
+            return Err(at(&file, located, 3, "finish_time_s", what, allowed));
         }
     }
     close(current, &mut seen, &mut places)?;
@@ -276,17 +286,16 @@ pub(super) fn check_results(
 /// The rows of `sections.csv`: one row per section of the track for each
 /// race of `results.csv` (`seeds`, in order; rows of other seeds are
 /// refused before this).
-pub(super) fn check_sections(dir: &Path, seeds: &[u64], rows: &[Line]) -> Result<(), SimError> {
+pub(super) fn check_sections(dir: &Path, seeds: &[u64], rows: &[Located<SectionRow>]) -> Result<(), SimError> {
     let file = dir.join("sections.csv").display().to_string();
     let allowed = || format!("one row per section ({}) per seed", SECTION_NAMES.join(", "));
     let mut rows_of = std::collections::BTreeMap::<u64, Vec<&str>>::new();
-    for row in rows {
-        let seed: u64 = row.1[0].parse().unwrap_or_default();
-        let name = row.1[1];
+    for located in rows {
+        let (seed, name) = (located.row.seed, located.row.section.as_str());
         let names = rows_of.entry(seed).or_default();
         if !SECTION_NAMES.contains(&name) || names.contains(&name) {
             let what = format!("`{name}` is not a section, or twice for seed {seed}");
-            return Err(at(&file, row, 1, "section", what, allowed()));
+            return Err(at(&file, located, 1, "section", what, allowed()));
         }
         names.push(name);
     }
@@ -300,15 +309,17 @@ pub(super) fn check_sections(dir: &Path, seeds: &[u64], rows: &[Line]) -> Result
 }
 
 /// The rows of `events.csv`: boxes of the race.
-pub(super) fn check_events(dir: &Path, runners: usize, rows: &[Line]) -> Result<(), SimError> {
+pub(super) fn check_events(dir: &Path, runners: usize, rows: &[Located<EventRow>]) -> Result<(), SimError> {
     let file = dir.join("events.csv").display().to_string();
-    for row in rows {
-        for (i, name) in [(4, "box_a"), (5, "box_b")] {
-            let text = row.1[i];
-            if (i == 4 || !text.is_empty()) && !text.parse::<usize>().is_ok_and(|b| (1..=runners).contains(&b)) {
-                let what = format!("box {text} is not in the race");
+    for located in rows {
+        let e = &located.row;
+        for (i, name, b) in [(4, "box_a", Some(e.box_a)), (5, "box_b", e.box_b)] {
+            if let Some(b) = b
+                && !(1..=runners).contains(&b)
+            {
+                let what = format!("box {b} is not in the race");
                 let allowed = format!("1..={runners}{}", if i == 5 { ", or empty" } else { "" });
-                return Err(at(&file, row, i, name, what, allowed));
+                return Err(at(&file, located, i, name, what, allowed));
             }
         }
     }
@@ -321,31 +332,35 @@ type Counts = [u64; 4];
 /// Each race's counts in `results.csv` (bumps summed over both runners,
 /// halved), `sections.csv` and `events.csv` agree, or the merge is refused
 /// naming the file and the line of the race's first row there.
-pub(super) fn check_counts(dir: &Path, results: &[Line], sections: &[Line], events: &[Line]) -> Result<(), SimError> {
-    use super::rows::{results_column as r, sections_column as sc};
+pub(super) fn check_counts(
+    dir: &Path,
+    results: &[Located<ResultRow>],
+    sections: &[Located<SectionRow>],
+    events: &[Located<EventRow>],
+) -> Result<(), SimError> {
     use crate::sim::components::EventKind;
-    let number = |text: &str| text.parse::<u64>().unwrap_or_default();
+    use std::collections::BTreeMap;
     // Per seed: the counts and the line of its first row.
-    let mut from_results: std::collections::BTreeMap<u64, (Counts, usize)> = Default::default();
-    for (line, f) in results {
-        let e = from_results.entry(number(f[r::SEED])).or_insert(([0; 4], *line));
-        e.0[0] += number(f[r::BUMPS]);
-        e.0[1] += number(f[r::CHECKS]);
-        e.0[2] += number(f[r::CROWDS]);
-        e.0[3] += u64::from(f[r::FELL] == "true");
+    let mut from_results: BTreeMap<u64, (Counts, usize)> = BTreeMap::new();
+    for Located { line, row: r, .. } in results {
+        let e = from_results.entry(r.seed).or_insert(([0; 4], *line));
+        e.0[0] += r.bumps;
+        e.0[1] += r.checks;
+        e.0[2] += r.crowds;
+        e.0[3] += u64::from(r.fell);
     }
-    let mut from_sections: std::collections::BTreeMap<u64, (Counts, usize)> = Default::default();
-    for (line, f) in sections {
-        let e = from_sections.entry(number(f[0])).or_insert(([0; 4], *line));
-        for (sum, text) in e.0.iter_mut().zip(&f[sc::EVENTS]) {
-            *sum += number(text);
+    let mut from_sections: BTreeMap<u64, (Counts, usize)> = BTreeMap::new();
+    for Located { line, row, .. } in sections {
+        let e = from_sections.entry(row.seed).or_insert(([0; 4], *line));
+        for (sum, n) in e.0.iter_mut().zip(row.events) {
+            *sum += n;
         }
     }
-    let mut from_events: std::collections::BTreeMap<u64, (Counts, usize)> = Default::default();
+    let mut from_events: BTreeMap<u64, (Counts, usize)> = BTreeMap::new();
     let kinds = [EventKind::Bump, EventKind::Check, EventKind::Crowd, EventKind::Fall];
-    for (line, f) in events {
-        let e = from_events.entry(number(f[0])).or_insert(([0; 4], *line));
-        if let Some(k) = kinds.iter().position(|k| k.name() == f[3]) {
+    for Located { line, row, .. } in events {
+        let e = from_events.entry(row.seed).or_insert(([0; 4], *line));
+        if let Some(k) = kinds.iter().position(|k| *k == row.kind) {
             e.0[k] += 1;
         }
     }

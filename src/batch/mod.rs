@@ -14,13 +14,14 @@ mod merge;
 mod merge_check;
 mod quantile;
 mod rows;
+mod rows_read;
 mod stats;
 mod summary;
 
 pub use compare::{CompareRow, MetricKind, compare};
 pub use merge::{Merged, merge};
 pub use quantile::{Histogram, order_statistic_ranks};
-pub use rows::{EVENTS_HEADER, RESULTS_HEADER, SECTIONS_HEADER};
+pub use rows::{EVENTS_HEADER, EventRow, FirstBend, RESULTS_HEADER, RaceRows, ResultRow, SECTIONS_HEADER, SectionRow};
 pub use stats::{Estimate, RunningMean, Z95, count_rate, count_rate_ci, garwood, mean_ci, wilson};
 pub use summary::{
     Accumulator, BatchSummary, BoxShare, BoxSummary, Build, Interference, MIN_RACES_FOR_INTERVALS, SectionSummary,
@@ -158,16 +159,15 @@ pub fn run_batch(
             interrupted = true;
             break;
         }
-        let rows = race_seeds(scenario, &track, &chunk, &pool, |seed, o| {
-            rows::race_rows(seed, o, &sections)
+        let races = race_seeds(scenario, &track, &chunk, &pool, |seed, o| {
+            let rows = RaceRows::of(seed, o, &sections);
+            (rows.lines(), rows)
         })?;
-        for [r, s, e] in rows {
+        for ([r, s, e], rows) in races {
             for (file, text) in [(&mut results, &r), (&mut by_section, &s), (&mut events, &e)] {
                 file.writer().write_all(text.as_bytes()).map_err(|err| io(file, err))?;
             }
-            acc.add_results(&r);
-            acc.add_sections(&s);
-            acc.add_events(&e);
+            acc.add_race(&rows);
             done += 1;
         }
         progress(done);

@@ -1,14 +1,19 @@
-//! The rows of a batch's files: their headers, the type of every column
-//! (which [`merge`](super::merge) checks each row against), and one race's
-//! rows as [`run_batch`](super::run_batch) writes them.
+//! The rows of a batch's files, one typed row per file ([`ResultRow`],
+//! [`SectionRow`], [`EventRow`]): their headers, one race's rows as
+//! [`run_batch`](super::run_batch) writes them, and how each is written.
+//! [`rows_read`](super::rows_read) reads them back, for the summary and
+//! for [`merge`](super::merge).
 //!
 //! Numbers are written with fixed decimals (6 for metres and m/s, 4 for the
 //! race time, as in a race folder), so the same seeds give the same bytes on
-//! every machine and the summary, read back from these rows, is the same
-//! after a merge.
+//! every machine. A row built from a race holds its numbers as written
+//! ([`written`]), so the summary of a run, made from its rows, is the
+//! summary read back from its files, and the same after a merge.
 
+use crate::scenario::RunningStyle;
 use crate::sim::RaceOutcome;
 use crate::sim::components::{EventCounts, EventKind};
+use std::fmt::Write as _;
 
 /// Header of `results.csv` (one row per race per runner; s, m/s, rad/s, m,
 /// m/s³; `place` and `finish_time_s` empty for a runner that did not
@@ -31,279 +36,338 @@ pub const SECTIONS_HEADER: &str = "seed,section,bumps,checks,crowds,falls,jerk_p
 /// fall's speed m/s).
 pub const EVENTS_HEADER: &str = "seed,tick,t,kind,box_a,box_b,section,severity";
 
-/// What a column holds, for checking a row read back.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Field {
-    /// A whole number ≥ 0.
-    Whole,
-    /// A whole number, or empty.
-    OptWhole,
-    /// A finite real number >= 0 (every real column of these files is a
-    /// time, a speed, a length, a severity or a |jerk|).
-    Real,
-    /// A finite real number >= 0, or empty.
-    OptReal,
-    /// `true` or `false`.
-    Bool,
-    /// A running style name.
-    Style,
-    /// An event kind name.
-    Kind,
-    /// Any non-empty text without a comma (a section name).
-    Name,
+/// `x` as a file holds it written with `decimals` decimals (a NaN or
+/// infinity, which a faulty race may write, as it is).
+pub(super) fn written(x: f64, decimals: usize) -> f64 {
+    format!("{x:.decimals$}").parse().unwrap_or(x)
 }
 
-/// Column types of `results.csv`, in header order.
-pub(super) const RESULTS_FIELDS: [Field; 17] = {
-    use Field::*;
-    [
-        Whole, Whole, OptWhole, OptReal, Real, Whole, Whole, Real, Whole, Whole, Whole, Bool, Real, Whole, Style, Real,
-        Real,
-    ]
-};
-/// Column types of `sections.csv`, in header order.
-pub(super) const SECTIONS_FIELDS: [Field; 7] = {
-    use Field::*;
-    [Whole, Name, Whole, Whole, Whole, Whole, OptReal]
-};
-
-/// Where the columns the summary reads are in `results.csv` (by their names
-/// in [`RESULTS_HEADER`]).
-pub(super) mod results_column {
-    /// `seed`.
-    pub const SEED: usize = 0;
-    /// `box`.
-    pub const BOX: usize = 1;
-    /// `place`.
-    pub const PLACE: usize = 2;
-    /// `finish_time_s`.
-    pub const FINISH_TIME: usize = 3;
-    /// `bumps`.
-    pub const BUMPS: usize = 5;
-    /// `checks`.
-    pub const CHECKS: usize = 6;
-    /// `crowds`.
-    pub const CROWDS: usize = 10;
-    /// `fell`.
-    pub const FELL: usize = 11;
-    /// `style`.
-    pub const STYLE: usize = 14;
-    /// `peak_jerk`.
-    pub const PEAK_JERK: usize = 15;
-    /// `peak_entry_jerk`.
-    pub const PEAK_ENTRY_JERK: usize = 16;
+/// One runner of one race: a row of `results.csv` (units as in
+/// [`RESULTS_HEADER`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResultRow {
+    /// The race's seed.
+    pub seed: u64,
+    /// Box number, 1-based.
+    pub box_number: usize,
+    /// Finishing place, 1-based; `None` for a runner that did not finish.
+    pub place: Option<usize>,
+    /// Finish time, s.
+    pub finish_time_s: Option<f64>,
+    /// Top speed, m/s.
+    pub top_speed_mps: f64,
+    /// Bumps the runner was in.
+    pub bumps: u64,
+    /// Checks it suffered.
+    pub checks: u64,
+    /// Largest |yaw rate|, rad/s.
+    pub max_abs_yaw_rate: f64,
+    /// Its bumps, checks and crowds in the first bend.
+    pub first_bend: FirstBend,
+    /// Crowds it was in.
+    pub crowds: u64,
+    /// Whether it fell.
+    pub fell: bool,
+    /// Distance it covered, m.
+    pub path_length_m: f64,
+    /// Its running style.
+    pub style: RunningStyle,
+    /// Its largest |lateral jerk| before the finish, m/s³.
+    pub peak_jerk: f64,
+    /// Its largest |lateral jerk| in the first bend's entry window, m/s³.
+    pub peak_entry_jerk: f64,
 }
 
-/// Where the columns the summary reads are in `sections.csv`.
-pub(super) mod sections_column {
-    /// `section`.
-    pub const SECTION: usize = 1;
-    /// `bumps`, `checks`, `crowds`, `falls`: these four, in order.
-    pub const EVENTS: std::ops::Range<usize> = 2..6;
-    /// `jerk_peak_mean`.
-    pub const JERK_PEAK_MEAN: usize = 6;
-}
-/// Column types of `events.csv`, in header order.
-pub(super) const EVENTS_FIELDS: [Field; 8] = {
-    use Field::*;
-    [Whole, Whole, Real, Kind, Whole, OptWhole, Name, Real]
-};
-
-impl Field {
-    /// Why `text` is not a value of this column, if it is not.
-    pub(super) fn check(self, text: &str) -> Result<(), String> {
-        let real = |t: &str| t.parse::<f64>().is_ok_and(|v| v.is_finite() && v >= 0.0);
-        let ok = match self {
-            Self::Whole => text.parse::<u64>().is_ok(),
-            Self::OptWhole => text.is_empty() || text.parse::<u64>().is_ok(),
-            Self::Real => real(text),
-            Self::OptReal => text.is_empty() || real(text),
-            Self::Bool => matches!(text, "true" | "false"),
-            Self::Style => crate::scenario::RunningStyle::ALL.iter().any(|s| s.name() == text),
-            Self::Kind => EventKind::ALL.iter().any(|k| k.name() == text),
-            Self::Name => !text.is_empty(),
-        };
-        if ok { Ok(()) } else { Err(self.expected().to_string()) }
-    }
-
-    /// The values allowed, in words.
-    fn expected(self) -> &'static str {
-        match self {
-            Self::Whole => "a whole number >= 0",
-            Self::OptWhole => "a whole number >= 0, or empty",
-            Self::Real => "a finite number >= 0",
-            Self::OptReal => "a finite number >= 0, or empty",
-            Self::Bool => "true or false",
-            Self::Style => "railer, middle or wide",
-            Self::Kind => "bump, check, crowd or fall",
-            Self::Name => "a section name",
-        }
-    }
+/// A runner's events in the first bend (the columns `first_bend_bumps`,
+/// `first_bend_checks`, `first_bend_crowds`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FirstBend {
+    /// Bumps.
+    pub bumps: u64,
+    /// Checks.
+    pub checks: u64,
+    /// Crowds.
+    pub crowds: u64,
 }
 
-/// One race's rows of `results.csv`, `sections.csv` and `events.csv`;
-/// `sections` are the track's section names in order (a runner's
-/// `by_section` has one entry per section).
-pub(super) fn race_rows(seed: u64, o: &RaceOutcome, sections: &[&'static str]) -> [String; 3] {
-    let first_bend = sections.iter().position(|s| *s == crate::track::FIRST_BEND);
-    let mut results = String::new();
-    for r in &o.runners {
-        let fb = first_bend.map_or(EventCounts::default(), |i| r.by_section[i]);
-        results.push_str(&format!(
-            "{seed},{},{},{},{:.6},{},{},{:.6},{},{},{},{},{:.6},{},{},{:.6},{:.6}\n",
-            r.box_number,
-            r.place.map_or(String::new(), |p| p.to_string()),
-            r.finish_time_s.map_or(String::new(), |t| format!("{t:.6}")),
-            r.top_speed_mps,
-            r.bumps,
-            r.checks,
-            r.max_abs_yaw_rate,
+/// One section of one race: a row of `sections.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionRow {
+    /// The race's seed.
+    pub seed: u64,
+    /// The section's name.
+    pub section: String,
+    /// Bumps, checks, crowds and falls there (a bump once per pair).
+    pub events: [u64; 4],
+    /// Mean over the runners that entered it of each one's peak |lateral
+    /// jerk| there, m/s³; `None` when none did.
+    pub jerk_peak_mean: Option<f64>,
+}
+
+/// One event of one race: a row of `events.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventRow {
+    /// The race's seed.
+    pub seed: u64,
+    /// The tick it was logged at.
+    pub tick: u64,
+    /// Race time, s.
+    pub t: f64,
+    /// What happened.
+    pub kind: EventKind,
+    /// The runner's box (the first of a bump's pair).
+    pub box_a: usize,
+    /// The other runner of a bump.
+    pub box_b: Option<usize>,
+    /// The section it happened in.
+    pub section: String,
+    /// How bad it was (units by kind, [`EVENTS_HEADER`]).
+    pub severity: f64,
+}
+
+/// One race's rows of the three files.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RaceRows {
+    /// `results.csv`: one per runner, in box order.
+    pub results: Vec<ResultRow>,
+    /// `sections.csv`: one per section, in track order.
+    pub sections: Vec<SectionRow>,
+    /// `events.csv`: as the race logged them.
+    pub events: Vec<EventRow>,
+}
+
+impl ResultRow {
+    /// Appends the row's line to `out`.
+    pub fn write(&self, out: &mut String) {
+        let fb = self.first_bend;
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{:.6},{},{},{:.6},{},{},{},{},{:.6},{},{},{:.6},{:.6}",
+            self.seed,
+            self.box_number,
+            self.place.map_or(String::new(), |p| p.to_string()),
+            self.finish_time_s.map_or(String::new(), |t| format!("{t:.6}")),
+            self.top_speed_mps,
+            self.bumps,
+            self.checks,
+            self.max_abs_yaw_rate,
             fb.bumps,
             fb.checks,
-            r.crowds,
-            r.fell,
-            r.path_length_m,
+            self.crowds,
+            self.fell,
+            self.path_length_m,
             fb.crowds,
-            r.style.name(),
-            r.peak_jerk,
-            r.peak_entry_jerk,
-        ));
+            self.style.name(),
+            self.peak_jerk,
+            self.peak_entry_jerk,
+        );
     }
-    let mut by_section = String::new();
-    for (i, name) in sections.iter().enumerate() {
-        let total = |k: EventKind| o.runners.iter().map(|r| r.by_section[i].of(k)).sum::<u32>();
-        // A bump is in both runners' counts: once per race here.
-        by_section.push_str(&format!(
-            "{seed},{name},{},{},{},{},{}\n",
-            total(EventKind::Bump) / 2,
-            total(EventKind::Check),
-            total(EventKind::Crowd),
-            total(EventKind::Fall),
-            o.jerk_peak_mean(i).map_or(String::new(), |j| format!("{j:.6}"))
-        ));
+
+    /// Whether anything happened to the runner: a bump, check or crowd, or
+    /// a fall.
+    pub fn interfered(&self) -> bool {
+        self.bumps + self.checks + self.crowds > 0 || self.fell
     }
-    let mut events = String::new();
-    for e in &o.events {
-        events.push_str(&format!(
-            "{seed},{},{:.4},{},{},{},{},{:.6}\n",
-            e.tick,
-            e.time,
-            e.kind.name(),
-            e.box_a,
-            e.box_b.map_or(String::new(), |b| b.to_string()),
-            e.section,
-            e.severity
-        ));
+}
+
+impl SectionRow {
+    /// Appends the row's line to `out`.
+    pub fn write(&self, out: &mut String) {
+        let [bumps, checks, crowds, falls] = self.events;
+        let _ = writeln!(
+            out,
+            "{},{},{bumps},{checks},{crowds},{falls},{}",
+            self.seed,
+            self.section,
+            self.jerk_peak_mean.map_or(String::new(), |j| format!("{j:.6}"))
+        );
     }
-    [results, by_section, events]
+}
+
+impl EventRow {
+    /// Appends the row's line to `out`.
+    pub fn write(&self, out: &mut String) {
+        let _ = writeln!(
+            out,
+            "{},{},{:.4},{},{},{},{},{:.6}",
+            self.seed,
+            self.tick,
+            self.t,
+            self.kind.name(),
+            self.box_a,
+            self.box_b.map_or(String::new(), |b| b.to_string()),
+            self.section,
+            self.severity
+        );
+    }
+}
+
+impl RaceRows {
+    /// The rows of the race `o` run with `seed`; `sections` are the
+    /// track's section names in order (a runner's `by_section` has one
+    /// entry per section). Reals hold what the files will (see
+    /// [`written`]).
+    pub fn of(seed: u64, o: &RaceOutcome, sections: &[&'static str]) -> Self {
+        let first_bend = sections.iter().position(|s| *s == crate::track::FIRST_BEND);
+        let results = o
+            .runners
+            .iter()
+            .map(|r| {
+                let fb = first_bend.map_or(EventCounts::default(), |i| r.by_section[i]);
+                ResultRow {
+                    seed,
+                    box_number: r.box_number,
+                    place: r.place,
+                    finish_time_s: r.finish_time_s.map(|t| written(t, 6)),
+                    top_speed_mps: written(r.top_speed_mps, 6),
+                    bumps: r.bumps.into(),
+                    checks: r.checks.into(),
+                    max_abs_yaw_rate: written(r.max_abs_yaw_rate, 6),
+                    first_bend: FirstBend {
+                        bumps: fb.bumps.into(),
+                        checks: fb.checks.into(),
+                        crowds: fb.crowds.into(),
+                    },
+                    crowds: r.crowds.into(),
+                    fell: r.fell,
+                    path_length_m: written(r.path_length_m, 6),
+                    style: r.style,
+                    peak_jerk: written(r.peak_jerk, 6),
+                    peak_entry_jerk: written(r.peak_entry_jerk, 6),
+                }
+            })
+            .collect();
+        let sections = sections
+            .iter()
+            .enumerate()
+            .map(|(i, name)| {
+                let total = |k: EventKind| o.runners.iter().map(|r| u64::from(r.by_section[i].of(k))).sum::<u64>();
+                SectionRow {
+                    seed,
+                    section: (*name).to_string(),
+                    // A bump is in both runners' counts: once per race here.
+                    events: [
+                        total(EventKind::Bump) / 2,
+                        total(EventKind::Check),
+                        total(EventKind::Crowd),
+                        total(EventKind::Fall),
+                    ],
+                    jerk_peak_mean: o.jerk_peak_mean(i).map(|j| written(j, 6)),
+                }
+            })
+            .collect();
+        let events = o
+            .events
+            .iter()
+            .map(|e| EventRow {
+                seed,
+                tick: e.tick,
+                t: written(e.time, 4),
+                kind: e.kind,
+                box_a: e.box_a,
+                box_b: e.box_b,
+                section: e.section.to_string(),
+                severity: written(e.severity, 6),
+            })
+            .collect();
+        Self {
+            results,
+            sections,
+            events,
+        }
+    }
+
+    /// The three files' lines: `results.csv`, `sections.csv`, `events.csv`.
+    pub fn lines(&self) -> [String; 3] {
+        let mut out = [String::new(), String::new(), String::new()];
+        self.results.iter().for_each(|r| r.write(&mut out[0]));
+        self.sections.iter().for_each(|r| r.write(&mut out[1]));
+        self.events.iter().for_each(|r| r.write(&mut out[2]));
+        out
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::race_folder::Rows;
 
     #[test]
-    fn every_header_has_one_type_per_column() {
-        assert_eq!(RESULTS_HEADER.split(',').count(), RESULTS_FIELDS.len());
-        assert_eq!(SECTIONS_HEADER.split(',').count(), SECTIONS_FIELDS.len());
-        assert_eq!(EVENTS_HEADER.split(',').count(), EVENTS_FIELDS.len());
-    }
-
-    #[test]
-    fn the_summarys_column_indices_name_their_columns() {
-        use super::{results_column as r, sections_column as s};
-        let results: Vec<&str> = RESULTS_HEADER.split(',').collect();
-        for (i, name) in [
-            (r::SEED, "seed"),
-            (r::BOX, "box"),
-            (r::PLACE, "place"),
-            (r::FINISH_TIME, "finish_time_s"),
-            (r::BUMPS, "bumps"),
-            (r::CHECKS, "checks"),
-            (r::CROWDS, "crowds"),
-            (r::FELL, "fell"),
-            (r::STYLE, "style"),
-            (r::PEAK_JERK, "peak_jerk"),
-            (r::PEAK_ENTRY_JERK, "peak_entry_jerk"),
-        ] {
-            assert_eq!(results[i], name);
-        }
-        let sections: Vec<&str> = SECTIONS_HEADER.split(',').collect();
-        assert_eq!(sections[s::SECTION], "section");
-        assert_eq!(sections[s::EVENTS], ["bumps", "checks", "crowds", "falls"]);
-        assert_eq!(sections[s::JERK_PEAK_MEAN], "jerk_peak_mean");
-    }
-
-    #[test]
-    fn a_crowded_race_writes_rows_that_check_and_agree_with_each_other() {
+    fn a_crowded_race_writes_rows_that_read_back_as_written_and_agree_with_each_other() {
         let s = crate::scenario::crowded_start();
         let track = std::sync::Arc::new(crate::track::Track::new(&s.track));
         let sections: Vec<&'static str> = track.sections().iter().map(|x| x.name).collect();
         let o = &crate::sim::Race::run_heats(&s, track, &[3]).unwrap()[0];
-        let [results, by_section, events] = race_rows(3, o, &sections);
-        for (rows, fields) in [
-            (&results, &RESULTS_FIELDS[..]),
-            (&by_section, &SECTIONS_FIELDS[..]),
-            (&events, &EVENTS_FIELDS[..]),
+        let rows = RaceRows::of(3, o, &sections);
+        let [results, by_section, events] = rows.lines();
+        // Written and read back, each file gives the rows it was written from.
+        let dir = std::env::temp_dir().join(format!("greyhound-sim-batch-rows-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, header, lines) in [
+            ("results.csv", RESULTS_HEADER, &results),
+            ("sections.csv", SECTIONS_HEADER, &by_section),
+            ("events.csv", EVENTS_HEADER, &events),
         ] {
-            for line in rows.lines() {
-                let f: Vec<&str> = line.split(',').collect();
-                assert_eq!(f.len(), fields.len(), "{line}");
-                for (text, field) in f.iter().zip(fields) {
-                    assert_eq!(field.check(text), Ok(()), "{line}");
-                }
-            }
+            std::fs::write(dir.join(name), format!("{header}\n{lines}")).unwrap();
         }
-        assert_eq!(results.lines().count(), s.runners.count);
-        assert_eq!(by_section.lines().count(), sections.len());
+        let read = RaceRows {
+            results: Rows::<ResultRow>::open(&dir).unwrap().map(Result::unwrap).collect(),
+            sections: Rows::<SectionRow>::open(&dir).unwrap().map(Result::unwrap).collect(),
+            events: Rows::<EventRow>::open(&dir).unwrap().map(Result::unwrap).collect(),
+        };
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(read, rows);
+        assert_eq!(rows.results.len(), s.runners.count);
+        assert_eq!(rows.sections.len(), sections.len());
+        assert_eq!(rows.events.len(), o.events.len());
+        // The header names the columns in the writer's order.
+        let first: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+        let header: Vec<&str> = RESULTS_HEADER.split(',').collect();
+        assert_eq!(first.len(), header.len());
+        let cell = |name: &str| first[header.iter().position(|h| *h == name).unwrap()];
+        assert_eq!(cell("style"), o.runners[0].style.name());
+        assert_eq!(cell("peak_jerk"), format!("{:.6}", o.runners[0].peak_jerk));
+        assert_eq!(cell("peak_entry_jerk"), format!("{:.6}", o.runners[0].peak_entry_jerk));
+        assert_eq!(cell("box"), o.runners[0].box_number.to_string());
         // Each file counts the same bumps: a runner row per runner in the
         // bump, a section row once per bump, an event row once per bump.
-        let column = |rows: &str, i: usize| -> u64 {
-            rows.lines()
-                .map(|l| l.split(',').nth(i).unwrap().parse::<u64>().unwrap())
-                .sum()
-        };
-        let bump_events = events.lines().filter(|l| l.split(',').nth(3) == Some("bump")).count() as u64;
+        let bump_events = rows.events.iter().filter(|e| e.kind == EventKind::Bump).count() as u64;
         assert!(bump_events > 0, "the crowded start bumps");
-        assert_eq!(column(&results, 5), 2 * bump_events);
-        assert_eq!(column(&by_section, 2), bump_events);
-        assert_eq!(o.events.len(), events.lines().count());
-        let first: Vec<&str> = results.lines().next().unwrap().split(',').collect();
-        assert_eq!(first[results_column::STYLE], o.runners[0].style.name());
+        assert_eq!(rows.results.iter().map(|r| r.bumps).sum::<u64>(), 2 * bump_events);
+        assert_eq!(rows.sections.iter().map(|r| r.events[0]).sum::<u64>(), bump_events);
         // The jerk columns: each runner's peaks, and per section the mean
         // of the peaks of the runners that entered it.
-        assert_eq!(
-            first[results_column::PEAK_JERK],
-            format!("{:.6}", o.runners[0].peak_jerk)
-        );
-        assert_eq!(
-            first[results_column::PEAK_ENTRY_JERK],
-            format!("{:.6}", o.runners[0].peak_entry_jerk)
-        );
         for r in &o.runners {
             assert!(r.peak_jerk > 0.1 && r.peak_entry_jerk <= r.peak_jerk, "{r:?}");
             let sections_peak = r.jerk_by_section.iter().flatten().fold(0.0, |a: f64, b| a.max(*b));
             assert_eq!(sections_peak, r.peak_jerk, "box {}", r.box_number);
         }
-        for (line, name) in by_section.lines().zip(&sections) {
-            let i = sections.iter().position(|s| s == name).unwrap();
+        for (i, row) in rows.sections.iter().enumerate() {
+            assert_eq!(row.section, sections[i]);
             let peaks: Vec<f64> = o.runners.iter().filter_map(|r| r.jerk_by_section[i]).collect();
-            let cell = line.split(',').nth(sections_column::JERK_PEAK_MEAN).unwrap();
             if peaks.is_empty() {
-                assert_eq!(cell, "", "{name}");
+                assert_eq!(row.jerk_peak_mean, None, "{}", row.section);
             } else {
                 let mean = peaks.iter().sum::<f64>() / peaks.len() as f64;
-                assert_eq!(cell, format!("{mean:.6}"), "{name}");
+                assert_eq!(row.jerk_peak_mean, Some(written(mean, 6)), "{}", row.section);
             }
         }
-        let entered = |name: &str| {
-            let i = sections.iter().position(|s| *s == name).unwrap();
-            o.runners.iter().filter(|r| r.jerk_by_section[i].is_some()).count()
-        };
         // The 525 m race, more than a lap, runs every section.
         let standing = o.runners.iter().filter(|r| !r.fell).count();
-        for name in &sections {
-            assert!(entered(name) >= standing, "{name}");
+        for (i, name) in sections.iter().enumerate() {
+            let entered = o.runners.iter().filter(|r| r.jerk_by_section[i].is_some()).count();
+            assert!(entered >= standing, "{name}");
+        }
+    }
+
+    #[test]
+    fn a_number_holds_what_its_file_will() {
+        assert_eq!(written(19.123_456_789, 6), 19.123_457);
+        assert_eq!(written(3.04449, 4), 3.0445);
+        assert!(written(f64::NAN, 6).is_nan());
+        for x in [0.1, 19.67, 1_234.567_890_1, 0.000_000_4] {
+            let once = written(x, 6);
+            assert_eq!(written(once, 6), once, "{x}: written twice, the same");
         }
     }
 }

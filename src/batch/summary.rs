@@ -4,11 +4,12 @@
 //! go into a fixed histogram, [`Histogram`]).
 
 use super::quantile::Histogram;
-use super::rows::{results_column as rc, sections_column as sc};
+use super::rows::{EventRow, RaceRows, ResultRow, SectionRow};
 use super::stats::{Estimate, RunningMean, count_rate, wilson};
 use crate::error::SimError;
 use crate::output::OutputDir;
 use crate::scenario::RunningStyle;
+use crate::sim::components::EventKind;
 use serde::{Deserialize, Serialize};
 
 /// Hits out of trials, for a share.
@@ -309,86 +310,73 @@ impl Accumulator {
         (peak, entry)
     }
 
-    /// Adds `results.csv` rows (one race or more), in seed order.
-    pub fn add_results(&mut self, rows: &str) {
-        for line in rows.lines() {
-            let f: Vec<&str> = line.split(',').collect();
-            if f.len() <= rc::PEAK_ENTRY_JERK {
-                continue;
-            }
-            let (seed, b): (u64, usize) = (f[rc::SEED].parse().unwrap_or(0), f[rc::BOX].parse().unwrap_or(0));
-            if b == 0 || b > self.places.len() {
-                continue;
-            }
-            if let Ok(place) = f[rc::PLACE].parse::<u64>() {
-                self.places[b - 1].add(place as f64);
-                if place == 1 {
-                    self.wins[b - 1] += 1;
-                    if let Ok(t) = f[rc::FINISH_TIME].parse::<f64>()
-                        && self.last_winner_seed != Some(seed)
-                    {
-                        self.winning_times.add(t);
-                        self.last_winner_seed = Some(seed);
-                    }
+    /// Adds a `results.csv` row; rows come in seed order.
+    pub fn add_result(&mut self, r: &ResultRow) {
+        let (seed, b) = (r.seed, r.box_number);
+        if b == 0 || b > self.places.len() {
+            return;
+        }
+        if let Some(place) = r.place {
+            self.places[b - 1].add(place as f64);
+            if place == 1 {
+                if let Some(t) = r.finish_time_s
+                    && self.last_winner_seed != Some(seed)
+                {
+                    self.winning_times.add(t);
+                    self.last_winner_seed = Some(seed);
                 }
+                self.wins[b - 1] += 1;
             }
-            let count = |i: usize| f[i].parse::<u64>().unwrap_or(0);
-            let hit = count(rc::BUMPS) + count(rc::CHECKS) + count(rc::CROWDS) > 0 || f[rc::FELL] == "true";
-            self.interfered.add(hit);
-            self.interfered_by_box[b - 1].add(hit);
-            if let Some(s) = RunningStyle::ALL.iter().position(|s| s.name() == f[rc::STYLE]) {
-                self.interfered_by_style[s].add(hit);
+        }
+        let hit = r.interfered();
+        self.interfered.add(hit);
+        self.interfered_by_box[b - 1].add(hit);
+        if let Some(s) = RunningStyle::ALL.iter().position(|s| *s == r.style) {
+            self.interfered_by_style[s].add(hit);
+        }
+        let (peak, entry) = (r.peak_jerk, r.peak_entry_jerk);
+        match &mut self.open_race {
+            Some((s, p, e, n)) if *s == seed => {
+                *p += peak;
+                *e += entry;
+                *n += 1;
             }
-            let real = |i: usize| f[i].parse::<f64>().unwrap_or(0.0);
-            let (peak, entry) = (real(rc::PEAK_JERK), real(rc::PEAK_ENTRY_JERK));
-            match &mut self.open_race {
-                Some((s, p, e, n)) if *s == seed => {
-                    *p += peak;
-                    *e += entry;
-                    *n += 1;
-                }
-                open => {
-                    if let Some((_, p, e, n)) = open.replace((seed, peak, entry, 1)) {
-                        self.peak_jerk.add(p / n as f64);
-                        self.peak_entry_jerk.add(e / n as f64);
-                    }
+            open => {
+                if let Some((_, p, e, n)) = open.replace((seed, peak, entry, 1)) {
+                    self.peak_jerk.add(p / n as f64);
+                    self.peak_entry_jerk.add(e / n as f64);
                 }
             }
         }
     }
 
-    /// Adds `sections.csv` rows; each race's rows count it once.
-    pub fn add_sections(&mut self, rows: &str) {
-        for line in rows.lines() {
-            let f: Vec<&str> = line.split(',').collect();
-            if f.len() <= sc::JERK_PEAK_MEAN {
-                continue;
+    /// Adds a `sections.csv` row; each race's rows count it once.
+    pub fn add_section(&mut self, row: &SectionRow) {
+        if let Some(i) = self.sections.iter().position(|s| *s == row.section) {
+            for (sum, n) in self.by_section[i].iter_mut().zip(row.events) {
+                sum.add(n as f64);
             }
-            if let Some(i) = self.sections.iter().position(|s| *s == f[sc::SECTION]) {
-                for (sum, text) in self.by_section[i].iter_mut().zip(&f[sc::EVENTS]) {
-                    sum.add(text.parse().unwrap_or(0.0));
-                }
-                if let Ok(j) = f[sc::JERK_PEAK_MEAN].parse::<f64>() {
-                    self.jerk_by_section[i].add(j);
-                }
-                if i == 0 {
-                    self.races += 1;
-                }
+            if let Some(j) = row.jerk_peak_mean {
+                self.jerk_by_section[i].add(j);
+            }
+            if i == 0 {
+                self.races += 1;
             }
         }
     }
 
-    /// Adds `events.csv` rows: the bumps' severities.
-    pub fn add_events(&mut self, rows: &str) {
-        for line in rows.lines() {
-            let f: Vec<&str> = line.split(',').collect();
-            if f.len() >= 8
-                && f[3] == "bump"
-                && let Ok(severity) = f[7].parse::<f64>()
-            {
-                self.bump_severities.add(severity);
-            }
+    /// Adds an `events.csv` row: a bump's severity.
+    pub fn add_event(&mut self, row: &EventRow) {
+        if row.kind == EventKind::Bump {
+            self.bump_severities.add(row.severity);
         }
+    }
+
+    /// Adds one race's rows.
+    pub fn add_race(&mut self, rows: &RaceRows) {
+        rows.results.iter().for_each(|r| self.add_result(r));
+        rows.sections.iter().for_each(|r| self.add_section(r));
+        rows.events.iter().for_each(|r| self.add_event(r));
     }
 
     /// The summary so far, of the batch of `seeds` (all its races, every

@@ -1,7 +1,8 @@
-//! One CSV file of a race folder, streamed row by row: the header's
-//! columns found by name, each row parsed into a typed [`Row`], and every
-//! problem reported as an [`InputError`] (exit 2) naming the file, the line
-//! and the column, so a damaged or foreign folder says where it went wrong.
+//! One CSV file of a race or batch folder, streamed row by row: the
+//! header's columns found by name, each row parsed into a typed [`Row`],
+//! and every problem reported as an [`InputError`] (exit 2) naming the
+//! file, the line and the column, so a damaged or foreign folder says where
+//! it went wrong.
 //!
 //! The files are simple (no quoting: greyhound-sim writes no commas inside
 //! a cell), so a row is its line split at commas.
@@ -14,21 +15,20 @@ use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-/// Why every error here says the same thing first: the reader only reads
-/// what greyhound-sim writes.
-const NOT_OURS: &str = "not a race file written by greyhound-sim";
-
-/// An error at `line` of `path`.
-fn bad(path: &Path, line: usize, what: &str) -> SimError {
+/// An error at `line` of `path`, a file of a `folder` ("race", "batch")
+/// folder. Every such error says the same thing first: the reader only
+/// reads what greyhound-sim writes.
+fn bad(path: &Path, folder: &str, line: usize, what: &str) -> SimError {
     SimError::Input(InputError::file(
         format!("{}:{line}", path.display()),
-        format!("{NOT_OURS}: {what}"),
+        format!("not a {folder} file written by greyhound-sim: {what}"),
     ))
 }
 
 /// A file's header line: the column names in file order.
 pub struct Header {
     path: PathBuf,
+    folder: &'static str,
     names: Vec<String>,
 }
 
@@ -38,7 +38,7 @@ impl Header {
         self.names
             .iter()
             .position(|n| n == name)
-            .ok_or_else(|| bad(&self.path, 1, &format!("no `{name}` column")))
+            .ok_or_else(|| bad(&self.path, self.folder, 1, &format!("no `{name}` column")))
     }
 
     /// The positions of `names`, in their order.
@@ -57,13 +57,19 @@ impl Header {
 
     /// An error about the header (line 1).
     pub fn error(&self, what: &str) -> SimError {
-        bad(&self.path, 1, what)
+        bad(&self.path, self.folder, 1, what)
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
 }
 
 /// The cells of one row, with what an error about one of them needs.
 pub struct Cells<'a> {
     path: &'a Path,
+    folder: &'static str,
     header: &'a [String],
     line: usize,
     cells: Vec<&'a str>,
@@ -73,7 +79,51 @@ impl<'a> Cells<'a> {
     /// An error about the cell in column `column` of this row.
     pub fn error(&self, column: usize, what: &str) -> SimError {
         let name = self.header.get(column).map_or("?", String::as_str);
-        bad(self.path, self.line, &format!("column `{name}`: {what}"))
+        bad(self.path, self.folder, self.line, &format!("column `{name}`: {what}"))
+    }
+
+    /// An error naming the file, line:column (1-based, in characters) and
+    /// the field of the cell in `column`: what it holds and what is allowed.
+    pub fn field_error(&self, column: usize, what: &str, allowed: &str) -> SimError {
+        let name = self.header.get(column).map_or("?", String::as_str);
+        InputError::field(self.path.display().to_string(), name, what, allowed)
+            .at(self.line, self.start(column))
+            .into()
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        self.path
+    }
+
+    /// How many cells the row has.
+    pub fn len(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// Whether the row is empty (never: a line split at commas has a cell).
+    pub fn is_empty(&self) -> bool {
+        self.cells.is_empty()
+    }
+
+    /// The row's line number (1-based; 1 is the header).
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    /// The character column (1-based) where the cell in `column` starts.
+    pub fn start(&self, column: usize) -> usize {
+        1 + self.cells[..column.min(self.cells.len())]
+            .iter()
+            .map(|c| c.chars().count() + 1)
+            .sum::<usize>()
+    }
+
+    /// Where each cell starts, as [`Cells::start`].
+    fn starts(&self) -> Vec<u32> {
+        (0..self.cells.len())
+            .map(|i| u32::try_from(self.start(i)).unwrap_or(u32::MAX))
+            .collect()
     }
 
     /// The text of the cell in `column`.
@@ -116,10 +166,12 @@ impl<'a> Cells<'a> {
     }
 }
 
-/// A row type of one of the race folder's CSV files.
+/// A row type of one of a race or batch folder's CSV files.
 pub trait Row: Sized {
-    /// The file's name in the race folder.
+    /// The file's name in its folder.
     const FILE: &'static str;
+    /// The kind of folder that holds the file, for messages.
+    const FOLDER: &'static str = "race";
     /// Where this row's fields are in the file, found from its header.
     type Columns;
     /// Finds the columns in `header`.
@@ -146,12 +198,16 @@ impl<R: Row> Rows<R> {
         let file = crate::input_file::open(
             &path,
             &path.display().to_string(),
-            &format!("the race folder's {}", R::FILE),
+            &format!("the {} folder's {}", R::FOLDER, R::FILE),
         )?;
         let mut lines = BufReader::new(file).lines();
-        let first = lines.next().transpose().map_err(|e| bad(&path, 1, &e.to_string()))?;
+        let first = lines
+            .next()
+            .transpose()
+            .map_err(|e| bad(&path, R::FOLDER, 1, &e.to_string()))?;
         let header = Header {
             names: first.unwrap_or_default().split(',').map(str::to_string).collect(),
+            folder: R::FOLDER,
             path,
         };
         let columns = R::columns(&header)?;
@@ -186,14 +242,24 @@ impl<R: Row> Rows<R> {
 
     /// An error at `line` of this file.
     pub fn error_at(&self, line: usize, what: &str) -> SimError {
-        bad(&self.header.path, line, what)
+        bad(&self.header.path, R::FOLDER, line, what)
     }
-}
 
-impl<R: Row> Iterator for Rows<R> {
-    type Item = Result<R, SimError>;
+    /// The rest of the rows, each with where it was in the file (for
+    /// checks made after parsing, which name the line and column).
+    pub fn located(self) -> impl Iterator<Item = Result<Located<R>, SimError>> {
+        let mut rows = self;
+        std::iter::from_fn(move || {
+            rows.next_with(|cells, row| Located {
+                line: cells.line,
+                starts: cells.starts(),
+                row,
+            })
+        })
+    }
 
-    fn next(&mut self) -> Option<Self::Item> {
+    /// The next row, parsed and passed to `keep` with its cells.
+    fn next_with<T>(&mut self, keep: impl FnOnce(&Cells, R) -> T) -> Option<Result<T, SimError>> {
         let line = match self.lines.next()? {
             Ok(line) => line,
             Err(e) => {
@@ -202,7 +268,7 @@ impl<R: Row> Iterator for Rows<R> {
                 self.line += 1;
                 let kind = e.kind();
                 return Some(Err(if kind == std::io::ErrorKind::InvalidData {
-                    bad(&self.header.path, self.line, &e.to_string())
+                    bad(&self.header.path, R::FOLDER, self.line, &e.to_string())
                 } else {
                     SimError::io(&self.header.path, e)
                 }));
@@ -211,10 +277,37 @@ impl<R: Row> Iterator for Rows<R> {
         self.line += 1;
         let cells = Cells {
             path: &self.header.path,
+            folder: R::FOLDER,
             header: &self.header.names,
             line: self.line,
             cells: line.split(',').collect(),
         };
-        Some(R::parse(&cells, &self.columns))
+        Some(R::parse(&cells, &self.columns).map(|row| keep(&cells, row)))
+    }
+}
+
+impl<R: Row> Iterator for Rows<R> {
+    type Item = Result<R, SimError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        self.next_with(|_, row| row)
+    }
+}
+
+/// A row with where it stood in its file.
+#[derive(Debug, Clone)]
+pub struct Located<R> {
+    /// Its line (1-based; 1 is the header).
+    pub line: usize,
+    /// Where each cell started (1-based character columns).
+    starts: Vec<u32>,
+    /// The row.
+    pub row: R,
+}
+
+impl<R> Located<R> {
+    /// The character column (1-based) where the cell in `column` started.
+    pub fn column(&self, column: usize) -> usize {
+        self.starts.get(column).map_or(1, |&c| c as usize)
     }
 }

@@ -15,7 +15,7 @@ mod csv;
 mod rows;
 
 pub use check::{ReplayBounds, check_replay, check_replay_with};
-pub use csv::{Cells, Header, Row, Rows};
+pub use csv::{Cells, Header, Located, Row, Rows};
 pub use rows::{LureRecord, RaceRecord, Recorded, RunnerColumns, RunnerRecord};
 
 use crate::error::{InputError, SimError};
