@@ -326,17 +326,7 @@ pub fn resolved_scenario(scenario: &Scenario) -> Scenario {
     let mut s = scenario.clone();
     s.runners.overrides = resolve_runners(scenario)
         .into_iter()
-        .map(|c| RunnerOverride {
-            box_number: c.box_number,
-            name: Some(c.name),
-            top_speed: Some(c.top_speed),
-            stride_acceleration: Some(c.stride_acceleration),
-            reaction_time: Some(c.reaction_time),
-            rail_offset_habit: Some(c.rail_offset_habit),
-            mass: Some(c.mass),
-            body_radius: Some(c.body_radius),
-            style: Some(c.style),
-        })
+        .map(|c| RunnerOverride::pinning(&c))
         .collect();
     s
 }

@@ -20,6 +20,7 @@ mod load;
 mod model;
 mod range;
 mod render;
+mod runner_fields;
 mod runners;
 mod survey;
 mod survey_check;
@@ -31,7 +32,8 @@ pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load
 pub use model::ModelSpec;
 pub use range::TEXT_LIMIT;
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
-pub use runners::{RunnerCharacter, resolve_runners};
+pub use runner_fields::{RunnerCharacter, RunnerOverride, RunnersSpec};
+pub use runners::resolve_runners;
 pub use survey::{LoadedSurvey, SurveySpec, unused_track_fields};
 pub use validate::{DT_RANGE, TICK_LIMIT};
 
@@ -244,66 +246,6 @@ pub struct Distribution {
     pub min: f64,
     /// Largest value drawn.
     pub max: f64,
-}
-
-/// The field of greyhounds: per-field distributions, optionally overridden
-/// runner by runner.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunnersSpec {
-    /// Number of runners, 1..=`boxes.count`; they fill boxes 1..=count.
-    pub count: usize,
-    /// Greyhound maximum speed, m/s.
-    pub top_speed: Distribution,
-    /// Greyhound maximum average (stride) acceleration, m/s² (paper eq. 3:
-    /// 19.4² / (2·15) = 12.5 m/s²).
-    pub stride_acceleration: Distribution,
-    /// Delay between the boxes opening and the runner leaving, s.
-    pub reaction_time: Distribution,
-    /// Scale of the rail-offset-when-lagging habit (paper eq. 16),
-    /// dimensionless (1 = the paper's 0.5 m per 5 m to the lure).
-    pub rail_offset_habit: Distribution,
-    /// Race weight, kg.
-    pub mass: Distribution,
-    /// Half-width of the body's contact capsule, m (`sim::body`).
-    pub body_radius: Distribution,
-    /// Greyhound minimum speed once running, m/s.
-    pub min_speed: f64,
-    /// Shares of the running styles the runners are drawn from (each in
-    /// [0, 1], summing to 1). No published share of each style was found
-    /// (REAL-RACES.md); the default, 40 % railers, 35 % middle and 25 %
-    /// wide runners, is this simulator's choice: most runners prefer the
-    /// rail, many do not.
-    #[serde(default)]
-    pub styles: StyleShares,
-    /// Per-runner values that replace the drawn ones.
-    #[serde(default)]
-    pub overrides: Vec<RunnerOverride>,
-}
-
-/// Values fixed for one runner; any field left out is drawn as usual.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunnerOverride {
-    /// The runner's box number, 1-based.
-    #[serde(rename = "box")]
-    pub box_number: usize,
-    /// Runner name (default `Box N`).
-    pub name: Option<String>,
-    /// Top speed, m/s.
-    pub top_speed: Option<f64>,
-    /// Stride acceleration, m/s².
-    pub stride_acceleration: Option<f64>,
-    /// Reaction time, s.
-    pub reaction_time: Option<f64>,
-    /// Rail-offset habit, dimensionless.
-    pub rail_offset_habit: Option<f64>,
-    /// Mass, kg.
-    pub mass: Option<f64>,
-    /// Body radius, m.
-    pub body_radius: Option<f64>,
-    /// Running style (`railer`, `middle` or `wide`).
-    pub style: Option<RunningStyle>,
 }
 
 /// A runner's preferred line, as the form guides class it (R/M/W).

@@ -2,38 +2,14 @@
 //! distributions with the scenario seed, then overridden where the scenario
 //! names a value for that box.
 
-use super::{Distribution, RunningStyle, Scenario};
+use super::{Distribution, RunnerCharacter, Scenario};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rand_distr::{Distribution as _, Normal};
-use serde::Serialize;
 
 /// Stream id of the character draws; other random uses of the seed take
 /// other streams, so adding one never changes the runners drawn.
 pub const CHARACTER_STREAM: u64 = 1;
-
-/// One greyhound's fixed traits for a race.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunnerCharacter {
-    /// Box number, 1-based.
-    pub box_number: usize,
-    /// Display name.
-    pub name: String,
-    /// Top speed, m/s.
-    pub top_speed: f64,
-    /// Stride (maximum average) acceleration, m/s².
-    pub stride_acceleration: f64,
-    /// Delay from the boxes opening to leaving, s.
-    pub reaction_time: f64,
-    /// Scale of the rail-offset-when-lagging habit, dimensionless.
-    pub rail_offset_habit: f64,
-    /// Mass, kg.
-    pub mass: f64,
-    /// Half-width of the body's contact capsule, m (`sim::body`).
-    pub body_radius: f64,
-    /// Preferred line.
-    pub style: RunningStyle,
-}
 
 /// Draws from `d`: a normal variate, redrawn until it falls in
 /// `[min, max]` (clamped after 64 tries, which only a mean far outside the
@@ -62,39 +38,13 @@ pub fn resolve_runners(s: &Scenario) -> Vec<RunnerCharacter> {
             let mut rng = ChaCha8Rng::seed_from_u64(s.simulation.seed);
             rng.set_stream(CHARACTER_STREAM);
             rng.set_word_pos(box_number as u128 * 1024);
-            let mut c = RunnerCharacter {
-                box_number,
-                name: format!("Box {box_number}"),
-                top_speed: draw(&r.top_speed, &mut rng),
-                stride_acceleration: draw(&r.stride_acceleration, &mut rng),
-                reaction_time: draw(&r.reaction_time, &mut rng),
-                rail_offset_habit: draw(&r.rail_offset_habit, &mut rng),
-                mass: draw(&r.mass, &mut rng),
-                body_radius: draw(&r.body_radius, &mut rng),
-                // Drawn after the other fields, so adding the styles did not
-                // change any runner's other draws.
-                style: r.styles.pick(rand::RngExt::random::<f64>(&mut rng)),
-            };
+            // The fields in the table's order, then the style: the order
+            // is part of the seed contract (`runner_fields`).
+            let mut c = RunnerCharacter::drawn(box_number, r, &mut rng, draw, |rng| {
+                r.styles.pick(rand::RngExt::random::<f64>(rng))
+            });
             if let Some(o) = r.overrides.iter().find(|o| o.box_number == box_number) {
-                if let Some(name) = &o.name {
-                    c.name.clone_from(name);
-                }
-                let pairs = [
-                    (&mut c.top_speed, o.top_speed),
-                    (&mut c.stride_acceleration, o.stride_acceleration),
-                    (&mut c.reaction_time, o.reaction_time),
-                    (&mut c.rail_offset_habit, o.rail_offset_habit),
-                    (&mut c.mass, o.mass),
-                    (&mut c.body_radius, o.body_radius),
-                ];
-                for (slot, value) in pairs {
-                    if let Some(v) = value {
-                        *slot = v;
-                    }
-                }
-                if let Some(style) = o.style {
-                    c.style = style;
-                }
+                c.override_with(o);
             }
             c
         })

@@ -6,8 +6,9 @@
 //! is reported; fields are checked in file order.
 
 use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
+use super::runner_fields::RUNNER_FIELDS;
 use super::validate_track::validate_track;
-use super::{Distribution, LureSpec, RunnersSpec, Scenario};
+use super::{Distribution, LureRule, LureSpec, RunnersSpec, Scenario};
 
 /// The most ticks one run may take: a scenario whose `time_limit / dt`
 /// exceeds it is refused (a run of a million ticks already writes ~1 GB).
@@ -148,16 +149,6 @@ fn validate_distribution(field: &str, d: &Distribution, range: Interval) -> Chec
     )
 }
 
-/// Allowed range of each per-runner character field.
-pub(crate) const RUNNER_FIELDS: [(&str, Interval); 6] = [
-    ("top_speed", Interval::open_closed(0.0, 30.0, "m/s")),
-    ("stride_acceleration", Interval::open_closed(0.0, 50.0, "m/s^2")),
-    ("reaction_time", Interval::closed(0.0, 5.0, "s")),
-    ("rail_offset_habit", Interval::closed(0.0, 10.0, "")),
-    ("mass", Interval::open_closed(0.0, 100.0, "kg")),
-    ("body_radius", Interval::open_closed(0.0, 1.0, "m")),
-];
-
 fn validate_runners(r: &RunnersSpec, boxes: usize) -> Check {
     if r.count == 0 {
         return Err(problem(
@@ -173,16 +164,8 @@ fn validate_runners(r: &RunnersSpec, boxes: usize) -> Check {
             format!("1..={boxes} (boxes.count)"),
         ));
     }
-    let dists = [
-        &r.top_speed,
-        &r.stride_acceleration,
-        &r.reaction_time,
-        &r.rail_offset_habit,
-        &r.mass,
-        &r.body_radius,
-    ];
-    for ((name, range), d) in RUNNER_FIELDS.iter().zip(dists) {
-        validate_distribution(&format!("runners.{name}"), d, *range)?;
+    for (field, d) in RUNNER_FIELDS.iter().zip(r.distributions()) {
+        validate_distribution(&format!("runners.{}", field.name), d, field.range)?;
     }
     in_range(
         "runners.min_speed",
@@ -216,17 +199,9 @@ fn validate_runners(r: &RunnersSpec, boxes: usize) -> Check {
                 "each box at most once",
             ));
         }
-        let values = [
-            o.top_speed,
-            o.stride_acceleration,
-            o.reaction_time,
-            o.rail_offset_habit,
-            o.mass,
-            o.body_radius,
-        ];
-        for ((name, range), v) in RUNNER_FIELDS.iter().zip(values) {
+        for (field, v) in RUNNER_FIELDS.iter().zip(o.values()) {
             if let Some(v) = v {
-                in_range(&f(name), v, *range)?;
+                in_range(&f(field.name), v, field.range)?;
             }
         }
         if let Some(v) = o.top_speed
@@ -242,51 +217,52 @@ fn validate_runners(r: &RunnersSpec, boxes: usize) -> Check {
     Ok(())
 }
 
-fn validate_lure(l: &LureSpec) -> Check {
-    in_range(
-        "lure.initial_speed",
-        l.initial_speed,
-        Interval::closed(0.0, 40.0, "m/s"),
-    )?;
-    in_range(
-        "lure.starting_acceleration",
-        l.starting_acceleration,
+/// A real-valued field of a `T`: its name, allowed range and value.
+type FieldOf<T> = (&'static str, Interval, fn(&T) -> f64);
+
+/// The lure's real-valued fields, each with its allowed range.
+pub(crate) const LURE_FIELDS: [FieldOf<LureSpec>; 6] = [
+    ("initial_speed", Interval::closed(0.0, 40.0, "m/s"), |l| l.initial_speed),
+    (
+        "starting_acceleration",
         Interval::open_closed(0.0, 50.0, "m/s^2"),
-    )?;
-    in_range(
-        "lure.maintaining_acceleration",
-        l.maintaining_acceleration,
+        |l| l.starting_acceleration,
+    ),
+    (
+        "maintaining_acceleration",
         Interval::open_closed(0.0, 50.0, "m/s^2"),
-    )?;
-    in_range(
-        "lure.target_separation",
-        l.target_separation,
-        Interval::open_closed(0.0, 100.0, "m"),
-    )?;
-    in_range(
-        "lure.offset_before_start",
-        l.offset_before_start,
-        Interval::closed(0.0, 200.0, "m"),
-    )?;
-    in_range(
-        "lure.path_offset",
-        l.path_offset,
+        |l| l.maintaining_acceleration,
+    ),
+    ("target_separation", Interval::open_closed(0.0, 100.0, "m"), |l| {
+        l.target_separation
+    }),
+    ("offset_before_start", Interval::closed(0.0, 200.0, "m"), |l| {
+        l.offset_before_start
+    }),
+    (
+        "path_offset",
         Interval::closed(-3.0, 0.0, "m (on or inside the inside rail)"),
-    )?;
+        |l| l.path_offset,
+    ),
+];
+
+/// The allowed ranges of a lure rule's `gap_over` and `speed`.
+pub(crate) const LURE_RULE_FIELDS: [FieldOf<LureRule>; 2] = [
+    ("gap_over", Interval::closed(0.0, 500.0, "m"), |r| r.gap_over),
+    ("speed", Interval::closed(0.0, 40.0, "m/s"), |r| r.speed),
+];
+
+fn validate_lure(l: &LureSpec) -> Check {
+    for (name, range, value) in LURE_FIELDS {
+        in_range(&format!("lure.{name}"), value(l), range)?;
+    }
     if l.rules.is_empty() {
         return Err(problem("lure.rules", "the rule table is empty", "at least one rule"));
     }
     for (i, rule) in l.rules.iter().enumerate() {
-        in_range(
-            &format!("lure.rules[{i}].gap_over"),
-            rule.gap_over,
-            Interval::closed(0.0, 500.0, "m"),
-        )?;
-        in_range(
-            &format!("lure.rules[{i}].speed"),
-            rule.speed,
-            Interval::closed(0.0, 40.0, "m/s"),
-        )?;
+        for (name, range, value) in LURE_RULE_FIELDS {
+            in_range(&format!("lure.rules[{i}].{name}"), value(rule), range)?;
+        }
     }
     // The table's speeds are read relative to its fastest reachable row: a
     // table with none above zero would drive the lure at 0 / 0 m/s.
