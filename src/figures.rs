@@ -215,8 +215,6 @@ impl RaceFigures {
             .iter()
             .map(|c| c.body_radius)
             .collect();
-        let winner = folder.winner_time();
-        let n_runners = radii.len();
         let series: Vec<RunnerSeries> = folder.runners.iter().map(RunnerSeries::of).collect();
         let non_finite = folder
             .runners
@@ -225,38 +223,33 @@ impl RaceFigures {
             .map(|row| row.non_finite())
             .sum();
         let mut f = Self {
-            runners: n_runners,
+            runners: radii.len(),
             non_finite,
             ..Self::default()
         };
+        f.runner_figures(&series);
+        f.field_figures(folder);
+        f.close_pair_fraction = close_pair_fraction(&series, &radii);
+        f.real_race_figures(folder, &series);
+        f
+    }
+
+    /// Each runner's speed figures, the field's mean mid-bend yaw rates
+    /// and the median early spike.
+    fn runner_figures(&mut self, series: &[RunnerSeries]) {
         let mut bend = [Vec::new(), Vec::new()];
         let mut spikes = Vec::new();
         let mut spike_times = Vec::new();
-        for s in &series {
+        for s in series {
             // A runner's figures end at its finish, or at its fall: a
             // fallen runner leaves the speed figures from the tick it falls.
             let end = (0..s.t.len())
                 .find(|&i| s.finished[i] || s.fallen[i])
                 .unwrap_or(s.t.len());
             if s.finished.iter().any(|&x| x) {
-                f.finished += 1;
+                self.finished += 1;
             }
-            let (imax, vmax) = s.speed[..end]
-                .iter()
-                .copied()
-                .enumerate()
-                .fold((0, f64::MIN), |b, (i, v)| if v > b.1 { (i, v) } else { b });
-            f.top_speed.push(vmax);
-            let i95 = s.speed[..end].iter().position(|&v| v >= 0.95 * vmax).unwrap_or(0);
-            f.time_to_95.push(s.t[i95]);
-            let i5 = s.t.iter().position(|&t| t >= 5.0 - 1e-9).unwrap_or(0);
-            f.accel_5s.push(s.speed[i5] / 5.0);
-            let i1 = s.t[..end].iter().position(|&t| t >= s.t[imax] + 1.0).unwrap_or(end);
-            f.decel.push(if end > i1 + 2 {
-                -slope(&s.t[i1..end], &s.speed[i1..end])
-            } else {
-                f64::NAN
-            });
+            self.speed_figures(s, end);
             for (k, name) in [FIRST_BEND, SECOND_BEND].iter().enumerate() {
                 let idx: Vec<usize> = (0..end).filter(|&i| s.section[i] == *name).collect();
                 if idx.len() >= 4 {
@@ -277,12 +270,38 @@ impl RaceFigures {
                 spike_times.push(s.t[peak]);
             }
         }
-        for (out, values) in f.bend_yaw.iter_mut().zip(&bend) {
+        for (out, values) in self.bend_yaw.iter_mut().zip(&bend) {
             *out = values.iter().sum::<f64>() / values.len().max(1) as f64;
         }
-        f.early_spike = median(&spikes);
-        f.early_spike_time = median(&spike_times);
+        self.early_spike = median(&spikes);
+        self.early_spike_time = median(&spike_times);
+    }
 
+    /// One runner's top speed, time to 95 % of it, mean acceleration over
+    /// the first 5 s and loss of speed after the top, up to row `end`.
+    fn speed_figures(&mut self, s: &RunnerSeries, end: usize) {
+        let (imax, vmax) = s.speed[..end]
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, f64::MIN), |b, (i, v)| if v > b.1 { (i, v) } else { b });
+        self.top_speed.push(vmax);
+        let i95 = s.speed[..end].iter().position(|&v| v >= 0.95 * vmax).unwrap_or(0);
+        self.time_to_95.push(s.t[i95]);
+        let i5 = s.t.iter().position(|&t| t >= 5.0 - 1e-9).unwrap_or(0);
+        self.accel_5s.push(s.speed[i5] / 5.0);
+        let i1 = s.t[..end].iter().position(|&t| t >= s.t[imax] + 1.0).unwrap_or(end);
+        self.decel.push(if end > i1 + 2 {
+            -slope(&s.t[i1..end], &s.speed[i1..end])
+        } else {
+            f64::NAN
+        });
+    }
+
+    /// The field's figures from `race.csv` and `lure.csv`: the pack's
+    /// spread and the lure's relations to the field.
+    fn field_figures(&mut self, folder: &RaceFolder) {
+        let winner = folder.winner_time();
         let rt: Vec<f64> = folder.race.iter().map(|r| r.t).collect();
         let at = |t: f64| {
             rt.iter()
@@ -290,43 +309,25 @@ impl RaceFigures {
                 .unwrap_or(rt.len().saturating_sub(1))
         };
         let centroid: Vec<f64> = folder.race.iter().map(|r| r.centroid_mean_dist).collect();
-        f.centroid_3s = centroid[at(3.0)];
-        f.centroid_at_win = centroid[at(winner)];
+        self.centroid_3s = centroid[at(3.0)];
+        self.centroid_at_win = centroid[at(winner)];
         let lt: Vec<f64> = folder.lure.iter().map(|l| l.t).collect();
         let sep: Vec<f64> = folder.lure.iter().map(|l| l.separation).collect();
         let lure_speed: Vec<f64> = folder.lure.iter().map(|l| l.speed).collect();
         let mean_dist: Vec<f64> = folder.race.iter().map(|r| r.lure_mean_dist).collect();
-        f.lure_margin_min = (0..lt.len())
+        self.lure_margin_min = (0..lt.len())
             .filter(|&i| lt[i] > 2.0)
             .map(|i| mean_dist[i] - sep[i])
             .fold(f64::INFINITY, f64::min);
         let late: Vec<usize> = (0..lt.len()).filter(|&i| lt[i] > 3.0).collect();
         let ls: Vec<f64> = late.iter().map(|&i| lure_speed[i]).collect();
         let lsep: Vec<f64> = late.iter().map(|&i| sep[i]).collect();
-        f.lure_speed_separation_r = pearson(&ls, &lsep);
+        self.lure_speed_separation_r = pearson(&ls, &lsep);
         let after2: Vec<usize> = (0..lt.len()).filter(|&i| lt[i] > 2.0).collect();
         let s2: Vec<f64> = after2.iter().map(|&i| sep[i]).collect();
         let d2: Vec<f64> = after2.iter().map(|&i| mean_dist[i]).collect();
-        f.separation_mean_distance_r = pearson(&s2, &d2);
-
-        let (mut close, mut pairs) = (0usize, 0usize);
-        let ticks = series.iter().map(|s| s.t.len()).min().unwrap_or(0);
-        for k in 0..ticks {
-            for a in 0..n_runners {
-                for b in a + 1..n_runners {
-                    pairs += 1;
-                    let d = (series[a].x[k] - series[b].x[k]).hypot(series[a].y[k] - series[b].y[k]);
-                    if d < 0.25 * (radii[a] + radii[b]) {
-                        close += 1;
-                    }
-                }
-            }
-        }
-        f.close_pair_fraction = close as f64 / pairs.max(1) as f64;
-
-        f.centroid_7s = centroid.get(at(CENTROID_TIME)).copied().unwrap_or(f64::NAN);
-        f.real_race_figures(folder, &series);
-        f
+        self.separation_mean_distance_r = pearson(&s2, &d2);
+        self.centroid_7s = centroid.get(at(CENTROID_TIME)).copied().unwrap_or(f64::NAN);
     }
 
     /// The real-race figures (module doc) from the summary, the events and
@@ -367,6 +368,26 @@ impl RaceFigures {
             }
         }
     }
+}
+
+/// The share of (tick, pair of runners) whose centres are closer than a
+/// quarter of their two body radii (`radii`, m): bodies overlapping.
+fn close_pair_fraction(series: &[RunnerSeries], radii: &[f64]) -> f64 {
+    let (mut close, mut pairs) = (0usize, 0usize);
+    let ticks = series.iter().map(|s| s.t.len()).min().unwrap_or(0);
+    let n = radii.len();
+    for k in 0..ticks {
+        for a in 0..n {
+            for b in a + 1..n {
+                pairs += 1;
+                let d = (series[a].x[k] - series[b].x[k]).hypot(series[a].y[k] - series[b].y[k]);
+                if d < 0.25 * (radii[a] + radii[b]) {
+                    close += 1;
+                }
+            }
+        }
+    }
+    close as f64 / pairs.max(1) as f64
 }
 
 #[cfg(test)]

@@ -152,6 +152,86 @@ fn seconds(t: f64) -> String {
     }
 }
 
+/// What the rows of `results.csv` are checked against: the file, the
+/// race's runners and its time limit.
+struct ResultsRules {
+    file: String,
+    runners: usize,
+    /// `1..=runners`, for the messages.
+    in_race: String,
+    time_limit: f64,
+}
+
+/// The rows of one seed read so far: its first row, the boxes seen and
+/// the places given.
+struct SeedRows<'r> {
+    first: &'r Located<ResultRow>,
+    seen: Vec<bool>,
+    places: Vec<usize>,
+}
+
+impl ResultsRules {
+    /// One row's box, place and finish time, adding them to its seed's.
+    fn check_row(&self, located: &Located<ResultRow>, seed: &mut SeedRows) -> Result<(), SimError> {
+        let (file, runners, in_race) = (&self.file, self.runners, &self.in_race);
+        let r = &located.row;
+        let b = r.box_number;
+        if !(1..=runners).contains(&b) {
+            let what = format!("box {b} is not in the race");
+            return Err(at(file, located, 1, "box", what, in_race.clone()));
+        }
+        if std::mem::replace(&mut seed.seen[b - 1], true) {
+            let what = format!("box {b} twice for seed {}", r.seed);
+            let allowed = format!("each box of {in_race} once per seed");
+            return Err(at(file, located, 1, "box", what, allowed));
+        }
+        if let Some(p) = r.place
+            && !(1..=runners).contains(&p)
+        {
+            let what = format!("place {p} is not a place of the race");
+            let allowed = format!("{in_race}, or empty for a runner that did not finish");
+            return Err(at(file, located, 2, "place", what, allowed));
+        }
+        if r.place.is_none() != r.finish_time_s.is_none() {
+            let what = "a place without a finish time, or a time without a place".to_string();
+            let allowed = "both given, or both empty for a runner that did not finish".to_string();
+            return Err(at(file, located, 3, "finish_time_s", what, allowed));
+        }
+        if let Some(place) = r.place {
+            seed.places.push(place);
+        }
+        if let Some(t) = r.finish_time_s
+            && !(0.0..=self.time_limit).contains(&t)
+        {
+            let what = format!("{} s is not a finish time of the race", seconds(t));
+            let allowed = format!("0..={} s (the scenario's simulation.time_limit)", self.time_limit);
+            return Err(at(file, located, 3, "finish_time_s", what, allowed));
+        }
+        Ok(())
+    }
+
+    /// A seed's rows, complete: every box once, the finishers placed
+    /// `1..=n` once each (the error at its first row).
+    fn close(&self, seed: SeedRows) -> Result<(), SimError> {
+        let (file, runners, first) = (&self.file, self.runners, seed.first);
+        let n = seed.seen.iter().filter(|s| **s).count();
+        let number = first.row.seed;
+        if n != runners {
+            let what = format!("seed {number} has {n} rows, the race {runners} runners");
+            let allowed = format!("{runners} rows per seed, boxes {} once each", self.in_race);
+            return Err(at(file, first, 0, "seed", what, allowed));
+        }
+        let mut places = seed.places;
+        places.sort_unstable();
+        if places.iter().enumerate().any(|(i, &p)| p != i + 1) {
+            let what = format!("the places of seed {number} are {places:?}");
+            let allowed = format!("the finishers placed 1..={} once each", places.len());
+            return Err(at(file, first, 2, "place", what, allowed));
+        }
+        Ok(())
+    }
+}
+
 /// The rows of `results.csv`: boxes and places of a race of `runners`,
 /// `runners` rows per seed, and the seeds those of the folder's shard.
 pub(super) fn check_results(
@@ -161,8 +241,12 @@ pub(super) fn check_results(
     time_limit: f64,
     rows: &[Located<ResultRow>],
 ) -> Result<(), SimError> {
-    let file = dir.join("results.csv").display().to_string();
-    let in_race = format!("1..={runners}");
+    let rules = ResultsRules {
+        file: dir.join("results.csv").display().to_string(),
+        runners,
+        in_race: format!("1..={runners}"),
+        time_limit,
+    };
     let mut expected = batch.seeds.iter();
     let shard = batch
         .seeds
@@ -172,108 +256,44 @@ pub(super) fn check_results(
         "the seeds{shard} of the batch of {} races from seed {}",
         batch.seeds.races, batch.seeds.first
     );
-    // The seed being read (its first row), the boxes seen for it and its
-    // places.
-    let mut current: Option<&Located<ResultRow>> = None;
-    let mut seen = vec![false; runners];
-    let mut places: Vec<usize> = Vec::with_capacity(runners);
-    let close =
-        |current: Option<&Located<ResultRow>>, seen: &mut [bool], places: &mut Vec<usize>| -> Result<(), SimError> {
-            if let Some(first) = current {
-                let seed = first.row.seed;
-                let n = seen.iter().filter(|s| **s).count();
-                if n != runners {
-                    return Err(at(
-                        &file,
-                        first,
-                        0,
-                        "seed",
-                        format!("seed {seed} has {n} rows, the race {runners} runners"),
-                        format!("{runners} rows per seed, boxes {in_race} once each"),
-                    ));
-                }
-                places.sort_unstable();
-                if places.iter().enumerate().any(|(i, &p)| p != i + 1) {
-                    return Err(at(
-                        &file,
-                        first,
-                        2,
-                        "place",
-                        format!("the places of seed {seed} are {places:?}"),
-                        format!("the finishers placed 1..={} once each", places.len()),
-                    ));
-                }
-            }
-            seen.iter_mut().for_each(|s| *s = false);
-            places.clear();
-            Ok(())
-        };
+    let mut current: Option<SeedRows> = None;
     for located in rows {
-        let r = &located.row;
-        let seed = r.seed;
-        if current.is_none_or(|first| first.row.seed != seed) {
-            close(current, &mut seen, &mut places)?;
+        let seed = located.row.seed;
+        if current.as_ref().is_none_or(|c| c.first.row.seed != seed) {
+            if let Some(done) = current.take() {
+                rules.close(done)?;
+            }
             let next = expected.next();
             if next != Some(seed) {
                 let what = match next {
                     Some(n) => format!("seed {seed} where {describe} go on with {n}"),
                     None => format!("seed {seed} is past {describe}"),
                 };
-                return Err(at(&file, located, 0, "seed", what, format!("{describe}, in order")));
+                return Err(at(
+                    &rules.file,
+                    located,
+                    0,
+                    "seed",
+                    what,
+                    format!("{describe}, in order"),
+                ));
             }
-            current = Some(located);
+            current = Some(SeedRows {
+                first: located,
+                seen: vec![false; runners],
+                places: Vec::with_capacity(runners),
+            });
         }
-        let b = r.box_number;
-        if !(1..=runners).contains(&b) {
-            let what = format!("box {b} is not in the race");
-            return Err(at(&file, located, 1, "box", what, in_race.clone()));
-        }
-        if std::mem::replace(&mut seen[b - 1], true) {
-            let what = format!("box {b} twice for seed {seed}");
-            return Err(at(
-                &file,
-                located,
-                1,
-                "box",
-                what,
-                format!("each box of {in_race} once per seed"),
-            ));
-        }
-        if let Some(p) = r.place
-            && !(1..=runners).contains(&p)
-        {
-            let what = format!("place {p} is not a place of the race");
-            return Err(at(
-                &file,
-                located,
-                2,
-                "place",
-                what,
-                format!("{in_race}, or empty for a runner that did not finish"),
-            ));
-        }
-        if r.place.is_none() != r.finish_time_s.is_none() {
-            let what = "a place without a finish time, or a time without a place".to_string();
-            let allowed = "both given, or both empty for a runner that did not finish".to_string();
-            return Err(at(&file, located, 3, "finish_time_s", what, allowed));
-        }
-        if let Some(place) = r.place {
-            places.push(place);
-        }
-        if let Some(t) = r.finish_time_s
-            && !(0.0..=time_limit).contains(&t)
-        {
-            let what = format!("{} s is not a finish time of the race", seconds(t));
-            let allowed = format!("0..={time_limit} s (the scenario's simulation.time_limit)");
-            return Err(at(&file, located, 3, "finish_time_s", what, allowed));
-        }
+        rules.check_row(located, current.as_mut().expect("opened above"))?;
     }
-    close(current, &mut seen, &mut places)?;
+    if let Some(done) = current {
+        rules.close(done)?;
+    }
     if batch.complete
         && let Some(next) = expected.next()
     {
         return Err(InputError::field(
-            &file,
+            &rules.file,
             "seed",
             format!("summary.json says complete, but seed {next} and those after it have no rows"),
             describe,

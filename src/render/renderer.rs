@@ -189,14 +189,28 @@ impl FrameRenderer {
     /// pixels (tight RGBA8 rows, top row first) if one was in flight. With
     /// a fixed view, `view` is that view.
     pub fn submit(&mut self, view: &View, dynamic: &Mesh) -> Result<Option<Vec<u8>>, SimError> {
-        let device = &self.gpu.device;
-        let queue = &self.gpu.queue;
-        queue.write_buffer(&self.pipelines.camera, 0, bytemuck::cast_slice(&camera_data(view)));
+        self.gpu
+            .queue
+            .write_buffer(&self.pipelines.camera, 0, bytemuck::cast_slice(&camera_data(view)));
+        self.upload(dynamic);
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        self.draw_base(&mut encoder, view);
+        self.draw_frame(&mut encoder, dynamic);
+        let slot = self.next;
+        self.next = 1 - self.next;
+        self.read_back(encoder, slot);
+        // The other buffer holds the previous frame, if any.
+        self.finish(1 - slot)
+    }
+
+    /// Puts the frame's vertices in the dynamic buffer, grown to a power of
+    /// two when they do not fit.
+    fn upload(&mut self, dynamic: &Mesh) {
         let bytes = bytemuck::cast_slice::<Vertex, u8>(&dynamic.vertices);
         let needed = (bytes.len() as u64).max(64);
         if self.dynamic.as_ref().is_none_or(|(_, cap)| *cap < needed) {
             let cap = needed.next_power_of_two();
-            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            let buffer = self.gpu.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("frame"),
                 size: cap,
                 usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
@@ -204,12 +218,41 @@ impl FrameRenderer {
             });
             self.dynamic = Some((buffer, cap));
         }
-        let (dyn_buffer, _) = self.dynamic.as_ref().expect("allocated above");
+        let (buffer, _) = self.dynamic.as_ref().expect("allocated above");
         if !bytes.is_empty() {
-            queue.write_buffer(dyn_buffer, 0, bytes);
+            self.gpu.queue.write_buffer(buffer, 0, bytes);
         }
-        let (width, height) = self.size;
-        let mut encoder = device.create_command_encoder(&Default::default());
+    }
+
+    /// A render pass into the frame's target, loading it with `load`.
+    fn pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        label: &str,
+        load: wgpu::LoadOp<wgpu::Color>,
+    ) -> wgpu::RenderPass<'e> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.resolve_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+
+    /// The backdrop under the frame: the background copied whole, or the
+    /// part of the picture in view (the infield colour where the frame is
+    /// off the picture).
+    fn draw_base(&self, encoder: &mut wgpu::CommandEncoder, view: &View) {
         let region = self.base.picture_region(view, self.size);
         let copies = matches!(
             self.base,
@@ -219,30 +262,14 @@ impl FrameRenderer {
             }
         );
         if copies && !region.is_some_and(|r| r.full) {
-            // Part of the frame is off the picture: the infield colour there.
-            encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("clear"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &self.resolve_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(CLEAR),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            drop(self.pass(encoder, "clear", wgpu::LoadOp::Clear(CLEAR)));
         }
         match (&self.base, region) {
             (Base::Background(background), _) => {
                 encoder.copy_texture_to_texture(
                     background.as_image_copy(),
                     self.resolve.as_image_copy(),
-                    extent(width, height),
+                    extent(self.size.0, self.size.1),
                 );
             }
             (Base::Picture { texture, .. }, Some(Region { src, dst, size, .. })) => {
@@ -254,48 +281,41 @@ impl FrameRenderer {
             }
             _ => {}
         }
+    }
+
+    /// The frame's pass: a picture drawn as a quad (when not copied), then
+    /// the frame's own vertices.
+    fn draw_frame(&self, encoder: &mut wgpu::CommandEncoder, dynamic: &Mesh) {
+        let load = match self.base {
+            Base::Picture { copy_scale: None, .. } => wgpu::LoadOp::Clear(CLEAR),
+            _ => wgpu::LoadOp::Load,
+        };
+        let mut pass = self.pass(encoder, "frame", load);
+        pass.set_pipeline(&self.pipelines.single);
+        pass.set_bind_group(0, &self.pipelines.bind_group, &[]);
+        if let Base::Picture {
+            quad,
+            bind_group,
+            copy_scale: None,
+            ..
+        } = &self.base
         {
-            let load = match self.base {
-                Base::Picture { copy_scale: None, .. } => wgpu::LoadOp::Clear(CLEAR),
-                _ => wgpu::LoadOp::Load,
-            };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("frame"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &self.resolve_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipelines.single);
-            pass.set_bind_group(0, &self.pipelines.bind_group, &[]);
-            if let Base::Picture {
-                quad,
-                bind_group,
-                copy_scale: None,
-                ..
-            } = &self.base
-            {
-                pass.set_bind_group(1, bind_group, &[]);
-                pass.set_vertex_buffer(0, quad.slice(..));
-                pass.draw(0..6, 0..1);
-            }
-            if !dynamic.vertices.is_empty() {
-                pass.set_bind_group(1, &self.atlas, &[]);
-                pass.set_vertex_buffer(0, dyn_buffer.slice(..bytes.len() as u64));
-                pass.draw(0..dynamic.vertices.len() as u32, 0..1);
-            }
+            pass.set_bind_group(1, bind_group, &[]);
+            pass.set_vertex_buffer(0, quad.slice(..));
+            pass.draw(0..6, 0..1);
         }
-        let slot = self.next;
-        self.next = 1 - self.next;
+        if let (false, Some((buffer, _))) = (dynamic.vertices.is_empty(), &self.dynamic) {
+            let bytes = std::mem::size_of_val(dynamic.vertices.as_slice()) as u64;
+            pass.set_bind_group(1, &self.atlas, &[]);
+            pass.set_vertex_buffer(0, buffer.slice(..bytes));
+            pass.draw(0..dynamic.vertices.len() as u32, 0..1);
+        }
+    }
+
+    /// Copies the frame into readback buffer `slot`, submits the work and
+    /// maps the buffer when the GPU is done.
+    fn read_back(&mut self, mut encoder: wgpu::CommandEncoder, slot: usize) {
+        let (width, height) = self.size;
         encoder.copy_texture_to_buffer(
             self.resolve.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
@@ -308,7 +328,7 @@ impl FrameRenderer {
             },
             extent(width, height),
         );
-        queue.submit([encoder.finish()]);
+        self.gpu.queue.submit([encoder.finish()]);
         let (tx, rx) = mpsc::channel();
         self.readbacks[slot]
             .buffer
@@ -316,8 +336,6 @@ impl FrameRenderer {
                 let _ = tx.send(r);
             });
         self.readbacks[slot].done = Some(rx);
-        // The other buffer holds the previous frame, if any.
-        self.finish(1 - slot)
     }
 
     /// Waits for the readback in `slot` and returns its pixels.
