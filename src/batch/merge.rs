@@ -173,7 +173,63 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
     let Some(first) = folders.first() else {
         return Err(InputError::file("command line", "no batch folder to merge").into());
     };
-    for (dir, f) in dirs.iter().zip(&folders).skip(1) {
+    same_scenario(dirs, &folders)?;
+    let batches: Vec<Batch> = folders.iter().map(|f| f.batch).collect();
+    same_batch(dirs, &batches)?;
+    let builds: Vec<Build> = folders.iter().map(|f| f.build.clone()).collect();
+    same_build(dirs, &builds)?;
+    disjoint_seeds(dirs, &folders)?;
+    let rows = InSeedOrder::of(&folders);
+    let runners = folders.iter().map(|f| f.summary.boxes.len()).max().unwrap_or(0);
+    let missing = missing(dirs, &folders);
+
+    let mut acc = Accumulator::new(runners, &rows.names);
+    rows.results.iter().for_each(|r| acc.add_result(r));
+    rows.sections.iter().for_each(|(_, r)| acc.add_section(r));
+    rows.events.iter().for_each(|r| acc.add_event(r));
+    let scenario_name = first.summary.scenario.as_str();
+    let seeds = super::Seeds {
+        shard: None,
+        ..first.batch.seeds
+    };
+    let mut summary = acc.summary(scenario_name, seeds, missing.is_empty());
+    // The races are the shards' (one build, checked above), not this merge's.
+    summary.build = first.build.clone();
+    summary.missing.clone_from(&missing);
+    stopped()?;
+    let mut text = String::new();
+    out.write_with("results.csv", |w| {
+        writeln!(w, "{RESULTS_HEADER}")?;
+        rows.results
+            .iter()
+            .try_for_each(|r| write_row(w, &mut text, |t| r.write(t)))
+    })?;
+    stopped()?;
+    out.write_with("sections.csv", |w| {
+        writeln!(w, "{SECTIONS_HEADER}")?;
+        rows.sections
+            .iter()
+            .try_for_each(|(_, r)| write_row(w, &mut text, |t| r.write(t)))
+    })?;
+    stopped()?;
+    out.write_with("events.csv", |w| {
+        writeln!(w, "{EVENTS_HEADER}")?;
+        rows.events
+            .iter()
+            .try_for_each(|r| write_row(w, &mut text, |t| r.write(t)))
+    })?;
+    out.write_with(SCENARIO_FILE, |w| w.write_all(first.scenario.as_bytes()))?;
+    stopped()?;
+    summary.write(out)?;
+    Ok(Merged { summary, missing })
+}
+
+/// Every folder holds the first one's scenario, byte for byte.
+fn same_scenario(dirs: &[&Path], folders: &[Folder]) -> Result<(), SimError> {
+    let Some(first) = folders.first() else {
+        return Ok(());
+    };
+    for (dir, f) in dirs.iter().zip(folders).skip(1) {
         if f.scenario != first.scenario {
             // A survey file's hash (`rail_sha256`, `camber_sha256`) is the
             // only difference when the same path held different files.
@@ -196,10 +252,12 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
             .into());
         }
     }
-    let batches: Vec<Batch> = folders.iter().map(|f| f.batch).collect();
-    same_batch(dirs, &batches)?;
-    let builds: Vec<Build> = folders.iter().map(|f| f.build.clone()).collect();
-    same_build(dirs, &builds)?;
+    Ok(())
+}
+
+/// No seed is in two folders (the same shard given twice, or overlapping
+/// runs).
+fn disjoint_seeds(dirs: &[&Path], folders: &[Folder]) -> Result<(), SimError> {
     let mut owner: BTreeMap<u64, usize> = BTreeMap::new();
     for (i, f) in folders.iter().enumerate() {
         for seed in f.results.iter().map(|r| r.seed) {
@@ -217,63 +275,48 @@ pub fn merge(dirs: &[&Path], out: &OutputDir, stop: &AtomicBool) -> Result<Merge
             owner.insert(seed, i);
         }
     }
-    let mut results: Vec<&ResultRow> = folders.iter().flat_map(|f| &f.results).collect();
-    results.sort_by_key(|r| (r.seed, r.box_number));
-    let mut names: Vec<&str> = Vec::new();
-    for f in &folders {
-        for row in &f.sections {
+    Ok(())
+}
+
+/// The folders' rows as one run of all their seeds would have written
+/// them.
+struct InSeedOrder<'f> {
+    /// By seed, then box.
+    results: Vec<&'f ResultRow>,
+    /// The section names in the order first met.
+    names: Vec<&'f str>,
+    /// By seed, then section (its index in `names`).
+    sections: Vec<(usize, &'f SectionRow)>,
+    /// By seed, each race's in the order it logged them.
+    events: Vec<&'f EventRow>,
+}
+
+impl<'f> InSeedOrder<'f> {
+    fn of(folders: &'f [Folder]) -> Self {
+        let mut results: Vec<&ResultRow> = folders.iter().flat_map(|f| &f.results).collect();
+        results.sort_by_key(|r| (r.seed, r.box_number));
+        let mut names: Vec<&str> = Vec::new();
+        for row in folders.iter().flat_map(|f| &f.sections) {
             if !names.contains(&row.section.as_str()) {
                 names.push(&row.section);
             }
         }
-    }
-    let mut sections: Vec<(usize, &SectionRow)> = folders
-        .iter()
-        .flat_map(|f| &f.sections)
-        .map(|row| (names.iter().position(|n| *n == row.section).unwrap_or(0), row))
-        .collect();
-    sections.sort_by_key(|(i, row)| (row.seed, *i));
-    // A stable sort: each race's events keep the order it logged them.
-    let mut events: Vec<&EventRow> = folders.iter().flat_map(|f| &f.events).collect();
-    events.sort_by_key(|e| e.seed);
-    let runners = folders.iter().map(|f| f.summary.boxes.len()).max().unwrap_or(0);
-    let missing = missing(dirs, &folders);
-
-    let mut acc = Accumulator::new(runners, &names);
-    results.iter().for_each(|r| acc.add_result(r));
-    sections.iter().for_each(|(_, r)| acc.add_section(r));
-    events.iter().for_each(|r| acc.add_event(r));
-    let scenario_name = first.summary.scenario.as_str();
-    let seeds = super::Seeds {
-        shard: None,
-        ..first.batch.seeds
-    };
-    let mut summary = acc.summary(scenario_name, seeds, missing.is_empty());
-    // The races are the shards' (one build, checked above), not this merge's.
-    summary.build = first.build.clone();
-    summary.missing.clone_from(&missing);
-    stopped()?;
-    let mut text = String::new();
-    out.write_with("results.csv", |w| {
-        writeln!(w, "{RESULTS_HEADER}")?;
-        results.iter().try_for_each(|r| write_row(w, &mut text, |t| r.write(t)))
-    })?;
-    stopped()?;
-    out.write_with("sections.csv", |w| {
-        writeln!(w, "{SECTIONS_HEADER}")?;
-        sections
+        let mut sections: Vec<(usize, &SectionRow)> = folders
             .iter()
-            .try_for_each(|(_, r)| write_row(w, &mut text, |t| r.write(t)))
-    })?;
-    stopped()?;
-    out.write_with("events.csv", |w| {
-        writeln!(w, "{EVENTS_HEADER}")?;
-        events.iter().try_for_each(|r| write_row(w, &mut text, |t| r.write(t)))
-    })?;
-    out.write_with(SCENARIO_FILE, |w| w.write_all(first.scenario.as_bytes()))?;
-    stopped()?;
-    summary.write(out)?;
-    Ok(Merged { summary, missing })
+            .flat_map(|f| &f.sections)
+            .map(|row| (names.iter().position(|n| *n == row.section).unwrap_or(0), row))
+            .collect();
+        sections.sort_by_key(|(i, row)| (row.seed, *i));
+        // A stable sort: each race's events keep the order it logged them.
+        let mut events: Vec<&EventRow> = folders.iter().flat_map(|f| &f.events).collect();
+        events.sort_by_key(|e| e.seed);
+        Self {
+            results,
+            names,
+            sections,
+            events,
+        }
+    }
 }
 
 /// Writes one row's line to `w` through the reused buffer `text`.

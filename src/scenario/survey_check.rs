@@ -37,23 +37,56 @@ pub const MAX_RAIL_LENGTH: f64 = 20_000.0;
 /// A surveyed point and its file line.
 pub(super) type Point = (usize, DVec2);
 
+/// An error at the row on file line `line` of `label`.
+fn row_error(label: &str, line: usize, message: String, allowed: String) -> InputError {
+    let mut e = InputError::file(label, format!("row {line}: {message}")).at(line, 1);
+    e.allowed = Some(allowed);
+    e
+}
+
+/// An error about the whole rail of `label`.
+fn rail_error(label: &str, message: String, allowed: String) -> InputError {
+    let mut e = InputError::file(label, message);
+    e.allowed = Some(allowed);
+    e
+}
+
 /// Checks `points` (named `label`), dropping a last point that repeats
-/// the first.
+/// the first: enough of them, a rail of a track's size, distinct
+/// neighbours, a closed loop without spikes or crossings, anticlockwise.
 pub(super) fn check_rail(points: &mut Vec<Point>, label: &str) -> Result<(), InputError> {
-    let row_error = |line: usize, message: String, allowed: String| {
-        let mut e = InputError::file(label, format!("row {line}: {message}")).at(line, 1);
-        e.allowed = Some(allowed);
-        e
-    };
     if points.len() >= 2 && points[0].1.distance(points[points.len() - 1].1) < DUPLICATE_GAP {
         points.pop();
     }
     let n = points.len();
     if n < MIN_POINTS {
-        let mut e = InputError::file(label, format!("{n} rail points are too few to fit a track"));
-        e.allowed = Some(format!("at least {MIN_POINTS} points"));
-        return Err(e);
+        return Err(rail_error(
+            label,
+            format!("{n} rail points are too few to fit a track"),
+            format!("at least {MIN_POINTS} points"),
+        ));
     }
+    check_size(points, label)?;
+    check_spacing(points, label)?;
+    check_shape(points, label)?;
+    let area: f64 = (0..n).map(|i| points[i].1.perp_dot(points[(i + 1) % n].1)).sum::<f64>() / 2.0;
+    if area < 0.0 {
+        return Err(rail_error(
+            label,
+            format!(
+                "the points run clockwise (signed area {area:.0} m^2): the racing direction must \
+                 have the infield on the left; set `reverse = true` in [track.survey] if the \
+                 survey runs against the racing direction"
+            ),
+            "points anticlockwise in the racing direction".to_string(),
+        ));
+    }
+    Ok(())
+}
+
+/// The rail's extent and length within a track's.
+fn check_size(points: &[Point], label: &str) -> Result<(), InputError> {
+    let n = points.len();
     let (lo, hi) = points
         .iter()
         .fold((DVec2::splat(f64::MAX), DVec2::splat(f64::MIN)), |(lo, hi), p| {
@@ -61,26 +94,35 @@ pub(super) fn check_rail(points: &mut Vec<Point>, label: &str) -> Result<(), Inp
         });
     let extent = (hi - lo).max_element();
     if extent > MAX_EXTENT {
-        let mut e = InputError::file(
+        return Err(rail_error(
             label,
             format!(
                 "the rail spans {extent:.0} m (x {:.0} to {:.0} m, y {:.0} to {:.0} m): no track is that big",
                 lo.x, hi.x, lo.y, hi.y
             ),
-        );
-        e.allowed = Some(format!("a rail at most {MAX_EXTENT:.0} m across"));
-        return Err(e);
+            format!("a rail at most {MAX_EXTENT:.0} m across"),
+        ));
     }
     let length: f64 = (0..n).map(|i| points[i].1.distance(points[(i + 1) % n].1)).sum();
     if length > MAX_RAIL_LENGTH {
-        let mut e = InputError::file(label, format!("the rail is {length:.0} m long: no track is that long"));
-        e.allowed = Some(format!("a rail at most {MAX_RAIL_LENGTH:.0} m long"));
-        return Err(e);
+        return Err(rail_error(
+            label,
+            format!("the rail is {length:.0} m long: no track is that long"),
+            format!("a rail at most {MAX_RAIL_LENGTH:.0} m long"),
+        ));
     }
+    Ok(())
+}
+
+/// Neighbouring points apart, and the last near the first (a closed loop,
+/// within [`CLOSE_FACTOR`] times the median spacing).
+fn check_spacing(points: &[Point], label: &str) -> Result<(), InputError> {
+    let n = points.len();
     for w in points.windows(2) {
         let d = w[0].1.distance(w[1].1);
         if d < DUPLICATE_GAP {
             return Err(row_error(
+                label,
                 w[1].0,
                 format!("repeats row {} ({:.2} mm apart)", w[0].0, d * 1e3),
                 format!("consecutive points at least {} mm apart", DUPLICATE_GAP * 1e3),
@@ -93,6 +135,7 @@ pub(super) fn check_rail(points: &mut Vec<Point>, label: &str) -> Result<(), Inp
     let gap = points[n - 1].1.distance(points[0].1);
     if gap > CLOSE_FACTOR * median {
         return Err(row_error(
+            label,
             points[n - 1].0,
             format!(
                 "the loop is open: the last point is {gap:.2} m from the first (row {})",
@@ -105,12 +148,19 @@ pub(super) fn check_rail(points: &mut Vec<Point>, label: &str) -> Result<(), Inp
             ),
         ));
     }
+    Ok(())
+}
+
+/// No spike (a turn over [`SPIKE_DEG`] at a point) and no crossing.
+fn check_shape(points: &[Point], label: &str) -> Result<(), InputError> {
+    let n = points.len();
     for i in 0..n {
         let (a, b, c) = (points[(i + n - 1) % n].1, points[i].1, points[(i + 1) % n].1);
         let (u, v) = (b - a, c - b);
         let turn = u.perp_dot(v).atan2(u.dot(v)).to_degrees();
         if turn.abs() > SPIKE_DEG {
             return Err(row_error(
+                label,
                 points[i].0,
                 format!(
                     "a spike: the rail turns {turn:.1} deg at this point (between rows {} and {})",
@@ -124,6 +174,7 @@ pub(super) fn check_rail(points: &mut Vec<Point>, label: &str) -> Result<(), Inp
     if let Some((i, j)) = crossing(points) {
         let row = |k: usize| points[k % n].0;
         return Err(row_error(
+            label,
             row(j),
             format!(
                 "the rail crosses itself: the stretch from row {} to row {} crosses the one from row {} to row {}",
@@ -134,19 +185,6 @@ pub(super) fn check_rail(points: &mut Vec<Point>, label: &str) -> Result<(), Inp
             ),
             "a simple closed loop".to_string(),
         ));
-    }
-    let area: f64 = (0..n).map(|i| points[i].1.perp_dot(points[(i + 1) % n].1)).sum::<f64>() / 2.0;
-    if area < 0.0 {
-        let mut e = InputError::file(
-            label,
-            format!(
-                "the points run clockwise (signed area {area:.0} m^2): the racing direction must \
-                 have the infield on the left; set `reverse = true` in [track.survey] if the \
-                 survey runs against the racing direction"
-            ),
-        );
-        e.allowed = Some("points anticlockwise in the racing direction".to_string());
-        return Err(e);
     }
     Ok(())
 }

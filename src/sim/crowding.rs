@@ -89,42 +89,13 @@ pub fn detect_crowding(
         if !running || p.finish_time.is_some() {
             continue;
         }
-        // The edges of the room: (edge, the runner making it).
-        let mut inside = (0.0_f64, None);
-        let mut outside = (width, None);
-        for o in field.heat(h.0) {
-            if o.box_number == b.0 || (o.distance - p.distance).abs() >= m.body_length {
-                continue;
-            }
-            if o.n <= p.rail_offset {
-                let edge = o.n + half;
-                if edge > inside.0 {
-                    inside = (edge, Some(o.box_number));
-                }
-            } else {
-                let edge = o.n - half;
-                if edge < outside.0 {
-                    outside = (edge, Some(o.box_number));
-                }
-            }
+        let room = Room::around(field.heat(h.0), b.0, p, half, m.body_length, width);
+        if !starts_episode(&mut cong, &room, m.body_width, clock.time, m.check_window) {
+            continue;
         }
-        let room = outside.0 - inside.0;
+        let (inside, outside) = (room.inside, room.outside);
         let needed = m.body_width;
-        if room >= needed {
-            // An episode ends after a whole window with room.
-            if cong.in_crowd {
-                if cong.roomy_since.is_nan() {
-                    cong.roomy_since = clock.time;
-                } else if clock.time - cong.roomy_since >= m.check_window {
-                    cong.in_crowd = false;
-                }
-            }
-            continue;
-        }
-        cong.roomy_since = f64::NAN;
-        if cong.in_crowd || (inside.1.is_none() && outside.1.is_none()) {
-            continue;
-        }
+        let room = outside.0 - inside.0;
         cong.in_crowd = true;
         cong.crowds += 1;
         cong.by_section[p.section].crowds += 1;
@@ -157,6 +128,58 @@ pub fn detect_crowding(
     for (heat, event) in crowds.drain(..) {
         logs.0[heat].push(event);
     }
+}
+
+/// The lateral room a runner has among those level with it: each edge
+/// (rail offset, m) and the runner making it (none: the rail or fence).
+struct Room {
+    inside: (f64, Option<usize>),
+    outside: (f64, Option<usize>),
+}
+
+impl Room {
+    /// The room of the runner in box `me` at `p` among `others` of its
+    /// heat: those within `body_length` m along the track, each `half` m
+    /// wide either side of its line, on a track `width` m wide.
+    fn around(others: &[Lane], me: usize, p: &RaceProgress, half: f64, body_length: f64, width: f64) -> Self {
+        let mut inside = (0.0_f64, None);
+        let mut outside = (width, None);
+        for o in others {
+            if o.box_number == me || (o.distance - p.distance).abs() >= body_length {
+                continue;
+            }
+            if o.n <= p.rail_offset {
+                let edge = o.n + half;
+                if edge > inside.0 {
+                    inside = (edge, Some(o.box_number));
+                }
+            } else {
+                let edge = o.n - half;
+                if edge < outside.0 {
+                    outside = (edge, Some(o.box_number));
+                }
+            }
+        }
+        Self { inside, outside }
+    }
+}
+
+/// Whether a new crowding episode starts for `cong` with `room` this tick
+/// (at `time` s): less room than `needed` m, squeezed by a runner, and not
+/// already in an episode; one ends after a whole `window` s with room.
+fn starts_episode(cong: &mut Congestion, room: &Room, needed: f64, time: f64, window: f64) -> bool {
+    if room.outside.0 - room.inside.0 >= needed {
+        if cong.in_crowd {
+            if cong.roomy_since.is_nan() {
+                cong.roomy_since = time;
+            } else if time - cong.roomy_since >= window {
+                cong.in_crowd = false;
+            }
+        }
+        return false;
+    }
+    cong.roomy_since = f64::NAN;
+    !(cong.in_crowd || (room.inside.1.is_none() && room.outside.1.is_none()))
 }
 
 /// Buffers [`detect_crowding`] reuses from tick to tick.
