@@ -370,6 +370,12 @@ pub struct SimulationSpec {
     pub time_limit: f64,
     /// Time simulated after the last runner finishes, s, in [0, 10].
     pub run_out: f64,
+    /// Built-in velocity factors left out of the race, by name (`stride`,
+    /// `lure_sight`, `steering`, `avoidance`, `camber`, `rail_avoidance`,
+    /// `surface`, `rail_offset_habit`), for ablation studies: each keeps
+    /// its column, zero. Empty (the default) races all of them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub factors_off: Vec<String>,
 }
 
 /// What a run writes.

@@ -81,6 +81,7 @@ pub fn validate(s: &Scenario) -> Check {
         ));
     }
     in_range("simulation.run_out", sim.run_out, Interval::closed(0.0, 10.0, "s"))?;
+    validate_factors_off(&sim.factors_off)?;
     if s.outputs.dir.trim().is_empty() {
         return Err(problem("outputs.dir", "must not be empty", "a folder path"));
     }
@@ -93,6 +94,29 @@ pub fn validate(s: &Scenario) -> Check {
     )?;
     super::model::validate_model(&s.model)?;
     super::render::validate_render(&s.render)?;
+    Ok(())
+}
+
+/// Each name left out is a built-in factor's, once.
+fn validate_factors_off(off: &[String]) -> Check {
+    use crate::sim::factors::BUILT_IN_NAMES;
+    for (i, name) in off.iter().enumerate() {
+        let field = format!("simulation.factors_off[{i}]");
+        if !BUILT_IN_NAMES.contains(&name.as_str()) {
+            return Err(problem(
+                &field,
+                format!("`{name}` is not a built-in factor"),
+                BUILT_IN_NAMES.join(", "),
+            ));
+        }
+        if off[..i].contains(name) {
+            return Err(problem(
+                &field,
+                format!("`{name}` is named twice"),
+                "each factor at most once",
+            ));
+        }
+    }
     Ok(())
 }
 

@@ -56,8 +56,15 @@ pub struct Heat(pub usize);
 /// state is required where the world is built
 /// (`sim::spawn::require_runner_state`), so this file names no factor.
 #[derive(Component, Debug, Clone, Copy, Default)]
-#[require(Senses, VelocitySum, TickStart, Landing, Forced, FallHazard)]
+#[require(Senses, VelocitySum, TickStart, Landing, Forced, FallHazard, AskedTurn)]
 pub struct Runner;
+
+/// The turn rate a runner's factors ask for by choice this tick, rad/s
+/// (positive to the left): written by the factor that turns it (v2, the
+/// sight turn), read by v3 (the voluntary turn-rate limit); zero when no
+/// factor asks (v2 left out of the race).
+#[derive(Component, Debug, Clone, Copy, Default, PartialEq)]
+pub struct AskedTurn(pub f64);
 
 /// A runner's box number, 1 at the rail; the stable identity of a runner.
 #[derive(Component, Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]

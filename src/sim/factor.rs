@@ -36,6 +36,10 @@ pub(crate) trait RegisterFactor {
         &mut self,
         system: impl IntoScheduleConfigs<ScheduleSystem, M>,
     ) -> Result<usize, SimError>;
+
+    /// Registers factor `F` left out of the race: its component (zero) and
+    /// column, its slot in the sum, but no system computing it.
+    fn register_idle_factor<F: VelocityFactor>(&mut self) -> Result<usize, SimError>;
 }
 
 /// A velocity factor component: one change of a runner's velocity this

@@ -57,7 +57,8 @@ impl Race {
             ended: false,
             heats: Heats::new(scenario, seeds),
         };
-        register_built_ins(&mut race).expect("the built-in factors have distinct names");
+        register_built_ins(&mut race, &scenario.simulation.factors_off)
+            .expect("the built-in factors have distinct names");
         let mut registry = race.world.resource_mut::<FactorRegistry>();
         registry
             .register_correction::<LimitsChange>()
@@ -363,6 +364,13 @@ impl RegisterFactor for Race {
         &mut self,
         system: impl IntoScheduleConfigs<ScheduleSystem, M>,
     ) -> Result<usize, SimError> {
+        let slot = self.register_idle_factor::<F>()?;
+        self.schedule.add_systems(system.in_set(RaceSystems::Factors));
+        Ok(slot)
+    }
+
+    /// Registers `F`'s column and component and its slot in the sum.
+    fn register_idle_factor<F: VelocityFactor>(&mut self) -> Result<usize, SimError> {
         self.before_first_step(&format!("add factor `{}`", F::NAME))?;
         let slot = self
             .world
@@ -377,7 +385,6 @@ impl RegisterFactor for Race {
         for e in runners {
             self.world.entity_mut(e).insert(F::default());
         }
-        self.schedule.add_systems(system.in_set(RaceSystems::Factors));
         self.schedule
             .configure_sets(AccumulateSlot(slot).in_set(ReduceSystems::Accumulate));
         if slot > 0 {

@@ -7,9 +7,9 @@
 //!   rate is `ψ̇ = (ψ_d − ψ)/τ`, and the velocity turned by `ψ̇·dt` changes by
 //!   `v·(R(ψ̇·dt)·ĥ − ĥ)`. The sight point is found by the sense set along
 //!   the lure path, not on the straight line to the lure, which crosses the
-//!   infield on a bend (see `sim::sense`). v3 (steering) takes off what the
-//!   voluntary turn-rate limit does not allow, so this factor alone owns the
-//!   turn toward the sight line.
+//!   infield on a bend (see `sim::sense`). The rate is written as the
+//!   turn the runner asks for ([`AskedTurn`]); v3 (steering) takes
+//!   off what the voluntary turn-rate limit does not allow.
 //! - Centrifugal (eq. 6): `m·v²/R` with `R = v/|ω|` the runner's own path
 //!   radius; per unit mass `v·|ω|`, outward, scaled by
 //!   [`ModelSpec::centrifugal_gain`].
@@ -25,7 +25,7 @@
 
 use super::{G, drag_constant, wanted_turn_rate};
 use crate::angle::turn;
-use crate::sim::components::{Character, Kinematics, RaceClock, RaceParams, Running, Senses};
+use crate::sim::components::{AskedTurn, Character, Kinematics, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
 use bevy_ecs::prelude::*;
 
@@ -39,13 +39,14 @@ velocity_factor!(
 pub fn lure_sight(
     clock: Res<RaceClock>,
     params: Res<RaceParams>,
-    mut runners: Query<(&Kinematics, &Character, &Senses, &mut LureSightFactor), With<Running>>,
+    mut runners: Query<(&Kinematics, &Character, &Senses, &mut LureSightFactor, &mut AskedTurn), With<Running>>,
 ) {
     let m = &params.model;
     let dt = clock.dt;
-    for (k, Character(c), senses, mut f) in &mut runners {
+    for (k, Character(c), senses, mut f, mut asked) in &mut runners {
         let h = k.direction;
         let rate = wanted_turn_rate(k, senses, m);
+        asked.0 = rate;
         let sight = k.speed * (turn(h, rate * dt) - h);
         // The turn centre is on the left for ω > 0: outward is to the right.
         let outward = -k.yaw_rate.signum() * h.perp();

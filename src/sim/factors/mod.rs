@@ -35,13 +35,23 @@ use crate::scenario::{ModelSpec, RunnerCharacter};
 use bevy_ecs::prelude::*;
 
 /// Declares the built-in factors once, in summation order: generates
-/// [`register_built_ins`] and [`sum_built_ins`] from the list. Bevy's
-/// tuples of query data take up to 15 factors.
+/// [`register_built_ins`] and [`sum_built_ins`] from the list. A factor
+/// that reads others' components this tick names them after `after`, and
+/// its system runs after theirs. Bevy's tuples of query data take up to 15
+/// factors.
 macro_rules! built_in_factors {
-    ($($ty:ident => $system:ident),+ $(,)?) => {
-        /// Registers the built-in factors with `race`, in summation order.
-        pub(crate) fn register_built_ins(race: &mut impl RegisterFactor) -> Result<(), SimError> {
-            $(race.register_factor::<$ty, _>($system)?;)+
+    ($($ty:ident => $system:ident $(after [$($before:ident),+])?),+ $(,)?) => {
+        /// Registers the built-in factors with `race`, in summation order;
+        /// a factor named in `off` (`simulation.factors_off`) gets its
+        /// component and column but not its system, so it stays zero.
+        pub(crate) fn register_built_ins(race: &mut impl RegisterFactor, off: &[String]) -> Result<(), SimError> {
+            $(
+                if off.iter().any(|name| name == <$ty as VelocityFactor>::NAME) {
+                    race.register_idle_factor::<$ty>()?;
+                } else {
+                    race.register_factor::<$ty, _>($system $($(.after($before))+)?)?;
+                }
+            )+
             Ok(())
         }
 
@@ -63,7 +73,8 @@ macro_rules! built_in_factors {
 built_in_factors! {
     StrideFactor => stride,
     LureSightFactor => lure_sight,
-    SteeringFactor => steering,
+    // The limit acts on the turn asked for this tick (v2 writes it).
+    SteeringFactor => steering after [lure_sight],
     AvoidanceFactor => avoidance,
     CamberFactor => camber,
     RailAvoidanceFactor => rail_avoidance,
@@ -72,8 +83,9 @@ built_in_factors! {
 }
 
 /// The turn rate a runner wants toward its sight direction, rad/s: the gap
-/// closed with the first-order steering lag, `(ψ_d − ψ)/τ` (v2 turns at it,
-/// v3 takes off what exceeds the voluntary limit).
+/// closed with the first-order steering lag, `(ψ_d − ψ)/τ` (v2 turns at it
+/// and asks for it, [`AskedTurn`](super::components::AskedTurn); v3 limits
+/// that).
 pub fn wanted_turn_rate(k: &Kinematics, senses: &Senses, m: &ModelSpec) -> f64 {
     (senses.sight_heading - k.heading) / m.steering_lag
 }
