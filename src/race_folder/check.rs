@@ -214,10 +214,7 @@ pub fn check_replay_with(dir: &Path, scenario: &Scenario, summary: &RaceSummary)
                     )));
                 }
                 group = Some((row.tick, runners.line(), 0));
-                let l = same_tick(&mut lure, row.tick, runners.line())?;
-                check_lure(&lure, &l, dt)?;
-                let r = same_tick(&mut race, row.tick, runners.line())?;
-                check_race_row(&race, &r, dt, count)?;
+                check_tick_rows(&runners, &mut lure, &mut race, &row, dt, count)?;
                 bounds.ticks += 1;
                 bounds.last_tick = row.tick;
                 bounds.time_s = row.t;
@@ -238,30 +235,63 @@ pub fn check_replay_with(dir: &Path, scenario: &Scenario, summary: &RaceSummary)
         return Err(runners.error("no rows: the file has only its header"));
     };
     close(&runners, &mut seen, last)?;
-    // A race stopped by a fault ends early; a complete one at its last tick.
-    if bounds.last_tick != expected_last && (complete || bounds.last_tick > expected_last) {
-        return Err(runners.error(&format!(
-            "the file ends at tick {}, but {SUMMARY_FILE} says the race ran to tick {summary_ticks} \
-             (last recorded: {expected_last}): runners.csv is cut short or from another run",
-            bounds.last_tick
-        )));
-    }
-    if let Some(l) = lure.next().transpose()? {
-        return Err(lure.error(&format!(
-            "tick {} is past runners.csv's last tick, {}",
-            l.tick, bounds.last_tick
-        )));
-    }
-    if let Some(r) = race.next().transpose()? {
-        return Err(race.error(&format!(
-            "tick {} is past runners.csv's last tick, {}",
-            r.tick, bounds.last_tick
-        )));
-    }
+    check_ends(
+        &runners,
+        &mut lure,
+        &mut race,
+        bounds.last_tick,
+        expected_last,
+        summary_ticks,
+        complete,
+    )?;
     check_events(dir, count, bounds.last_tick)?;
     // Last, so a damaged value is named by its line and column first.
     check_contents(dir, summary)?;
     Ok(bounds)
+}
+
+/// The rows of `lure.csv` and `race.csv` at the tick `runners.csv`'s row
+/// `row` opens, read and checked.
+fn check_tick_rows(
+    runners: &Rows<RunnerRecord>,
+    lure: &mut Rows<LureRecord>,
+    race: &mut Rows<RaceRecord>,
+    row: &RunnerRecord,
+    dt: f64,
+    count: usize,
+) -> Result<(), SimError> {
+    let l = same_tick(lure, row.tick, runners.line())?;
+    check_lure(lure, &l, dt)?;
+    let r = same_tick(race, row.tick, runners.line())?;
+    check_race_row(race, &r, dt, count)
+}
+
+/// The three per-tick files end together, where `summary.json` says the
+/// race ended (`expected_last`, the last recorded tick of a race of
+/// `summary_ticks`; earlier for a race stopped by a fault, not `complete`).
+fn check_ends(
+    runners: &Rows<RunnerRecord>,
+    lure: &mut Rows<LureRecord>,
+    race: &mut Rows<RaceRecord>,
+    last_tick: u64,
+    expected_last: u64,
+    summary_ticks: u64,
+    complete: bool,
+) -> Result<(), SimError> {
+    // A race stopped by a fault ends early; a complete one at its last tick.
+    if last_tick != expected_last && (complete || last_tick > expected_last) {
+        return Err(runners.error(&format!(
+            "the file ends at tick {last_tick}, but {SUMMARY_FILE} says the race ran to tick {summary_ticks} \
+             (last recorded: {expected_last}): runners.csv is cut short or from another run"
+        )));
+    }
+    if let Some(l) = lure.next().transpose()? {
+        return Err(lure.error(&format!("tick {} is past runners.csv's last tick, {last_tick}", l.tick)));
+    }
+    if let Some(r) = race.next().transpose()? {
+        return Err(race.error(&format!("tick {} is past runners.csv's last tick, {last_tick}", r.tick)));
+    }
+    Ok(())
 }
 
 /// The next row of `rows` (`lure.csv` or `race.csv`), which records the

@@ -84,6 +84,9 @@ pub(super) enum Base {
     },
 }
 
+/// Draws the static mesh in `view` into a texture at a pixel origin.
+type DrawStatic<'a> = dyn Fn(&View, &wgpu::Texture, (u32, u32)) + 'a;
+
 impl Base {
     /// Draws `static_mesh` as `backdrop` says for frames of `frame` px, on
     /// a device whose textures are at most `max` px a side.
@@ -133,67 +136,80 @@ impl Base {
                 bounds,
                 px_per_m,
                 same_scale,
-            } => {
-                let (lo, hi) = bounds;
-                let span = hi - lo;
-                let side = PICTURE_MAX_SIDE.min(max);
-                let fits = span.x.max(span.y) * px_per_m <= f64::from(side);
-                let ppm = if fits {
-                    px_per_m
-                } else {
-                    f64::from(side) / span.x.max(span.y)
+            } => Self::picture(gpu, pipelines, &draw_static, bounds, px_per_m, same_scale, max),
+        }
+    }
+
+    /// The whole track within `bounds` (m) drawn once by `draw_static` as
+    /// a picture at `px_per_m` (less where that would pass the device's
+    /// `max` texture side or [`PICTURE_MAX_SIDE`]), tile by tile, and the
+    /// quad that draws it; frames copy it when `same_scale` and it is at
+    /// their scale.
+    fn picture(
+        gpu: &Gpu,
+        pipelines: &Pipelines,
+        draw_static: &DrawStatic,
+        (lo, hi): (DVec2, DVec2),
+        px_per_m: f64,
+        same_scale: bool,
+        max: u32,
+    ) -> Self {
+        let device = &gpu.device;
+        let span = hi - lo;
+        let side = PICTURE_MAX_SIDE.min(max);
+        let fits = span.x.max(span.y) * px_per_m <= f64::from(side);
+        let ppm = if fits {
+            px_per_m
+        } else {
+            f64::from(side) / span.x.max(span.y)
+        };
+        let size = (
+            ((span.x * ppm).ceil() as u32).clamp(1, side),
+            ((span.y * ppm).ceil() as u32).clamp(1, side),
+        );
+        let picture = texture(
+            device,
+            "track picture",
+            size,
+            1,
+            wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        );
+        // The picture's pixels are `1/ppm` m square, row 0 at the top: it
+        // covers `size / ppm` m from its top-left corner.
+        let top_left = DVec2::new(lo.x, hi.y);
+        for j in (0..size.1).step_by(TILE as usize) {
+            for i in (0..size.0).step_by(TILE as usize) {
+                let (w, h) = (TILE.min(size.0 - i), TILE.min(size.1 - j));
+                let corner = top_left + DVec2::new(f64::from(i), -f64::from(j)) / ppm;
+                let half = 0.5 * DVec2::new(f64::from(w), f64::from(h)) / ppm;
+                let view = View {
+                    centre: corner + DVec2::new(half.x, -half.y),
+                    half_extent: half,
+                    pixels: (w, h),
                 };
-                let size = (
-                    ((span.x * ppm).ceil() as u32).clamp(1, side),
-                    ((span.y * ppm).ceil() as u32).clamp(1, side),
-                );
-                let picture = texture(
-                    device,
-                    "track picture",
-                    size,
-                    1,
-                    wgpu::TextureUsages::TEXTURE_BINDING
-                        | wgpu::TextureUsages::COPY_DST
-                        | wgpu::TextureUsages::COPY_SRC,
-                );
-                // The picture's pixels are `1/ppm` m square, row 0 at the
-                // top: it covers `size / ppm` m from its top-left corner.
-                let top_left = DVec2::new(lo.x, hi.y);
-                for j in (0..size.1).step_by(TILE as usize) {
-                    for i in (0..size.0).step_by(TILE as usize) {
-                        let (w, h) = (TILE.min(size.0 - i), TILE.min(size.1 - j));
-                        let corner = top_left + DVec2::new(f64::from(i), -f64::from(j)) / ppm;
-                        let half = 0.5 * DVec2::new(f64::from(w), f64::from(h)) / ppm;
-                        let view = View {
-                            centre: corner + DVec2::new(half.x, -half.y),
-                            half_extent: half,
-                            pixels: (w, h),
-                        };
-                        draw_static(&view, &picture, (i, j));
-                    }
-                }
-                let far = top_left + DVec2::new(f64::from(size.0), -f64::from(size.1)) / ppm;
-                let mut quad = Mesh::default();
-                quad.textured_rect(
-                    DVec2::new(top_left.x, far.y),
-                    DVec2::new(far.x, top_left.y),
-                    [0.0, 0.0],
-                    [1.0, 1.0],
-                    [1.0; 4],
-                );
-                Base::Picture {
-                    quad: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("track picture quad"),
-                        contents: bytemuck::cast_slice(&quad.vertices),
-                        usage: wgpu::BufferUsages::VERTEX,
-                    }),
-                    bind_group: pipelines.picture(device, &picture),
-                    texture: picture,
-                    top_left,
-                    copy_scale: (same_scale && fits).then_some(ppm),
-                    size,
-                }
+                draw_static(&view, &picture, (i, j));
             }
+        }
+        let far = top_left + DVec2::new(f64::from(size.0), -f64::from(size.1)) / ppm;
+        let mut quad = Mesh::default();
+        quad.textured_rect(
+            DVec2::new(top_left.x, far.y),
+            DVec2::new(far.x, top_left.y),
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [1.0; 4],
+        );
+        Base::Picture {
+            quad: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("track picture quad"),
+                contents: bytemuck::cast_slice(&quad.vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            bind_group: pipelines.picture(device, &picture),
+            texture: picture,
+            top_left,
+            copy_scale: (same_scale && fits).then_some(ppm),
+            size,
         }
     }
 

@@ -72,42 +72,9 @@ impl SurveyFit {
 /// polygon `rail` (m), smoothing its curvature over `smoothing` m. Errors say
 /// what about the rail's shape prevents a track.
 pub fn fit_rail(rail: &[DVec2], offset: f64, smoothing: f64) -> Result<SurveyFit, String> {
-    let n = rail.len();
-    let chords: Vec<DVec2> = (0..n).map(|i| rail[(i + 1) % n] - rail[i]).collect();
-    let mut x = vec![0.0; n + 1];
-    for i in 0..n {
-        x[i + 1] = x[i] + chords[i].length();
-    }
-    let total = x[n];
-    let turn: Vec<f64> = (0..n)
-        .map(|i| {
-            let (a, b) = (chords[(i + n - 1) % n], chords[i]);
-            a.perp_dot(b).atan2(a.dot(b))
-        })
-        .collect();
-    let turning: f64 = turn.iter().sum();
-    if (turning - TAU).abs() > 1e-6 {
-        return Err(format!(
-            "the rail turns {:.3} times round, not once anticlockwise",
-            turning / TAU
-        ));
-    }
-    // The smoothed rail curvature on the grid, scaled to turn exactly 2π.
-    let m = (total / GRID_STEP).ceil() as usize;
-    let h = total / m as f64;
-    let mut kappa = vec![0.0; m];
-    let reach = (KERNEL_REACH * smoothing / h).ceil() as i64;
-    let norm = 1.0 / (smoothing * TAU.sqrt());
-    for (xi, ti) in x.iter().zip(&turn) {
-        let c = xi / h;
-        let j0 = c.round() as i64;
-        for j in j0 - reach..=j0 + reach {
-            let u = (j as f64 - c) * h / smoothing;
-            kappa[j.rem_euclid(m as i64) as usize] += ti * norm * (-0.5 * u * u).exp();
-        }
-    }
-    let scale = TAU / (h * kappa.iter().sum::<f64>());
-    kappa.iter_mut().for_each(|k| *k *= scale);
+    let polygon = Polygon::of(rail)?;
+    let (kappa, h) = polygon.smoothed_curvature(smoothing);
+    let m = kappa.len();
     // Heading (trapezoid: exact for κ linear between samples), then the
     // running line's arc length and curvature at each sample.
     let mut psi = vec![0.0; m + 1];
@@ -126,44 +93,27 @@ pub fn fit_rail(rail: &[DVec2], offset: f64, smoothing: f64) -> Result<SurveyFit
     let k: Vec<f64> = (0..=m).map(|j| kappa[j % m] / (1.0 + offset * kappa[j % m])).collect();
     let profile = profile(&s, &k, &psi);
     let closed = close(&profile)?;
-    // Place the chain on the survey.
     let lap_fit: f64 = closed.lengths.iter().sum();
     let at_origin = build(&closed, DVec2::ZERO, 0.0);
     let line = RunningLine::new(at_origin, offset, offset + 1.0);
+    // Where each rail point falls on the fitted line at the origin.
     let stretch = lap_fit / s[m];
-    let mut sums = (0.0, DVec2::ZERO, DVec2::ZERO);
-    let mut pairs = Vec::with_capacity(n);
-    for i in 0..n {
-        let g = x[i] / h;
-        let j = (g.floor() as usize).min(m - 1);
-        let psi_i = psi[j] + (psi[j + 1] - psi[j]) * (g - j as f64);
-        let si = (x[i] + offset * psi_i) * stretch;
-        let f = line.to_world(TrackCoord { s: si, n: 0.0 });
-        let w = 0.5 * (chords[i].length() + chords[(i + n - 1) % n].length());
-        sums.0 += w;
-        sums.1 += w * f;
-        sums.2 += w * rail[i];
-        pairs.push((w, f));
-    }
-    let (cf, cr) = (sums.1 / sums.0, sums.2 / sums.0);
-    let (mut dot, mut cross) = (0.0, 0.0);
-    for ((w, f), r) in pairs.iter().zip(rail) {
-        let (a, b) = (*f - cf, *r - cr);
-        dot += w * a.dot(b);
-        cross += w * a.perp_dot(b);
-    }
-    let theta = cross.atan2(dot);
-    let start = cr - DVec2::from_angle(theta).rotate(cf);
+    let on_line: Vec<DVec2> = polygon
+        .x
+        .iter()
+        .take(rail.len())
+        .map(|&xi| {
+            let g = xi / h;
+            let j = (g.floor() as usize).min(m - 1);
+            let psi_i = psi[j] + (psi[j + 1] - psi[j]) * (g - j as f64);
+            let si = (xi + offset * psi_i) * stretch;
+            line.to_world(TrackCoord { s: si, n: 0.0 })
+        })
+        .collect();
+    let (start, theta) = polygon.placement(&on_line);
     let segments = build(&closed, start, theta);
     let line = RunningLine::new(segments.clone(), offset, offset + 1.0);
-    let (mut worst, mut sq) = (0.0f64, 0.0);
-    for (i, p) in rail.iter().enumerate() {
-        let c = line
-            .to_track(*p)
-            .ok_or_else(|| format!("the fitted rail passes more than 5 m from point {}", i + 1))?;
-        worst = worst.max(c.n.abs());
-        sq += c.n * c.n;
-    }
+    let (worst, rms) = deviation(&line, rail)?;
     let knots: Vec<(f64, f64)> = segments
         .iter()
         .flat_map(|seg| [(seg.s0, seg.kappa0), (seg.s0 + seg.length, seg.kappa1)])
@@ -173,8 +123,108 @@ pub fn fit_rail(rail: &[DVec2], offset: f64, smoothing: f64) -> Result<SurveyFit
         segments,
         sections,
         deviation_max: worst,
-        deviation_rms: (sq / n as f64).sqrt(),
+        deviation_rms: rms,
     })
+}
+
+/// The rail as a closed polygon: its points, chords, the distance along
+/// it of each point and the turn at each (rad).
+struct Polygon<'r> {
+    rail: &'r [DVec2],
+    chords: Vec<DVec2>,
+    /// Distance along the rail of each point, m; the last entry is the
+    /// rail's length.
+    x: Vec<f64>,
+    turn: Vec<f64>,
+}
+
+impl<'r> Polygon<'r> {
+    /// The polygon of `rail`, which must turn once round anticlockwise.
+    fn of(rail: &'r [DVec2]) -> Result<Self, String> {
+        let n = rail.len();
+        let chords: Vec<DVec2> = (0..n).map(|i| rail[(i + 1) % n] - rail[i]).collect();
+        let mut x = vec![0.0; n + 1];
+        for i in 0..n {
+            x[i + 1] = x[i] + chords[i].length();
+        }
+        let turn: Vec<f64> = (0..n)
+            .map(|i| {
+                let (a, b) = (chords[(i + n - 1) % n], chords[i]);
+                a.perp_dot(b).atan2(a.dot(b))
+            })
+            .collect();
+        let turning: f64 = turn.iter().sum();
+        if (turning - TAU).abs() > 1e-6 {
+            return Err(format!(
+                "the rail turns {:.3} times round, not once anticlockwise",
+                turning / TAU
+            ));
+        }
+        Ok(Self { rail, chords, x, turn })
+    }
+
+    /// The rail's curvature (1/m) on a grid of step `h` ≈ [`GRID_STEP`] m,
+    /// each point's turn spread over a Gaussian of `smoothing` m, scaled to
+    /// turn exactly 2π; and `h`.
+    fn smoothed_curvature(&self, smoothing: f64) -> (Vec<f64>, f64) {
+        let total = self.x[self.rail.len()];
+        let m = (total / GRID_STEP).ceil() as usize;
+        let h = total / m as f64;
+        let mut kappa = vec![0.0; m];
+        let reach = (KERNEL_REACH * smoothing / h).ceil() as i64;
+        let norm = 1.0 / (smoothing * TAU.sqrt());
+        for (xi, ti) in self.x.iter().zip(&self.turn) {
+            let c = xi / h;
+            let j0 = c.round() as i64;
+            for j in j0 - reach..=j0 + reach {
+                let u = (j as f64 - c) * h / smoothing;
+                kappa[j.rem_euclid(m as i64) as usize] += ti * norm * (-0.5 * u * u).exp();
+            }
+        }
+        let scale = TAU / (h * kappa.iter().sum::<f64>());
+        kappa.iter_mut().for_each(|k| *k *= scale);
+        (kappa, h)
+    }
+
+    /// The rigid motion `(start, θ)` that puts the fitted points `on_line`
+    /// (one per rail point, fitted at the origin) best onto the rail: the
+    /// weighted centroids matched and the rotation of least squares, each
+    /// point weighted by half its two chords.
+    fn placement(&self, on_line: &[DVec2]) -> (DVec2, f64) {
+        let n = self.rail.len();
+        let mut sums = (0.0, DVec2::ZERO, DVec2::ZERO);
+        let mut pairs = Vec::with_capacity(n);
+        for (i, f) in on_line.iter().enumerate() {
+            let w = 0.5 * (self.chords[i].length() + self.chords[(i + n - 1) % n].length());
+            sums.0 += w;
+            sums.1 += w * *f;
+            sums.2 += w * self.rail[i];
+            pairs.push((w, *f));
+        }
+        let (cf, cr) = (sums.1 / sums.0, sums.2 / sums.0);
+        let (mut dot, mut cross) = (0.0, 0.0);
+        for ((w, f), r) in pairs.iter().zip(self.rail) {
+            let (a, b) = (*f - cf, *r - cr);
+            dot += w * a.dot(b);
+            cross += w * a.perp_dot(b);
+        }
+        let theta = cross.atan2(dot);
+        (cr - DVec2::from_angle(theta).rotate(cf), theta)
+    }
+}
+
+/// The largest and the root-mean-square distance (m) of the rail's points
+/// from the fitted running line's rail.
+fn deviation(line: &RunningLine, rail: &[DVec2]) -> Result<(f64, f64), String> {
+    let (mut worst, mut sq) = (0.0f64, 0.0);
+    for (i, p) in rail.iter().enumerate() {
+        let c = line
+            .to_track(*p)
+            .ok_or_else(|| format!("the fitted rail passes more than 5 m from point {}", i + 1))?;
+        worst = worst.max(c.n.abs());
+        sq += c.n * c.n;
+    }
+    Ok((worst, (sq / rail.len() as f64).sqrt()))
 }
 
 /// The piecewise-linear profile of the samples `(s, k)` (m, 1/m; the last
