@@ -18,6 +18,7 @@ use super::components::{
     BoxNumber, Congestion, CongestionEvent, EventKind, FallHazard, Fallen, Forced, Heat, Kinematics, RaceClock,
     RaceLogs, RaceParams, RaceProgress, Runner, Running, TrackEntity, TrackGeometry,
 };
+use crate::scenario::ModelSpec;
 use crate::track::SectionKind;
 use bevy_ecs::prelude::*;
 use bevy_ecs::query::QueryData;
@@ -75,6 +76,64 @@ pub fn sections_and_finishes(
     }
 }
 
+/// A swerve check starting this tick, by its yaw rate (rad/s): the runner
+/// turns faster than `check_swerve_rate`, and what others forced on it
+/// (its avoidance of them, contacts) alone asked for a turn that fast, the
+/// same way. A swerve lasts until the turn eases below the recovery share.
+fn swerve_check(cong: &mut Congestion, k: &Kinematics, forced: &Forced, m: &ModelSpec) -> Option<f64> {
+    let swerving = k.yaw_rate.abs() > m.check_swerve_rate
+        && forced.swerve.abs() > m.check_swerve_rate
+        && forced.swerve * k.yaw_rate > 0.0
+        && k.speed >= m.check_swerve_min_speed;
+    if cong.in_swerve {
+        cong.in_swerve = k.yaw_rate.abs() >= m.check_recovery_share * m.check_swerve_rate;
+        None
+    } else if swerving {
+        cong.in_swerve = true;
+        Some(k.yaw_rate.abs())
+    } else {
+        None
+    }
+}
+
+/// A braking check starting this tick, as its speed drop and the peak
+/// speed it fell from (m/s): over the last `window` ticks the speed fell
+/// by more than `check_speed_drop` and the braking forced on the runner
+/// made its share of the drop. A check lasts until the runner recovers.
+fn braking_check(
+    cong: &mut Congestion,
+    k: &Kinematics,
+    forced: &Forced,
+    window: usize,
+    m: &ModelSpec,
+) -> Option<(f64, f64)> {
+    cong.window.push_back((k.speed, forced.braking));
+    cong.braked += forced.braking;
+    if cong.window.len() > window
+        && let Some((_, old)) = cong.window.pop_front()
+    {
+        cong.braked -= old;
+    }
+    // A check needs the forced braking to reach its share of the
+    // threshold within the window; most ticks stop here.
+    if !cong.in_check && cong.braked < m.check_braking_share * m.check_speed_drop {
+        return None;
+    }
+    let peak = cong.window.iter().map(|w| w.0).fold(0.0, f64::max);
+    let drop = peak - k.speed;
+    if cong.in_check {
+        if drop < m.check_recovery_share * m.check_speed_drop {
+            cong.in_check = false;
+        }
+        None
+    } else if drop > m.check_speed_drop && cong.braked >= m.check_braking_share * drop {
+        cong.in_check = true;
+        Some((drop, peak))
+    } else {
+        None
+    }
+}
+
 /// A running runner as the check detector reads it, and its congestion and hazard to write.
 #[derive(QueryData)]
 #[query_data(mutable)]
@@ -103,7 +162,6 @@ pub fn detect_checks(
     let sections = track.track.sections();
     let m = &params.model;
     let window = ((m.check_window / clock.dt).round() as usize).max(1);
-    let recovered = m.check_recovery_share * m.check_speed_drop;
     // One runner at a time, then sorted into heat and box order.
     checks.clear();
     for CheckedRunnerItem {
@@ -134,39 +192,10 @@ pub fn detect_checks(
                 },
             ));
         };
-        // A swerve: the runner turns faster than the limit, and what others
-        // forced on it (its avoidance of them, contacts) alone asked for a
-        // turn that fast, the same way.
-        let swerving = k.yaw_rate.abs() > m.check_swerve_rate
-            && forced.swerve.abs() > m.check_swerve_rate
-            && forced.swerve * k.yaw_rate > 0.0
-            && k.speed >= m.check_swerve_min_speed;
-        if cong.in_swerve {
-            cong.in_swerve = k.yaw_rate.abs() >= m.check_recovery_share * m.check_swerve_rate;
-        } else if swerving {
-            cong.in_swerve = true;
-            check(k.yaw_rate.abs(), &mut cong);
+        if let Some(rate) = swerve_check(&mut cong, k, forced, m) {
+            check(rate, &mut cong);
         }
-        cong.window.push_back((k.speed, forced.braking));
-        cong.braked += forced.braking;
-        if cong.window.len() > window
-            && let Some((_, old)) = cong.window.pop_front()
-        {
-            cong.braked -= old;
-        }
-        // A check needs the forced braking to reach its share of the
-        // threshold within the window; most ticks stop here.
-        if !cong.in_check && cong.braked < m.check_braking_share * m.check_speed_drop {
-            continue;
-        }
-        let peak = cong.window.iter().map(|w| w.0).fold(0.0, f64::max);
-        let drop = peak - k.speed;
-        if cong.in_check {
-            if drop < recovered {
-                cong.in_check = false;
-            }
-        } else if drop > m.check_speed_drop && cong.braked >= m.check_braking_share * drop {
-            cong.in_check = true;
+        if let Some((drop, peak)) = braking_check(&mut cong, k, forced, window, m) {
             check(drop, &mut cong);
             // The grip a bend takes is physical: the piece of track under
             // the runner, not the race phase it counts in.

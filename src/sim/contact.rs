@@ -306,28 +306,7 @@ pub fn log_bumps(
 ) {
     let sections = track.track.sections();
     let BumpScratch { bumped, places } = &mut *scratch;
-    bumped.clear();
-    for (heat, log) in logs.0.iter().enumerate() {
-        let touches = touching.0.get(heat).map_or(&[][..], Vec::as_slice);
-        bumped.extend(
-            touches
-                .iter()
-                .filter(|t| t.gap < 0.0 && !log.contacts.contains(&(t.a, t.b)))
-                .map(|t| (heat, *t)),
-        );
-    }
-    // A pair stays in contact while it overlaps, or stays near (within half
-    // a body width) after it has overlapped.
-    for (heat, log) in logs.0.iter_mut().enumerate() {
-        let touches = touching.0.get(heat).map_or(&[][..], Vec::as_slice);
-        let before = std::mem::take(&mut log.contacts);
-        log.contacts.extend(
-            touches
-                .iter()
-                .filter(|t| t.gap < 0.0 || before.contains(&(t.a, t.b)))
-                .map(|t| (t.a, t.b)),
-        );
-    }
+    new_bumps(&touching, &mut logs, bumped);
     if bumped.is_empty() {
         return;
     }
@@ -379,6 +358,33 @@ pub fn log_bumps(
                 hazard.add(1.0 - (-(t.severity / scale).powi(2)).exp());
             }
         }
+    }
+}
+
+/// The pairs of each heat that overlap this tick and were not in contact
+/// (into `bumped`, with their heat), and each heat's pairs in contact
+/// updated: a pair stays in contact while it overlaps, or stays near
+/// (within half a body width) after it has overlapped.
+fn new_bumps(touching: &Touching, logs: &mut RaceLogs, bumped: &mut Vec<(usize, Touch)>) {
+    bumped.clear();
+    for (heat, log) in logs.0.iter().enumerate() {
+        let touches = touching.0.get(heat).map_or(&[][..], Vec::as_slice);
+        bumped.extend(
+            touches
+                .iter()
+                .filter(|t| t.gap < 0.0 && !log.contacts.contains(&(t.a, t.b)))
+                .map(|t| (heat, *t)),
+        );
+    }
+    for (heat, log) in logs.0.iter_mut().enumerate() {
+        let touches = touching.0.get(heat).map_or(&[][..], Vec::as_slice);
+        let before = std::mem::take(&mut log.contacts);
+        log.contacts.extend(
+            touches
+                .iter()
+                .filter(|t| t.gap < 0.0 || before.contains(&(t.a, t.b)))
+                .map(|t| (t.a, t.b)),
+        );
     }
 }
 

@@ -37,6 +37,7 @@
 //! [`ModelSpec::avoidance_radius`]: crate::scenario::ModelSpec::avoidance_radius
 //! [`ModelSpec::avoidance_max_accel`]: crate::scenario::ModelSpec::avoidance_max_accel
 
+use crate::scenario::ModelSpec;
 use crate::sim::body::{half_spine, spine_gap};
 use crate::sim::components::{Forced, Kinematics, Neighbour, RaceClock, RaceParams, Running, Senses};
 use crate::sim::factor::velocity_factor;
@@ -58,19 +59,12 @@ pub fn avoidance(
     mut screens: Local<Vec<Screen>>,
 ) {
     let m = &params.model;
-    let tolerance2 = m.avoidance_tolerance * m.avoidance_tolerance;
     let shape = Shape {
         length: m.body_length,
         width: m.body_width,
         half_spine: half_spine(m.body_length, m.body_width),
         margin: m.avoidance_margin,
         horizon: m.avoidance_horizon,
-    };
-    let contribution = |(dir, depth, t): (DVec2, f64, f64), h: DVec2, outward: DVec2| {
-        // A conflict ahead is passed on the outside: the avoidance vector
-        // leans toward the rail, so the clearance vector leans away from it.
-        let dir = dir - outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
-        dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
     };
     for (k, senses, mut f, mut forced) in &mut runners {
         if senses.neighbours.is_empty() {
@@ -80,52 +74,7 @@ pub fn avoidance(
         }
         let h = k.direction;
         let own = h * k.speed;
-        let mut clearance = own;
-        let intrusion_at = |nb: &Neighbour, clearance: DVec2| intrusion(nb, clearance, h, &shape);
-        for pass in 0..m.avoidance_iterations {
-            // Neighbours that add nothing add exact zeros, so skipping them
-            // leaves the sum bit for bit as it was.
-            let mut avoid = DVec2::ZERO;
-            if pass == 0 {
-                screens.clear();
-                for nb in &senses.neighbours {
-                    match intrusion_at(nb, clearance) {
-                        Ok(found) => {
-                            screens.push(Screen::Test);
-                            avoid += contribution(found, h, senses.outward);
-                        }
-                        Err(screen) => screens.push(screen),
-                    }
-                }
-            } else {
-                // The relative speed has changed by at most the clearance's
-                // drift from the first pass: a neighbour out of reach by
-                // more than that (and a rounding allowance) stays out.
-                let drift = (clearance - own).length() * m.avoidance_horizon + SCREEN_SLACK;
-                for (nb, screen) in senses.neighbours.iter().zip(screens.iter()) {
-                    let skip = match *screen {
-                        Screen::Behind => true,
-                        Screen::OutOfReach(reach) => nb.offset.length_squared() > (reach + drift) * (reach + drift),
-                        Screen::Test => false,
-                    };
-                    if !skip && let Ok(found) = intrusion_at(nb, clearance) {
-                        avoid += contribution(found, h, senses.outward);
-                    }
-                }
-            }
-            let mut next = own - avoid;
-            let forward = next.dot(h);
-            if forward < 0.0 {
-                next -= h * forward;
-            }
-            let relaxed = 0.5 * (clearance + next);
-            // Squared, to keep a square root off the iteration's critical path.
-            let moved2 = relaxed.distance_squared(clearance);
-            clearance = relaxed;
-            if moved2 < tolerance2 {
-                break;
-            }
-        }
+        let clearance = clearance(own, h, senses, m, &shape, &mut screens);
         f.0 = (clearance - own).clamp_length_max(m.avoidance_max_accel * clock.dt);
         *forced = Forced {
             braking: (-f.0.dot(h)).max(0.0),
@@ -136,6 +85,74 @@ pub fn avoidance(
             },
         };
     }
+}
+
+/// One intruding neighbour's part of the avoidance vector: its direction
+/// `dir`, depth and time to conflict `t` (s), for a runner heading `h`
+/// with `outward` pointing off the rail.
+#[inline]
+fn contribution((dir, depth, t): (DVec2, f64, f64), h: DVec2, outward: DVec2, m: &ModelSpec) -> DVec2 {
+    // A conflict ahead is passed on the outside: the avoidance vector
+    // leans toward the rail, so the clearance vector leans away from it.
+    let dir = dir - outward * (m.avoidance_pass_bias * dir.dot(h).max(0.0));
+    dir * (m.avoidance_gain * depth * (1.0 - 0.5 * t / m.avoidance_horizon))
+}
+
+/// The clearance vector (eq. 10) of a runner with velocity `own` heading
+/// `h` among its `senses.neighbours`: iterated, relaxed by half each pass,
+/// until it moves less than the tolerance or the pass cap is hit; the
+/// first pass's screens (`screens`) let later passes skip neighbours that
+/// cannot intrude.
+#[inline]
+fn clearance(own: DVec2, h: DVec2, senses: &Senses, m: &ModelSpec, shape: &Shape, screens: &mut Vec<Screen>) -> DVec2 {
+    let tolerance2 = m.avoidance_tolerance * m.avoidance_tolerance;
+    let mut clearance = own;
+    let intrusion_at = |nb: &Neighbour, clearance: DVec2| intrusion(nb, clearance, h, shape);
+    for pass in 0..m.avoidance_iterations {
+        // Neighbours that add nothing add exact zeros, so skipping them
+        // leaves the sum bit for bit as it was.
+        let mut avoid = DVec2::ZERO;
+        if pass == 0 {
+            screens.clear();
+            for nb in &senses.neighbours {
+                match intrusion_at(nb, clearance) {
+                    Ok(found) => {
+                        screens.push(Screen::Test);
+                        avoid += contribution(found, h, senses.outward, m);
+                    }
+                    Err(screen) => screens.push(screen),
+                }
+            }
+        } else {
+            // The relative speed has changed by at most the clearance's
+            // drift from the first pass: a neighbour out of reach by more
+            // than that (and a rounding allowance) stays out.
+            let drift = (clearance - own).length() * m.avoidance_horizon + SCREEN_SLACK;
+            for (nb, screen) in senses.neighbours.iter().zip(screens.iter()) {
+                let skip = match *screen {
+                    Screen::Behind => true,
+                    Screen::OutOfReach(reach) => nb.offset.length_squared() > (reach + drift) * (reach + drift),
+                    Screen::Test => false,
+                };
+                if !skip && let Ok(found) = intrusion_at(nb, clearance) {
+                    avoid += contribution(found, h, senses.outward, m);
+                }
+            }
+        }
+        let mut next = own - avoid;
+        let forward = next.dot(h);
+        if forward < 0.0 {
+            next -= h * forward;
+        }
+        let relaxed = 0.5 * (clearance + next);
+        // Squared, to keep a square root off the iteration's critical path.
+        let moved2 = relaxed.distance_squared(clearance);
+        clearance = relaxed;
+        if moved2 < tolerance2 {
+            break;
+        }
+    }
+    clearance
 }
 
 /// Why a neighbour could not intrude in the first pass, which the later
