@@ -79,8 +79,8 @@ struct PointOut {
     y: f64,
 }
 
-/// Writes `track.json`, `rails.csv`, `camber.csv` and `surface.obj` into `out`.
-pub fn write_track_files(out: &OutputDir, track: &Track, race: &RaceLayout) -> Result<(), SimError> {
+/// What `track.json` holds of `track` and the race `race` on it.
+fn track_doc<'t>(track: &'t Track, race: &RaceLayout) -> TrackOut<'t> {
     let line = track.line();
     let point = |s: f64| {
         let p = track.to_world(TrackCoord { s, n: line.offset() });
@@ -102,7 +102,7 @@ pub fn write_track_files(out: &OutputDir, track: &Track, race: &RaceLayout) -> R
         spacing: track.rails().spacing(kind),
         length: line.lap_at(n),
     };
-    let doc = TrackOut {
+    TrackOut {
         name: track.name(),
         units: "m, rad",
         lap_length: track.lap(),
@@ -129,7 +129,12 @@ pub fn write_track_files(out: &OutputDir, track: &Track, race: &RaceLayout) -> R
         outside_fence: rail(RailKind::Fence, track.width()),
         surface_vertices: track.surface().vertices().len(),
         surface_triangles: track.surface().triangles().len(),
-    };
+    }
+}
+
+/// Writes `track.json`, `rails.csv`, `camber.csv` and `surface.obj` into `out`.
+pub fn write_track_files(out: &OutputDir, track: &Track, race: &RaceLayout) -> Result<(), SimError> {
+    let doc = track_doc(track, race);
     out.write_with("track.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &doc)?;
         writeln!(w)

@@ -144,21 +144,10 @@ impl Replay {
             &scene.atlas,
         )?;
         let standings = Standings::new(&track, &scene.layout, scenario.model.body_length);
-        let mut missing_ffmpeg = false;
-        let mut video_path = None;
-        let ffmpeg = if options.video {
-            if have_ffmpeg() {
-                let tmp = out.path().join(format!(".{VIDEO_FILE}.tmp"));
-                crate::output::manifest::remove_non_folder(&tmp).map_err(|e| SimError::io(&tmp, e))?;
-                let ffmpeg = spawn_ffmpeg(&tmp, options.size, options.fps)?;
-                video_path = Some(tmp);
-                Some(ffmpeg)
-            } else {
-                missing_ffmpeg = true;
-                None
-            }
+        let (ffmpeg, video_path, missing_ffmpeg) = if options.video {
+            start_video(out, &options)?
         } else {
-            None
+            (None, None, false)
         };
         let (tx, rx) = sync_channel(2);
         let (recycle_tx, recycle) = sync_channel(4);
@@ -170,14 +159,7 @@ impl Replay {
         };
         let thread = std::thread::spawn(move || encode_loop(rx, recycle_tx, job));
         let total = (expected_time.max(0.0) * f64::from(options.fps)).floor() as u64 + 1;
-        let progress = std::io::stderr().is_terminal().then(|| {
-            let bar = indicatif::ProgressBar::new(total);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template("{spinner} frames {pos}/{len} {wide_bar} {per_sec} eta {eta}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            bar
-        });
+        let progress = std::io::stderr().is_terminal().then(|| progress_bar(total));
         Ok(Self {
             renderer,
             camera,
@@ -398,4 +380,33 @@ impl Replay {
         }
         Ok(count)
     }
+}
+/// ffmpeg and its stdin, the hidden video's path, whether ffmpeg is missing.
+type VideoStart = (
+    Option<(std::process::Child, std::process::ChildStdin)>,
+    Option<PathBuf>,
+    bool,
+);
+
+/// The video's encoder: ffmpeg writing the hidden `.race.mp4.tmp` in
+/// `out` (any file or link there removed first), and that path; or none,
+/// and `true`, where ffmpeg is not installed.
+fn start_video(out: &OutputDir, options: &RenderOptions) -> Result<VideoStart, SimError> {
+    if !have_ffmpeg() {
+        return Ok((None, None, true));
+    }
+    let tmp = out.path().join(format!(".{VIDEO_FILE}.tmp"));
+    crate::output::manifest::remove_non_folder(&tmp).map_err(|e| SimError::io(&tmp, e))?;
+    let ffmpeg = spawn_ffmpeg(&tmp, options.size, options.fps)?;
+    Ok((Some(ffmpeg), Some(tmp), false))
+}
+
+/// The progress bar over `total` frames.
+fn progress_bar(total: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} frames {pos}/{len} {wide_bar} {per_sec} eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
 }

@@ -21,11 +21,9 @@ use glam::DVec2;
 /// Size of the golden frame, px (width not a multiple of 64 on purpose).
 pub const GOLDEN_SIZE: (u32, u32) = (648, 366);
 
-/// Renders the golden frame: tight RGBA8 rows, top first.
-pub fn golden_frame() -> Result<Vec<u8>, SimError> {
-    let scenario = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME)?;
-    let track = Track::new(&scenario.track);
-    let layout = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
+/// The golden frame's eight runners in a staggered field 100 m into the
+/// race, and their trails.
+fn golden_field(track: &Track) -> (Vec<RunnerPose>, Vec<Vec<DVec2>>) {
     let line = track.line();
     let runners: Vec<RunnerPose> = (1..=8)
         .map(|b| {
@@ -52,6 +50,16 @@ pub fn golden_frame() -> Result<Vec<u8>, SimError> {
                 .collect()
         })
         .collect();
+    (runners, trails)
+}
+
+/// Renders the golden frame: tight RGBA8 rows, top first.
+pub fn golden_frame() -> Result<Vec<u8>, SimError> {
+    let scenario = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME)?;
+    let track = Track::new(&scenario.track);
+    let layout = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
+    let line = track.line();
+    let (runners, trails) = golden_field(&track);
     let mut state = FrameState {
         time: 6.5,
         lure: line.to_world(TrackCoord { s: 132.0, n: -0.3 }),

@@ -133,25 +133,8 @@ pub fn board(m: &mut Mesh, view: &View, atlas: &Atlas, rugs: &Rugs, state: &Fram
         let ink = if row.status == RowStatus::Fell { DIM } else { INK };
         let name = ordinal.get(place).copied().unwrap_or("");
         atlas.draw(m, view, name, DVec2::new(x0, baseline), TextSize::Body, ink);
-        // The rug: its colour (the second in a band for a patterned one)
-        // and the number in the rug's number colour.
-        let (colour, second, pattern, number) = rugs.of(row.box_number);
         let s_lo = DVec2::new(x0 + place_w, y + 0.5 * (row_h - swatch.y));
-        let sw = PxRect {
-            lo: s_lo,
-            hi: s_lo + swatch,
-        };
-        sw.fill(m, view, colour);
-        if pattern != RugPattern::Solid {
-            let band = PxRect {
-                lo: DVec2::new(sw.lo.x, sw.lo.y + 0.62 * swatch.y),
-                hi: sw.hi,
-            };
-            band.fill(m, view, second);
-        }
-        let text = row.box_number.to_string();
-        let tx = sw.lo.x + 0.5 * (swatch.x - atlas.width(TextSize::Body, &text));
-        atlas.draw(m, view, &text, DVec2::new(tx, baseline), TextSize::Body, number);
+        rug_swatch(m, view, atlas, rugs, row.box_number, (s_lo, swatch), baseline);
         let margin = margin_text(place, row.margin, row.status);
         let mx = rect.hi.x - pad - atlas.width(TextSize::Body, &margin);
         atlas.draw(m, view, &margin, DVec2::new(mx, baseline), TextSize::Body, ink);
@@ -162,6 +145,33 @@ pub fn board(m: &mut Mesh, view: &View, atlas: &Atlas, rugs: &Rugs, state: &Fram
         atlas.draw(m, view, split, DVec2::new(x0, y - 2.0 * k), TextSize::Label, DIM);
     }
     rect
+}
+
+/// The rug swatch for `box_number` at `lo`, `size` px: its colour (the
+/// second in a band for a patterned one) and the number in the rug's
+/// number colour on the text `baseline`.
+fn rug_swatch(
+    m: &mut Mesh,
+    view: &View,
+    atlas: &Atlas,
+    rugs: &Rugs,
+    box_number: usize,
+    (lo, size): (DVec2, DVec2),
+    baseline: f64,
+) {
+    let (colour, second, pattern, number) = rugs.of(box_number);
+    let sw = PxRect { lo, hi: lo + size };
+    sw.fill(m, view, colour);
+    if pattern != RugPattern::Solid {
+        let band = PxRect {
+            lo: DVec2::new(sw.lo.x, sw.lo.y + 0.62 * size.y),
+            hi: sw.hi,
+        };
+        band.fill(m, view, second);
+    }
+    let text = box_number.to_string();
+    let tx = sw.lo.x + 0.5 * (size.x - atlas.width(TextSize::Body, &text));
+    atlas.draw(m, view, &text, DVec2::new(tx, baseline), TextSize::Body, number);
 }
 
 /// The whole track reduced to its rail and fence outlines, for the map.

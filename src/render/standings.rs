@@ -106,6 +106,53 @@ impl Standings {
         &self.marks
     }
 
+    /// The split marks and the finish crossed between the previous frame
+    /// (at `t0` s, runners at distances `before`) and this one: each mark's
+    /// first runner over it, and each finisher's time and margin behind
+    /// the winner, interpolated between the frames.
+    fn crossings(&mut self, t0: f64, before: &[f64], time: f64, runners: &[RunnerPose], fallen: &[bool]) {
+        let n = runners.len();
+        let is_fallen = |i: usize| fallen.get(i).copied().unwrap_or(false);
+        // Where between the frames `d` was crossed by runner `i`.
+        let crossing = |i: usize, d: f64| {
+            let (a, b) = (before[i], runners[i].distance);
+            (a < d && b >= d).then(|| if b > a { (d - a) / (b - a) } else { 1.0 })
+        };
+        let lerp = |i: usize, w: f64| before[i] + (runners[i].distance - before[i]) * w;
+        for &(name, d) in &self.marks {
+            if self.board.splits.iter().any(|s| s.name == name) {
+                continue;
+            }
+            let first = (0..n)
+                .filter(|&i| !is_fallen(i))
+                .filter_map(|i| crossing(i, d).map(|w| (w, i)))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            if let Some((w, i)) = first {
+                self.board.splits.push(Split {
+                    name,
+                    time: t0 + (time - t0) * w,
+                    box_number: runners[i].box_number,
+                });
+            }
+        }
+        let mut crossed: Vec<(f64, usize)> = (0..n)
+            .filter(|&i| self.finished[i].is_none() && !is_fallen(i))
+            .filter_map(|i| crossing(i, self.distance).map(|w| (w, i)))
+            .collect();
+        crossed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for (w, i) in crossed {
+            // Behind the winner, where the winner was as this one crossed.
+            let margin = match self.winner {
+                None => {
+                    self.winner = Some(i);
+                    0.0
+                }
+                Some(first) => (lerp(first, w).max(self.distance) - self.distance) / self.length,
+            };
+            self.finished[i] = Some((t0 + (time - t0) * w, margin));
+        }
+    }
+
     /// Takes in the frame at `time` (s): `runners` in box order, `fallen`
     /// per runner. Returns the board as it stands.
     pub fn update(&mut self, time: f64, runners: &[RunnerPose], fallen: &[bool]) -> &Board {
@@ -115,47 +162,10 @@ impl Standings {
         let leader = (0..n)
             .filter(|&i| !is_fallen(i))
             .max_by(|&a, &b| runners[a].distance.total_cmp(&runners[b].distance).then(b.cmp(&a)));
-        if let Some((t0, before)) = &self.previous
+        if let Some((t0, before)) = self.previous.take()
             && before.len() == n
         {
-            // Where between the frames `d` was crossed by runner `i`.
-            let crossing = |i: usize, d: f64| {
-                let (a, b) = (before[i], runners[i].distance);
-                (a < d && b >= d).then(|| if b > a { (d - a) / (b - a) } else { 1.0 })
-            };
-            let lerp = |i: usize, w: f64| before[i] + (runners[i].distance - before[i]) * w;
-            for &(name, d) in &self.marks {
-                if self.board.splits.iter().any(|s| s.name == name) {
-                    continue;
-                }
-                let first = (0..n)
-                    .filter(|&i| !is_fallen(i))
-                    .filter_map(|i| crossing(i, d).map(|w| (w, i)))
-                    .min_by(|a, b| a.0.total_cmp(&b.0));
-                if let Some((w, i)) = first {
-                    self.board.splits.push(Split {
-                        name,
-                        time: t0 + (time - t0) * w,
-                        box_number: runners[i].box_number,
-                    });
-                }
-            }
-            let mut crossed: Vec<(f64, usize)> = (0..n)
-                .filter(|&i| self.finished[i].is_none() && !is_fallen(i))
-                .filter_map(|i| crossing(i, self.distance).map(|w| (w, i)))
-                .collect();
-            crossed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for (w, i) in crossed {
-                // Behind the winner, where the winner was as this one crossed.
-                let margin = match self.winner {
-                    None => {
-                        self.winner = Some(i);
-                        0.0
-                    }
-                    Some(first) => (lerp(first, w).max(self.distance) - self.distance) / self.length,
-                };
-                self.finished[i] = Some((t0 + (time - t0) * w, margin));
-            }
+            self.crossings(t0, &before, time, runners, fallen);
         }
         let lead_distance = leader.map_or(0.0, |l| runners[l].distance);
         let mut rows: Vec<(usize, BoardRow)> = (0..n)
