@@ -190,17 +190,7 @@ pub fn check_replay_with(dir: &Path, scenario: &Scenario, summary: &RaceSummary)
         check_runner(&runners, &row, dt)?;
         match group {
             Some((tick, ..)) if tick == row.tick => {}
-            Some(g) if row.tick != g.0 + every => {
-                let order = if row.tick < g.0 {
-                    "ticks must increase, rows in tick order"
-                } else {
-                    "a recorded tick is missing"
-                };
-                return Err(runners.error(&format!(
-                    "column `tick`: tick {} after tick {}: {order} (one every outputs.record_every = {every} ticks)",
-                    row.tick, g.0
-                )));
-            }
+            Some(g) if row.tick != g.0 + every => return Err(out_of_order(&runners, row.tick, g.0, every)),
             previous => {
                 if let Some(g) = previous {
                     close(&runners, &mut seen, g)?;
@@ -248,6 +238,19 @@ pub fn check_replay_with(dir: &Path, scenario: &Scenario, summary: &RaceSummary)
     // Last, so a damaged value is named by its line and column first.
     check_contents(dir, summary)?;
     Ok(bounds)
+}
+
+/// The error for `tick` read after `previous` where the next recorded
+/// tick is `previous + every`.
+fn out_of_order(runners: &Rows<RunnerRecord>, tick: u64, previous: u64, every: u64) -> SimError {
+    let order = if tick < previous {
+        "ticks must increase, rows in tick order"
+    } else {
+        "a recorded tick is missing"
+    };
+    runners.error(&format!(
+        "column `tick`: tick {tick} after tick {previous}: {order} (one every outputs.record_every = {every} ticks)"
+    ))
 }
 
 /// The rows of `lure.csv` and `race.csv` at the tick `runners.csv`'s row

@@ -106,23 +106,21 @@ pub fn detect_crowding(
             (Some(i), Some(o)) => Some(if gap_in <= gap_out { i } else { o }),
             (i, o) => i.or(o),
         };
-        crowds.push((
-            h.0,
-            CongestionEvent {
-                tick: clock.tick,
-                time: clock.time,
-                kind: EventKind::Crowd,
-                box_a: b.0,
-                box_b,
-                position: track.track.to_world(crate::track::TrackCoord {
-                    s: p.s,
-                    n: p.rail_offset,
-                }),
-                distance: p.distance,
-                section: sections[p.section].name,
-                severity: needed - room,
-            },
-        ));
+        let event = CongestionEvent {
+            tick: clock.tick,
+            time: clock.time,
+            kind: EventKind::Crowd,
+            box_a: b.0,
+            box_b,
+            position: track.track.to_world(crate::track::TrackCoord {
+                s: p.s,
+                n: p.rail_offset,
+            }),
+            distance: p.distance,
+            section: sections[p.section].name,
+            severity: needed - room,
+        };
+        crowds.push((h.0, event));
     }
     crowds.sort_by_key(|(heat, e)| (*heat, e.box_a));
     for (heat, event) in crowds.drain(..) {

@@ -40,8 +40,13 @@ fn fig(
     }
 }
 
-/// The rows of the seed paper's figures (sections 4.1-4.3).
+/// The rows of the seed paper's figures (sections 4.1-4.3), in order.
 pub(super) fn paper_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    [speed_rows(races), yaw_rows(races), pack_and_lure_rows(races)].concat()
+}
+
+/// The paper's speed figures (4.1.2 and the abstract).
+fn speed_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
     vec![
         fig(
             "top speed (field mean)",
@@ -76,6 +81,12 @@ pub(super) fn paper_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
             let finite: Vec<f64> = r.decel.iter().copied().filter(|x| x.is_finite()).collect();
             mean(&finite)
         })),
+    ]
+}
+
+/// The paper's yaw-rate figures (4.1.3).
+fn yaw_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    vec![
         fig(
             "yaw rate mid first bend",
             "rad/s",
@@ -101,6 +112,12 @@ pub(super) fn paper_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
             (1.5, 3.4),
         )
         .mean_of(per(races, |r| r.early_spike_time)),
+    ]
+}
+
+/// The paper's pack and lure figures (4.3).
+fn pack_and_lure_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    vec![
         fig(
             "centroid distance at the finish minus at 3 s",
             "m",
@@ -137,8 +154,13 @@ pub(super) fn paper_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
 }
 
 /// The rows of the real races' figures (`REAL-RACES.md`: stewards' reports,
-/// race records, tracking).
+/// race records, tracking), in order.
 pub(super) fn real_race_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    [interference_rows(races), path_rows(races)].concat()
+}
+
+/// The interference and falls of the stewards' reports and race records.
+fn interference_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
     vec![
         fig(
             "runners interfered with (bump, check, crowd or fall)",
@@ -172,6 +194,12 @@ pub(super) fn real_race_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
             (0.02, 0.10),
         )
         .pooled(parts(races, |r| (usize::from(r.fall), 1)), true),
+    ]
+}
+
+/// The pack's spread, the paths run and the yaw rates of tracked races.
+fn path_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    vec![
         fig(
             "mean distance from the pack centroid at 7 s",
             "m",
