@@ -7,7 +7,7 @@
 //! Numbers are written with fixed decimals (6 for metres and m/s, 4 for the
 //! race time, as in a race folder), so the same seeds give the same bytes on
 //! every machine. A row built from a race holds its numbers as written
-//! ([`written`]), so the summary of a run, made from its rows, is the
+//! (`written`), so the summary of a run, made from its rows, is the
 //! summary read back from its files, and the same after a merge.
 
 use crate::scenario::RunningStyle;
@@ -206,7 +206,7 @@ impl RaceRows {
     /// The rows of the race `o` run with `seed`; `sections` are the
     /// track's section names in order (a runner's `by_section` has one
     /// entry per section). Reals hold what the files will (see
-    /// [`written`]).
+    /// `written`).
     pub fn of(seed: u64, o: &RaceOutcome, sections: &[&'static str]) -> Self {
         let first_bend = sections.iter().position(|s| *s == crate::track::FIRST_BEND);
         let results = o
