@@ -14,6 +14,9 @@ pub struct BatchArgs {
     /// Scenario file (default: the embedded 525 m race at The Meadows).
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
+    /// Scenario fields overridden before validation.
+    #[command(flatten)]
+    set: super::SetArgs,
     /// Number of races, 1..=100000000 (seeds S, S+1, ...).
     #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(1, 100_000_000))]
     races: u64,
@@ -67,7 +70,7 @@ fn with_progress<T>(total: u64, work: impl FnOnce(&dyn Fn(u64)) -> T) -> T {
 /// Runs `batch`.
 pub fn run(args: &BatchArgs) -> Result<(), SimError> {
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    let scenario = load_scenario(args.scenario.as_deref())?;
+    let scenario = load_scenario(args.scenario.as_deref(), &args.set.overrides()?)?;
     let seeds = Seeds {
         races: args.races,
         first: args.seed.unwrap_or(scenario.simulation.seed),
@@ -187,6 +190,16 @@ pub struct CompareArgs {
     /// Races per scenario (the same seeds for both), 1..=10000000.
     #[arg(long, value_name = "N", default_value_t = 200, value_parser = super::whole_in::<u64>(1, 10_000_000))]
     races: u64,
+    /// Override a field of both scenarios before validation, by its TOML
+    /// path (repeatable; as `race --set`).
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    set: Vec<String>,
+    /// Override a field of scenario A only (repeatable; after --set).
+    #[arg(long = "set-a", value_name = "FIELD=VALUE")]
+    set_a: Vec<String>,
+    /// Override a field of scenario B only (repeatable; after --set).
+    #[arg(long = "set-b", value_name = "FIELD=VALUE")]
+    set_b: Vec<String>,
     /// First seed (default: A's).
     #[arg(long, value_name = "S", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
@@ -214,8 +227,11 @@ fn table(rows: &[CompareRow]) -> String {
 
 /// Runs `compare`.
 pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
-    let a = load_scenario(Some(&args.a))?;
-    let b = load_scenario(Some(&args.b))?;
+    let both = super::overrides("--set", &args.set)?;
+    let a_only = [both.clone(), super::overrides("--set-a", &args.set_a)?].concat();
+    let b_only = [both, super::overrides("--set-b", &args.set_b)?].concat();
+    let a = load_scenario(Some(&args.a), &a_only)?;
+    let b = load_scenario(Some(&args.b), &b_only)?;
     if a.runners.count != b.runners.count {
         return Err(InputError::field(
             args.b.display().to_string(),

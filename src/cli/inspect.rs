@@ -16,6 +16,9 @@ pub struct InspectArgs {
     /// Scenario file (default: the embedded 525 m race at The Meadows).
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
+    /// Scenario fields overridden before validation.
+    #[command(flatten)]
+    set: super::SetArgs,
     /// Seed (default: the scenario's).
     #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
@@ -150,7 +153,7 @@ fn scalar(v: &Value) -> String {
 
 /// Runs the command.
 pub fn run(args: &InspectArgs) -> Result<(), SimError> {
-    let mut scenario = load_scenario(args.scenario.as_deref())?;
+    let mut scenario = load_scenario(args.scenario.as_deref(), &args.set.overrides()?)?;
     if let Some(seed) = args.seed {
         scenario.simulation.seed = seed;
     }

@@ -38,7 +38,7 @@ mod validate;
 
 use clap::{Parser, Subcommand};
 use greyhound_sim::error::SimError;
-use greyhound_sim::scenario::{self, DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Scenario};
+use greyhound_sim::scenario::{self, DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Override, Scenario};
 use std::path::{Path, PathBuf};
 
 /// Simulator of greyhound-race kinematics (Hossain, Eager & Walker,
@@ -112,12 +112,38 @@ where
     }
 }
 
-/// Loads the scenario at `path`, or the embedded default.
-pub(crate) fn load_scenario(path: Option<&Path>) -> Result<Scenario, SimError> {
+/// Loads the scenario at `path`, or the embedded default, with the
+/// `overrides` applied before it is validated.
+pub(crate) fn load_scenario(path: Option<&Path>, overrides: &[Override]) -> Result<Scenario, SimError> {
     Ok(match path {
-        Some(p) => scenario::load_file(p)?,
-        None => scenario::parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME)?,
+        Some(p) => scenario::load_file_with(p, overrides)?,
+        None => scenario::parse_with_overrides(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME, overrides)?,
     })
+}
+
+/// `--set FIELD=VALUE`: scenario fields overridden from the command line.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub(crate) struct SetArgs {
+    /// Override a scenario field before validation, by its TOML path
+    /// (repeatable): --set track.easement_length=20 --set lure.rules[3].speed=16.5.
+    /// Values as TOML reads them (numbers, true/false, "strings"; a bare word is a string).
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    set: Vec<String>,
+}
+
+impl SetArgs {
+    /// The overrides, parsed.
+    pub(crate) fn overrides(&self) -> Result<Vec<Override>, SimError> {
+        overrides("--set", &self.set)
+    }
+}
+
+/// Each `FIELD=VALUE` of `args` of `flag`, parsed.
+pub(crate) fn overrides(flag: &'static str, args: &[String]) -> Result<Vec<Override>, SimError> {
+    Ok(args
+        .iter()
+        .map(|a| Override::parse(flag, a))
+        .collect::<Result<_, _>>()?)
 }
 
 /// Parses the command line, runs the command, returns the exit code.
@@ -164,7 +190,7 @@ fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {
     if args.print_default {
         out!("{DEFAULT_SCENARIO_TOML}");
     } else if let Some(path) = &args.check {
-        let s = load_scenario(Some(path))?;
+        let s = load_scenario(Some(path), &[])?;
         outln!(
             "{}: valid scenario `{}` ({} runners, {} m)",
             path.display(),

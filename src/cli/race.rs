@@ -16,6 +16,9 @@ pub struct RaceArgs {
     /// Scenario file (default: the embedded 525 m race at The Meadows).
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
+    /// Scenario fields overridden before validation.
+    #[command(flatten)]
+    set: super::SetArgs,
     /// Seed of every random stream (default: the scenario's `simulation.seed`).
     #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(0, u64::MAX))]
     seed: Option<u64>,
@@ -45,7 +48,7 @@ impl RaceArgs {
 
 /// Runs the command.
 pub fn run(args: &RaceArgs) -> Result<(), SimError> {
-    let mut scenario = load_scenario(args.scenario.as_deref())?;
+    let mut scenario = load_scenario(args.scenario.as_deref(), &args.set.overrides()?)?;
     if let Some(b) = args.focus_box
         && !(1..=scenario.runners.count).contains(&b)
     {

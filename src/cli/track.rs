@@ -13,6 +13,9 @@ pub struct TrackArgs {
     /// Scenario file (default: the embedded 525 m race at The Meadows).
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
+    /// Scenario fields overridden before validation.
+    #[command(flatten)]
+    set: super::SetArgs,
     /// Output folder for track.json, rails.csv and surface.obj.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -23,7 +26,7 @@ pub struct TrackArgs {
 
 /// Runs the command.
 pub fn run(args: &TrackArgs) -> Result<(), SimError> {
-    let scenario = load_scenario(args.scenario.as_deref())?;
+    let scenario = load_scenario(args.scenario.as_deref(), &args.set.overrides()?)?;
     let out = OutputDir::for_run(&args.out, args.force)?;
     let track = Track::new(&scenario.track);
     let race = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);

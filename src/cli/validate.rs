@@ -13,6 +13,9 @@ pub struct ValidateArgs {
     /// Scenario file (default: the embedded 525 m race at The Meadows).
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
+    /// Scenario fields overridden before validation.
+    #[command(flatten)]
+    set: super::SetArgs,
     /// Number of races (seeds from the scenario's seed up), 1..=100000.
     #[arg(long, value_name = "N", default_value_t = 20, value_parser = super::whole_in::<u64>(1, 100_000))]
     races: u64,
@@ -26,7 +29,7 @@ pub struct ValidateArgs {
 
 /// Runs the command; `Ok(false)` when a figure fails.
 pub fn run(args: &ValidateArgs) -> Result<bool, SimError> {
-    let scenario = load_scenario(args.scenario.as_deref())?;
+    let scenario = load_scenario(args.scenario.as_deref(), &args.set.overrides()?)?;
     let out = OutputDir::for_run(&args.out, args.force)?;
     // SIGINT or SIGTERM: stop between races, the hidden race folder removed.
     let stop = super::signals::install();

@@ -18,6 +18,7 @@
 
 mod load;
 mod model;
+mod overrides;
 mod range;
 mod render;
 mod runner_fields;
@@ -30,6 +31,7 @@ mod validate_track;
 
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;
+pub use overrides::{Override, load_file_with, parse_with_overrides};
 pub use range::TEXT_LIMIT;
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runner_fields::{RunnerCharacter, RunnerOverride, RunnersSpec};

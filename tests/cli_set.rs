@@ -1,0 +1,151 @@
+//! `--set FIELD=VALUE` on the commands that load a scenario (issue #26,
+//! point 1): an overridden field runs exactly as the same value written in
+//! the file (a batch's files byte for byte, a comparison's table), the
+//! scenario as run shows it, and a bad override exits 2 naming the flag,
+//! the field, the value and the allowed range, with nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+mod common;
+use common::{DEFAULT, bin, scratch};
+
+fn ok(o: Output) -> Output {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+/// A 100 m race (quick in a debug build), with `from` replaced by `to`.
+fn scenario(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
+    let file = dir.join(name);
+    let text = DEFAULT.replacen("distance = 525.0 ", "distance = 100.0 ", 1);
+    assert!(text.contains(from), "{from}");
+    std::fs::write(&file, text.replacen(from, to, 1)).unwrap();
+    file
+}
+
+#[test]
+fn a_batch_with_an_override_is_the_batch_of_the_edited_file() {
+    let dir = scratch("set-batch");
+    let base = scenario(&dir, "base.toml", "", "");
+    let edited = scenario(
+        &dir,
+        "edited.toml",
+        "target_separation = 8.0 ",
+        "target_separation = 12.5 ",
+    );
+    let batch = |sc: &Path, out: &str, set: &[&str]| {
+        let mut cmd = bin();
+        cmd.args(["batch", "--races", "4", "--threads", "2", "--scenario"])
+            .arg(sc);
+        for s in set {
+            cmd.args(["--set", s]);
+        }
+        ok(cmd.arg("--out").arg(dir.join(out)).output().unwrap());
+    };
+    batch(&base, "set", &["lure.target_separation=12.5"]);
+    batch(&edited, "file", &[]);
+    for f in ["results.csv", "sections.csv", "events.csv"] {
+        let (a, b) = (dir.join("set").join(f), dir.join("file").join(f));
+        assert_eq!(std::fs::read(a).unwrap(), std::fs::read(b).unwrap(), "{f}");
+    }
+    // The scenario as run shows the value.
+    let ran = std::fs::read_to_string(dir.join("set/scenario.toml")).unwrap();
+    assert!(ran.contains("target_separation = 12.5"), "{ran}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn race_shows_its_overrides_and_compare_sets_each_side() {
+    let dir = scratch("set-race");
+    let base = scenario(&dir, "base.toml", "", "");
+    ok(bin()
+        .args(["race", "--no-plots", "--scenario"])
+        .arg(&base)
+        .args([
+            "--set",
+            "boxes.rail_clearance=1.2",
+            "--set",
+            "lure.rules[3].speed=16.5",
+            "--set",
+            "runners.overrides=[{ box = 1, name = \"Fast Freddie\" }]",
+            "--out",
+        ])
+        .arg(dir.join("race"))
+        .output()
+        .unwrap());
+    let ran = std::fs::read_to_string(dir.join("race/scenario.toml")).unwrap();
+    assert!(ran.contains("rail_clearance = 1.2"), "{ran}");
+    assert!(ran.contains("speed = 16.5"), "{ran}");
+    assert!(ran.contains("Fast Freddie"), "{ran}");
+    // compare A A with B's value set equals compare A B.
+    let edited = scenario(&dir, "b.toml", "rail_clearance = 0.75 ", "rail_clearance = 1.2 ");
+    let compare = |b: &Path, out: &str, set: &[&str]| {
+        let mut cmd = bin();
+        cmd.args(["compare"]).arg(&base).arg(b).args(["--races", "4"]);
+        for s in set {
+            cmd.args(["--set-b", s]);
+        }
+        ok(cmd.arg("--out").arg(dir.join(out)).output().unwrap());
+        std::fs::read_to_string(dir.join(out).join("compare.md")).unwrap()
+    };
+    let by_flag = compare(&base, "by-flag", &["boxes.rail_clearance=1.2"]);
+    let by_file = compare(&edited, "by-file", &[]);
+    let rows = |t: &str| {
+        t.lines()
+            .filter(|l| l.starts_with("| "))
+            .map(str::to_string)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(rows(&by_flag), rows(&by_file));
+    assert!(rows(&by_flag).len() > 5);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_bad_override_exits_2_naming_it_and_writes_nothing() {
+    let dir = scratch("set-bad");
+    let cases: [(&[&str], &[&str]); 5] = [
+        (
+            &["race", "--set", "lure.target_separation=500"],
+            &[
+                "--set lure.target_separation=500",
+                "lure.target_separation",
+                "(0, 100] m",
+            ],
+        ),
+        (
+            &["batch", "--races", "2", "--set", "model.grip=slippery"],
+            &["--set model.grip=slippery", "model.grip"],
+        ),
+        (
+            &["validate", "--set", "track.nonsense=1"],
+            &["nonsense", "unknown field"],
+        ),
+        (
+            &["track", "--set", "lure.rules[40].speed=3"],
+            &["--set lure.rules[40].speed", "11 elements"],
+        ),
+        (
+            &["race", "--set", "runners.styles.railer=0.7"],
+            &["--set runners.styles.railer=0.7", "runners.styles"],
+        ),
+    ];
+    for (i, (args, parts)) in cases.iter().enumerate() {
+        let out = dir.join(format!("out{i}"));
+        let o = bin().args(*args).arg("--out").arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        for p in *parts {
+            assert!(err.contains(p), "{args:?}: `{p}` not in {err}");
+        }
+        assert!(!out.exists(), "{args:?}: wrote {}", out.display());
+    }
+    let o = bin()
+        .args(["inspect", "--tick", "3", "--set", "noequals"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has no `=`"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
