@@ -8,10 +8,9 @@
 //! and summary fields against the rows (`jerk.rs`).
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
 mod common;
-use common::{DEFAULT, bin, scratch};
+use common::{DEFAULT, bin, ok, scratch};
 #[path = "batch/contact.rs"]
 mod contact;
 #[cfg(unix)]
@@ -51,11 +50,6 @@ fn crowded_short_scenario(dir: &Path) -> PathBuf {
     }
     std::fs::write(&file, text).unwrap();
     file
-}
-
-fn ok(o: Output) -> Output {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    o
 }
 
 fn read(p: &Path) -> String {

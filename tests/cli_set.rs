@@ -5,15 +5,9 @@
 //! the field, the value and the allowed range, with nothing written.
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
 mod common;
-use common::{DEFAULT, bin, scratch};
-
-fn ok(o: Output) -> Output {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    o
-}
+use common::{DEFAULT, bin, ok, scratch};
 
 /// A 100 m race (quick in a debug build), with `from` replaced by `to`.
 fn scenario(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {

@@ -119,10 +119,16 @@ impl<'a> Cells<'a> {
             .sum::<usize>()
     }
 
-    /// Where each cell starts, as [`Cells::start`].
+    /// Where each cell starts, as [`Cells::start`], in one pass.
     fn starts(&self) -> Vec<u32> {
-        (0..self.cells.len())
-            .map(|i| u32::try_from(self.start(i)).unwrap_or(u32::MAX))
+        let mut next = 1usize;
+        self.cells
+            .iter()
+            .map(|c| {
+                let at = u32::try_from(next).unwrap_or(u32::MAX);
+                next += c.chars().count() + 1;
+                at
+            })
             .collect()
     }
 

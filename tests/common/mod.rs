@@ -44,6 +44,12 @@ pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_greyhound-sim"))
 }
 
+/// `o`, asserting that its command succeeded (its stderr in the message).
+pub fn ok(o: std::process::Output) -> std::process::Output {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
 /// A fresh, empty scratch folder `greyhound-sim-<test file>-<name>-<pid>`
 /// (a command may write into it: an empty output folder needs no `--force`).
 pub fn scratch(name: &str) -> PathBuf {
