@@ -114,7 +114,7 @@ fn a_bad_override_exits_2_naming_it_and_writes_nothing() {
         ),
         (
             &["validate", "--set", "track.nonsense=1"],
-            &["nonsense", "unknown field"],
+            &["--set track.nonsense=1", "is not a scenario field", "scenario --fields"],
         ),
         (
             &["track", "--set", "lure.rules[40].speed=3"],

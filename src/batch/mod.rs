@@ -12,14 +12,16 @@
 mod compare;
 mod merge;
 mod merge_check;
+mod metrics;
 mod quantile;
 mod rows;
 mod rows_read;
 mod stats;
 mod summary;
 
-pub use compare::{CompareRow, MetricKind, compare};
+pub use compare::{CompareRow, compare};
 pub use merge::{Merged, merge};
+pub use metrics::{MetricKind, metric_names, race_metrics};
 pub use quantile::{Histogram, order_statistic_ranks};
 pub use rows::{EVENTS_HEADER, EventRow, FirstBend, RESULTS_HEADER, RaceRows, ResultRow, SECTIONS_HEADER, SectionRow};
 pub use stats::{Estimate, RunningMean, Z95, count_rate, count_rate_ci, garwood, mean_ci, wilson};

@@ -87,6 +87,10 @@ struct ScenarioArgs {
     /// Print the embedded default scenario (TOML) to standard output.
     #[arg(long)]
     print_default: bool,
+    /// Print every scenario field (--set, sweep --vary) with its type, unit
+    /// and allowed values, as a Markdown table.
+    #[arg(long)]
+    fields: bool,
     /// Parse and validate a scenario file; exit 0 when it is valid.
     #[arg(long, value_name = "FILE")]
     check: Option<PathBuf>,
@@ -189,6 +193,8 @@ pub fn run() -> i32 {
 fn run_scenario(args: &ScenarioArgs) -> Result<(), SimError> {
     if args.print_default {
         out!("{DEFAULT_SCENARIO_TOML}");
+    } else if args.fields {
+        out!("{}", scenario::fields_markdown());
     } else if let Some(path) = &args.check {
         let s = load_scenario(Some(path), &[])?;
         outln!(

@@ -1,6 +1,6 @@
 //! `compare.png`: the paired differences B − A of a `compare`, one panel
 //! per kind of metric (win shares; times, s; events per race; lateral
-//! jerks, m/s³), each on its own scale, so a difference of 0.3 bumps per race and one of 0.02 in a
+//! jerks, m/s³; shares of runners), each on its own scale, so a difference of 0.3 bumps per race and one of 0.02 in a
 //! win share are both readable.
 
 use super::kinds::{Area, DrawResult, draw_name};
@@ -16,7 +16,7 @@ use std::path::Path;
 type Bar = (String, f64, f64, f64);
 
 /// The panels in order: kind, caption, x-axis description.
-const PANELS: [(MetricKind, &str, &str); 4] = [
+const PANELS: [(MetricKind, &str, &str); 5] = [
     (
         MetricKind::WinShare,
         "win shares",
@@ -32,6 +32,11 @@ const PANELS: [(MetricKind, &str, &str); 4] = [
         MetricKind::Jerk,
         "lateral jerk: mean of the runners' peaks",
         "B - A, m/s^3 (95 % interval)",
+    ),
+    (
+        MetricKind::Share,
+        "runners interfered with (bump, check, crowd or fall)",
+        "B - A, share of runners (95 % interval)",
     ),
 ];
 /// Height of a panel's caption, margins and x axis, px.

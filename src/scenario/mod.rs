@@ -16,6 +16,7 @@
 //! orientations → [`BoxesSpec`]; lure offset before racing →
 //! [`LureSpec::offset_before_start`].
 
+mod fields;
 mod load;
 mod model;
 mod overrides;
@@ -29,10 +30,11 @@ mod survey_csv;
 mod validate;
 mod validate_track;
 
+pub use fields::{Allowed, FieldInfo, FieldType, fields, generic_path, lookup, markdown as fields_markdown};
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;
 pub use overrides::{Override, load_file_with, parse_with_overrides};
-pub use range::TEXT_LIMIT;
+pub use range::{Interval, TEXT_LIMIT};
 pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runner_fields::{RunnerCharacter, RunnerOverride, RunnersSpec};
 pub use runners::resolve_runners;

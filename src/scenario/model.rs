@@ -67,6 +67,11 @@ macro_rules! model_constants {
             $((stringify!($name), $range),)*
         ];
 
+        /// Every `[model]` constant's name and Rust type (`f64`, `u32`).
+        pub(crate) const MODEL_FIELD_TYPES: &[(&str, &str)] = &[
+            $((stringify!($name), stringify!($ty)),)*
+        ];
+
         /// Checks every field against its interval; the first one outside
         /// it is the problem, named `model.<name>`.
         fn range_checks(m: &ModelSpec) -> Check {

@@ -73,6 +73,7 @@ impl Override {
             .ok()
             .and_then(|mut t| t.remove("v"))
             .unwrap_or_else(|| toml::Value::String(text.to_string()));
+        check_against_registry(flag, arg, path, &value)?;
         Ok(Self {
             flag,
             path: path.to_string(),
@@ -127,6 +128,43 @@ impl Override {
                 .strip_prefix(self.path.as_str())
                 .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
     }
+}
+
+/// The field must be the registry's (or a table of its fields), and a
+/// number where it holds one.
+fn check_against_registry(flag: &str, arg: &str, path: &str, value: &toml::Value) -> Result<(), InputError> {
+    let generic = super::fields::generic_path(path);
+    let Some(field) = super::fields::lookup(path) else {
+        let is_table = super::fields::fields().iter().any(|f| {
+            f.path
+                .strip_prefix(generic.as_str())
+                .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+        });
+        if is_table {
+            return Ok(());
+        }
+        return Err(bad_arg(
+            flag,
+            arg,
+            format!("`{path}` is not a scenario field"),
+            "a field of `greyhound-sim scenario --fields`",
+        ));
+    };
+    let fits = match (field.ty, value) {
+        (super::FieldType::Real, toml::Value::Float(_) | toml::Value::Integer(_)) => true,
+        (super::FieldType::Whole, toml::Value::Integer(_)) => true,
+        (super::FieldType::Real | super::FieldType::Whole, _) => false,
+        _ => true,
+    };
+    if !fits {
+        return Err(bad_arg(
+            flag,
+            arg,
+            format!("`{path}` is a {}, not `{}`", field.ty.name(), value),
+            &format!("a {} in {}", field.ty.name(), field.allowed),
+        ));
+    }
+    Ok(())
 }
 
 fn empty_table() -> toml::Value {
@@ -250,18 +288,33 @@ mod tests {
         );
         let e = set(&["model.grip=slippery"]).unwrap_err().to_string();
         assert!(
-            e.contains("--set model.grip=slippery") && e.contains("model.grip"),
+            e.contains("--set model.grip=slippery") && e.contains("`model.grip` is a number") && e.contains("(0, 2]"),
             "{e}"
         );
+        let e = set(&["boxes.count=7.5"]).unwrap_err().to_string();
+        assert!(e.contains("is a whole number, not `7.5`"), "{e}");
         let e = set(&["track.no_such_field=1"]).unwrap_err().to_string();
-        assert!(e.contains("no_such_field") && e.contains("unknown field"), "{e}");
+        assert!(
+            e.contains("`track.no_such_field` is not a scenario field") && e.contains("scenario --fields"),
+            "{e}"
+        );
         let e = set(&["lure.rules[30].speed=1"]).unwrap_err().to_string();
         assert!(
             e.contains("--set lure.rules[30].speed") && e.contains("11 elements"),
             "{e}"
         );
         let e = set(&["lure.target_separation.x=1"]).unwrap_err().to_string();
-        assert!(e.contains("is a float, not a table"), "{e}");
+        assert!(e.contains("`lure.target_separation.x` is not a scenario field"), "{e}");
+        // A table set whole, and a table's field set where the file has none.
+        let s = set(&[
+            "runners.top_speed={ mean = 19.5, sd = 0.3, min = 18.9, max = 20.4 }",
+            "track.second_bend.camber=9",
+        ])
+        .unwrap();
+        assert_eq!(
+            (s.runners.top_speed.mean, s.track.second_bend.unwrap().camber),
+            (19.5, Some(9.0))
+        );
         for bad in ["noequals", "=3", "a..b=1", "a[x]=1", "track.straight_length="] {
             let e = set(&[bad]).unwrap_err();
             assert_eq!(e.file, "command line", "{bad}: {e}");

@@ -17,15 +17,15 @@ pub struct Problem {
 
 /// An interval of allowed values with its unit.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Interval {
+pub struct Interval {
     /// Lower end.
-    pub(crate) lo: f64,
+    pub lo: f64,
     lo_open: bool,
     /// Upper end.
-    pub(crate) hi: f64,
+    pub hi: f64,
     hi_open: bool,
     /// Unit shown after the interval (`m`, `s`; empty for none).
-    pub(crate) unit: &'static str,
+    pub unit: &'static str,
 }
 
 impl Interval {
@@ -70,7 +70,8 @@ impl Interval {
         }
     }
 
-    pub(crate) fn contains(&self, v: f64) -> bool {
+    /// Whether `v` is inside.
+    pub fn contains(&self, v: f64) -> bool {
         let above = if self.lo_open { v > self.lo } else { v >= self.lo };
         let below = if self.hi_open { v < self.hi } else { v <= self.hi };
         above && below

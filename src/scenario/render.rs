@@ -108,9 +108,5 @@ pub(crate) fn validate_render(r: &RenderSpec) -> Result<(), Problem> {
             }
         }
     }
-    super::range::in_range(
-        "render.trail_seconds",
-        r.trail_seconds,
-        super::range::Interval::closed(0.0, 10.0, "s"),
-    )
+    super::fields::in_section_range("render.trail_seconds", "render.trail_seconds", r.trail_seconds)
 }

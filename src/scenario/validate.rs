@@ -5,6 +5,7 @@
 //! loader can point at the field's line and column. The first problem found
 //! is reported; fields are checked in file order.
 
+use super::fields::{count_in_section, in_section_range};
 use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
 use super::runner_fields::RUNNER_FIELDS;
 use super::validate_track::validate_track;
@@ -62,12 +63,8 @@ pub fn validate(s: &Scenario) -> Check {
     validate_runners(&s.runners, s.boxes.count)?;
     validate_lure(&s.lure)?;
     let sim = &s.simulation;
-    in_range("simulation.dt", sim.dt, Interval::closed(DT_RANGE.0, DT_RANGE.1, "s"))?;
-    in_range(
-        "simulation.time_limit",
-        sim.time_limit,
-        Interval::open_closed(0.0, 600.0, "s"),
-    )?;
+    in_section_range("simulation.dt", "simulation.dt", sim.dt)?;
+    in_section_range("simulation.time_limit", "simulation.time_limit", sim.time_limit)?;
     let ticks = (sim.time_limit / sim.dt).ceil();
     if ticks > TICK_LIMIT as f64 {
         return Err(problem(
@@ -80,18 +77,12 @@ pub fn validate(s: &Scenario) -> Check {
             format!("time_limit / dt <= {TICK_LIMIT} ticks"),
         ));
     }
-    in_range("simulation.run_out", sim.run_out, Interval::closed(0.0, 10.0, "s"))?;
+    in_section_range("simulation.run_out", "simulation.run_out", sim.run_out)?;
     validate_factors_off(&sim.factors_off)?;
     if s.outputs.dir.trim().is_empty() {
         return Err(problem("outputs.dir", "must not be empty", "a folder path"));
     }
-    count_in(
-        "outputs.record_every",
-        s.outputs.record_every as usize,
-        1,
-        1000,
-        "ticks",
-    )?;
+    count_in_section("outputs.record_every", s.outputs.record_every as usize)?;
     super::model::validate_model(&s.model)?;
     super::render::validate_render(&s.render)?;
     Ok(())
@@ -122,7 +113,7 @@ fn validate_factors_off(off: &[String]) -> Check {
 
 fn validate_boxes(s: &Scenario) -> Check {
     let b = &s.boxes;
-    count_in("boxes.count", b.count, 1, 12, "boxes")?;
+    count_in_section("boxes.count", b.count)?;
     let width = s.track.width;
     in_range(
         "boxes.rail_clearance",
@@ -148,7 +139,7 @@ fn validate_boxes(s: &Scenario) -> Check {
             Interval::open(0.0, max_spacing, "m for this box count and rail clearance"),
         ));
     }
-    in_range("boxes.angle", b.angle, Interval::closed(-30.0, 30.0, "deg"))
+    in_section_range("boxes.angle", "boxes.angle", b.angle)
 }
 
 fn validate_distribution(field: &str, d: &Distribution, range: Interval) -> Check {

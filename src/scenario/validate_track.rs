@@ -3,6 +3,7 @@
 //! dotted field path and the allowed range, as [`super::validate`] does.
 
 use super::TrackSpec;
+use super::fields::in_section_range;
 use super::range::{Check, Interval, fmt_num, in_range, problem};
 use crate::track::{MAX_SURFACE_TRIANGLES, SectionKind, surface_triangles};
 use std::f64::consts::PI;
@@ -10,7 +11,7 @@ use std::f64::consts::PI;
 /// The checks a survey's fit needs before it runs: the track width, the
 /// running-line offset, and a finite `home_straight_start`.
 pub(super) fn validate_survey_inputs(t: &TrackSpec) -> Check {
-    in_range("track.width", t.width, Interval::open_closed(0.0, 50.0, "m"))?;
+    in_section_range("track.width", "track.width", t.width)?;
     in_range(
         "track.running_line_offset",
         t.running_line_offset,
@@ -36,11 +37,7 @@ pub(super) fn validate_track(t: &TrackSpec) -> Check {
     // file the camber fields.
     let survey = t.survey.as_ref().and_then(|s| s.loaded.as_ref());
     if survey.is_none() {
-        in_range(
-            "track.straight_length",
-            t.straight_length,
-            Interval::open_closed(0.0, 2000.0, "m"),
-        )?;
+        in_section_range("track.straight_length", "track.straight_length", t.straight_length)?;
     }
     validate_survey_inputs(t)?;
     if survey.is_none() {
@@ -71,12 +68,8 @@ pub(super) fn validate_track(t: &TrackSpec) -> Check {
         None => (t.straight_length, t.straight_length),
     };
     if survey.is_none_or(|l| l.camber.is_none()) {
-        in_range("track.camber_bend", t.camber_bend, Interval::closed(0.0, 30.0, "%"))?;
-        in_range(
-            "track.camber_straight",
-            t.camber_straight,
-            Interval::closed(0.0, 30.0, "%"),
-        )?;
+        in_section_range("track.camber_bend", "track.camber_bend", t.camber_bend)?;
+        in_section_range("track.camber_straight", "track.camber_straight", t.camber_straight)?;
         in_range(
             "track.camber_transition_length",
             t.camber_transition_length,
@@ -88,20 +81,16 @@ pub(super) fn validate_track(t: &TrackSpec) -> Check {
         t.finish_post,
         Interval::closed_open(0.0, home, "m (on the home straight)"),
     )?;
-    in_range("track.rail_spacing", t.rail_spacing, Interval::closed(0.05, 5.0, "m"))?;
-    in_range(
-        "track.surface_max_edge",
-        t.surface_max_edge,
-        Interval::closed(0.2, 10.0, "m"),
-    )?;
+    in_section_range("track.rail_spacing", "track.rail_spacing", t.rail_spacing)?;
+    in_section_range("track.surface_max_edge", "track.surface_max_edge", t.surface_max_edge)?;
     let lap = crate::track::plan_lap_length(t).unwrap_or(f64::NAN);
     validate_surface_size(t, lap)?;
     for (i, z) in t.surface_zones.iter().enumerate() {
         let f = |name: &str| format!("track.surface_zones[{i}].{name}");
         in_range(&f("from"), z.from, Interval::closed_open(0.0, lap, "m (one lap)"))?;
         in_range(&f("length"), z.length, Interval::open_closed(0.0, lap, "m (one lap)"))?;
-        in_range(&f("hardness"), z.hardness, Interval::open_closed(0.0, 10.0, ""))?;
-        in_range(&f("friction"), z.friction, Interval::open_closed(0.0, 10.0, ""))?;
+        in_section_range("track.surface_zones[].hardness", &f("hardness"), z.hardness)?;
+        in_section_range("track.surface_zones[].friction", &f("friction"), z.friction)?;
     }
     Ok(())
 }
@@ -162,7 +151,7 @@ fn validate_second_bend(t: &TrackSpec) -> Check {
         )?;
     }
     if let Some(c) = b.camber {
-        in_range("track.second_bend.camber", c, Interval::closed(0.0, 30.0, "%"))?;
+        in_section_range("track.second_bend.camber", "track.second_bend.camber", c)?;
     }
     if t.is_asymmetric() && crate::track::egg_turnings(t).is_none() {
         return Err(problem(

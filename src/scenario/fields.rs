@@ -1,0 +1,480 @@
+//! The field registry: every field a scenario file may set, by its TOML
+//! path, with its type, unit and allowed values, as `--set`, `sweep
+//! --vary` and `scenario --fields` (the README's list) show them.
+//!
+//! It is built from the tables the scenario's checks run on: the `[model]`
+//! constants' (`MODEL_FIELDS`), the runner fields' (`RUNNER_FIELDS`), the
+//! lure's (`LURE_FIELDS`, `LURE_RULE_FIELDS`) and, for the other sections,
+//! [`SECTION_FIELDS`] below, whose fixed ranges the checks look up with
+//! [`section_range`]. So a range changed in one place is changed for the
+//! checks, the flags and the list at once. A range that depends on other
+//! fields (a box's clearance inside the track's width) is stated as a rule,
+//! and the validator computes it for the scenario at hand.
+
+use super::model::{MODEL_FIELD_TYPES, MODEL_FIELDS};
+use super::range::{Check, Interval, count_in, in_range, problem};
+use super::runner_fields::RUNNER_FIELDS;
+use super::validate::{DT_RANGE, LURE_FIELDS, LURE_RULE_FIELDS};
+use std::fmt;
+
+/// What a field holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldType {
+    /// A real number.
+    Real,
+    /// A whole number.
+    Whole,
+    /// Text (a name, a path, a colour, a choice).
+    Text,
+    /// `true` or `false`.
+    Boolean,
+    /// An array (of tables or of names), set whole or element by element.
+    List,
+}
+
+impl FieldType {
+    /// Whether a sweep can vary it over numbers.
+    pub fn is_number(self) -> bool {
+        matches!(self, Self::Real | Self::Whole)
+    }
+
+    /// Its name in messages and the list.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Real => "number",
+            Self::Whole => "whole number",
+            Self::Text => "text",
+            Self::Boolean => "true or false",
+            Self::List => "array",
+        }
+    }
+}
+
+/// The values a field may take.
+#[derive(Debug, Clone, Copy)]
+pub enum Allowed {
+    /// A fixed interval with its unit: the validator's own.
+    Within(Interval),
+    /// A range or rule that depends on other fields, with the unit of the
+    /// value.
+    Rule(&'static str, &'static str),
+}
+
+impl fmt::Display for Allowed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Within(i) => write!(f, "{i}"),
+            Self::Rule(rule, _) => f.write_str(rule),
+        }
+    }
+}
+
+/// One field of the registry.
+#[derive(Debug, Clone)]
+pub struct FieldInfo {
+    /// Its TOML path; an array's elements as `[]` (`lure.rules[].speed`).
+    pub path: String,
+    /// What it holds.
+    pub ty: FieldType,
+    /// What it may be.
+    pub allowed: Allowed,
+}
+
+impl FieldInfo {
+    /// The unit of its value (empty for none).
+    pub fn unit(&self) -> &'static str {
+        match self.allowed {
+            Allowed::Within(i) => i.unit.split(" (").next().unwrap_or(""),
+            Allowed::Rule(_, unit) => unit,
+        }
+    }
+}
+
+use Allowed::{Rule, Within};
+use FieldType::{Boolean, List, Real, Text, Whole};
+
+/// The fields of the sections without a table of their own: path, type
+/// and allowed values, in file order.
+pub(crate) const SECTION_FIELDS: &[(&str, FieldType, Allowed)] = &[
+    ("name", Text, Rule("non-empty text, at most 200 characters", "")),
+    ("race.distance", Real, Rule("(finish_post, 3 laps] m", "m")),
+    ("track.name", Text, Rule("non-empty text, at most 200 characters", "")),
+    (
+        "track.straight_length",
+        Real,
+        Within(Interval::open_closed(0.0, 2000.0, "m")),
+    ),
+    ("track.bend_radius", Real, Rule("(running_line_offset, 1000] m", "m")),
+    ("track.easement_length", Real, Rule("[0, pi x bend_radius) m", "m")),
+    ("track.running_line_offset", Real, Rule("(0, width) m", "m")),
+    ("track.width", Real, Within(Interval::open_closed(0.0, 50.0, "m"))),
+    ("track.camber_bend", Real, Within(Interval::closed(0.0, 30.0, "%"))),
+    ("track.camber_straight", Real, Within(Interval::closed(0.0, 30.0, "%"))),
+    (
+        "track.camber_transition_length",
+        Real,
+        Rule("[0, half the shortest straight] m", "m"),
+    ),
+    (
+        "track.finish_post",
+        Real,
+        Rule("[0, the home straight's length) m", "m"),
+    ),
+    ("track.rail_spacing", Real, Within(Interval::closed(0.05, 5.0, "m"))),
+    ("track.surface_max_edge", Real, Within(Interval::closed(0.2, 10.0, "m"))),
+    (
+        "track.surface_zones",
+        List,
+        Rule("tables { from, length, hardness, friction }", ""),
+    ),
+    ("track.surface_zones[].from", Real, Rule("[0, one lap) m", "m")),
+    ("track.surface_zones[].length", Real, Rule("(0, one lap] m", "m")),
+    (
+        "track.surface_zones[].hardness",
+        Real,
+        Within(Interval::open_closed(0.0, 10.0, "")),
+    ),
+    (
+        "track.surface_zones[].friction",
+        Real,
+        Within(Interval::open_closed(0.0, 10.0, "")),
+    ),
+    (
+        "track.second_bend.radius",
+        Real,
+        Rule("(running_line_offset, 1000] m", "m"),
+    ),
+    (
+        "track.second_bend.easement_length",
+        Real,
+        Rule("[0, pi x the second bend's radius) m", "m"),
+    ),
+    (
+        "track.second_bend.camber",
+        Real,
+        Within(Interval::closed(0.0, 30.0, "%")),
+    ),
+    (
+        "track.survey.rail",
+        Text,
+        Rule("a CSV file of x,y (m), relative to the scenario's folder", ""),
+    ),
+    (
+        "track.survey.camber",
+        Text,
+        Rule("a CSV file of s,camber_percent (m, %)", ""),
+    ),
+    (
+        "track.survey.home_straight_start",
+        List,
+        Rule("[x, y] m, a point near the rail", "m"),
+    ),
+    ("track.survey.reverse", Boolean, Rule("true or false", "")),
+    ("track.survey.smoothing", Real, Rule("[0.5, 20] m", "m")),
+    (
+        "track.survey.rail_sha256",
+        Text,
+        Rule("written by the loader: the rail file's SHA-256", ""),
+    ),
+    (
+        "track.survey.camber_sha256",
+        Text,
+        Rule("written by the loader: the camber file's SHA-256", ""),
+    ),
+    ("boxes.count", Whole, Within(Interval::closed(1.0, 12.0, "boxes"))),
+    (
+        "boxes.rail_clearance",
+        Real,
+        Rule("(0, track.width) m; moves every box", "m"),
+    ),
+    (
+        "boxes.spacing",
+        Real,
+        Rule("(0, (width - rail_clearance) / (count - 1)) m", "m"),
+    ),
+    ("boxes.angle", Real, Within(Interval::closed(-30.0, 30.0, "deg"))),
+    ("runners.count", Whole, Rule("1..=boxes.count", "runners")),
+    ("runners.min_speed", Real, Rule("[0, top_speed.min) m/s", "m/s")),
+    (
+        "runners.styles.railer",
+        Real,
+        Rule("[0, 1], railer + middle + wide = 1", ""),
+    ),
+    (
+        "runners.styles.middle",
+        Real,
+        Rule("[0, 1], railer + middle + wide = 1", ""),
+    ),
+    (
+        "runners.styles.wide",
+        Real,
+        Rule("[0, 1], railer + middle + wide = 1", ""),
+    ),
+    (
+        "runners.overrides",
+        List,
+        Rule("tables { box, name, style, and any runner field }", ""),
+    ),
+    ("lure.rules", List, Rule("tables { when, gap_over, speed }", "")),
+    ("lure.rules[].when", Text, Rule("ahead or behind", "")),
+    (
+        "simulation.dt",
+        Real,
+        Within(Interval::closed(DT_RANGE.0, DT_RANGE.1, "s")),
+    ),
+    ("simulation.seed", Whole, Rule("0..=18446744073709551615", "")),
+    (
+        "simulation.time_limit",
+        Real,
+        Within(Interval::open_closed(0.0, 600.0, "s")),
+    ),
+    ("simulation.run_out", Real, Within(Interval::closed(0.0, 10.0, "s"))),
+    (
+        "simulation.factors_off",
+        List,
+        Rule("built-in factor names, each at most once", ""),
+    ),
+    ("outputs.dir", Text, Rule("a folder path", "")),
+    (
+        "outputs.record_every",
+        Whole,
+        Within(Interval::closed(1.0, 1000.0, "ticks")),
+    ),
+    ("render.trail_seconds", Real, Within(Interval::closed(0.0, 10.0, "s"))),
+    (
+        "render.rugs",
+        List,
+        Rule("tables { colour, second, pattern, number }", ""),
+    ),
+];
+
+/// The fixed range of `path` in [`SECTION_FIELDS`], for its check.
+pub(crate) fn section_range(path: &str) -> Option<Interval> {
+    SECTION_FIELDS.iter().find(|f| f.0 == path).and_then(|f| match f.2 {
+        Within(i) => Some(i),
+        Rule(..) => None,
+    })
+}
+
+/// Checks `v` of the field at `path` (its elements' indices as `[]`,
+/// reported under `field`) against its fixed range in [`SECTION_FIELDS`].
+pub(crate) fn in_section_range(path: &str, field: &str, v: f64) -> Check {
+    match section_range(path) {
+        Some(range) => in_range(field, v, range),
+        None => Err(problem(field, "has no fixed range in the field registry", "-")),
+    }
+}
+
+/// Checks count `v` of the field at `path` against its fixed range in
+/// [`SECTION_FIELDS`] (whole numbers, the unit naming what is counted).
+pub(crate) fn count_in_section(path: &str, v: usize) -> Check {
+    match section_range(path) {
+        Some(r) => count_in(path, v, r.lo as usize, r.hi as usize, r.unit),
+        None => Err(problem(path, "has no fixed range in the field registry", "-")),
+    }
+}
+
+/// Every field, in file order: the sections' own, the runner fields'
+/// distributions and the lure's, the `[model]` constants.
+pub fn fields() -> Vec<FieldInfo> {
+    let field = |path: String, ty, allowed| FieldInfo { path, ty, allowed };
+    let mut all: Vec<FieldInfo> = Vec::new();
+    for &(path, ty, allowed) in SECTION_FIELDS {
+        all.push(field(path.to_string(), ty, allowed));
+        if path == "runners.min_speed" {
+            for r in RUNNER_FIELDS {
+                let p = |part: &str| format!("runners.{}.{part}", r.name);
+                all.push(field(p("min"), Real, Within(r.range)));
+                all.push(field(p("max"), Real, Rule("[min, the field's range]", r.range.unit)));
+                all.push(field(p("mean"), Real, Rule("[min, max]", r.range.unit)));
+                all.push(field(p("sd"), Real, Rule("[0, the range's width]", r.range.unit)));
+                all.push(field(format!("runners.overrides[].{}", r.name), Real, Within(r.range)));
+            }
+        }
+        if path == "lure.rules" {
+            for (name, range, _) in LURE_FIELDS {
+                all.push(field(format!("lure.{name}"), Real, Within(range)));
+            }
+            for (name, range, _) in LURE_RULE_FIELDS {
+                all.push(field(format!("lure.rules[].{name}"), Real, Within(range)));
+            }
+        }
+    }
+    for &(name, range) in MODEL_FIELDS {
+        let whole = MODEL_FIELD_TYPES.iter().any(|&(n, ty)| n == name && ty != "f64");
+        let ty = if whole { Whole } else { Real };
+        all.push(field(format!("model.{name}"), ty, Within(range)));
+    }
+    all
+}
+
+/// `path` with every array index written `[]`.
+pub fn generic_path(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    let mut in_index = false;
+    for c in path.chars() {
+        match c {
+            '[' => {
+                in_index = true;
+                out.push('[');
+            }
+            ']' => {
+                in_index = false;
+                out.push(']');
+            }
+            _ if in_index => {}
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// The registry's entry for `path` (`lure.rules[3].speed` is
+/// `lure.rules[].speed`'s).
+pub fn lookup(path: &str) -> Option<FieldInfo> {
+    let generic = generic_path(path);
+    fields().into_iter().find(|f| f.path == generic)
+}
+
+/// The registry as a Markdown table (`scenario --fields`, the README's
+/// list).
+pub fn markdown() -> String {
+    let mut s = String::from("| field | type | unit | allowed |\n|---|---|---|---|\n");
+    for f in fields() {
+        let unit = if f.unit().is_empty() { "-" } else { f.unit() };
+        s.push_str(&format!(
+            "| `{}` | {} | {unit} | {} |\n",
+            f.path,
+            f.ty.name(),
+            f.allowed
+        ));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, Override, parse_with_overrides};
+
+    /// Every leaf of `v` under `at`, as generic paths; an array of tables
+    /// is a field itself and its elements' fields below it.
+    fn leaves(at: &str, v: &toml::Value, out: &mut Vec<String>) {
+        match v {
+            toml::Value::Table(t) => {
+                for (k, v) in t {
+                    let p = if at.is_empty() { k.clone() } else { format!("{at}.{k}") };
+                    leaves(&p, v, out);
+                }
+            }
+            toml::Value::Array(a) if a.iter().any(toml::Value::is_table) => {
+                out.push(at.to_string());
+                for e in a {
+                    leaves(&format!("{at}[]"), e, out);
+                }
+            }
+            _ => out.push(at.to_string()),
+        }
+    }
+
+    #[test]
+    fn every_field_of_the_default_scenario_is_registered_and_every_registered_field_is_real() {
+        let doc: toml::Value = toml::from_str(DEFAULT_SCENARIO_TOML).unwrap();
+        let mut paths = Vec::new();
+        leaves("", &doc, &mut paths);
+        let registered: Vec<String> = fields().into_iter().map(|f| f.path).collect();
+        // The rugs' own fields are the render section's (colours, checked by name).
+        let unregistered: Vec<&String> = paths
+            .iter()
+            .filter(|p| !registered.contains(p) && !p.starts_with("render.rugs[]"))
+            .collect();
+        assert!(unregistered.is_empty(), "not in the registry: {unregistered:?}");
+        // Optional fields the default file leaves out: a second bend, zones and overrides.
+        let optional = [
+            "track.second_bend.",
+            "track.survey.",
+            "track.surface_zones[].",
+            "runners.overrides[].",
+            "simulation.factors_off",
+        ];
+        let absent: Vec<&String> = registered
+            .iter()
+            .filter(|p| !paths.contains(p) && !optional.iter().any(|o| p.starts_with(o)))
+            .collect();
+        assert!(
+            absent.is_empty(),
+            "registered but not a field of the default scenario: {absent:?}"
+        );
+        assert!(registered.len() > 100, "{}", registered.len());
+    }
+
+    /// The default scenario with `sets` applied.
+    fn with(sets: &[String]) -> Result<crate::scenario::Scenario, crate::error::InputError> {
+        let o: Vec<Override> = sets.iter().map(|a| Override::parse("--set", a).unwrap()).collect();
+        parse_with_overrides(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME, &o)
+    }
+
+    #[test]
+    fn every_fixed_range_of_the_registry_is_the_one_the_checks_refuse_outside() {
+        let mut checked = 0;
+        for f in fields() {
+            let Allowed::Within(range) = f.allowed else { continue };
+            // An element to set: the first of an array the default has or is given.
+            let (setup, path) = match f.path.split_once("[]") {
+                Some(("track.surface_zones", rest)) => (
+                    vec!["track.surface_zones=[{ from = 10.0, length = 5.0, hardness = 1.0, friction = 1.0 }]".into()],
+                    format!("track.surface_zones[0]{rest}"),
+                ),
+                Some(("runners.overrides", rest)) => (
+                    vec!["runners.overrides=[{ box = 1 }]".into()],
+                    format!("runners.overrides[0]{rest}"),
+                ),
+                Some((array, rest)) => (vec![], format!("{array}[0]{rest}")),
+                None => (vec![], f.path.clone()),
+            };
+            assert!(with(&setup).is_ok(), "{setup:?}");
+            let step = if f.ty == FieldType::Whole {
+                1.0
+            } else {
+                (range.hi - range.lo) * 1e-3
+            };
+            let below = if range.contains(range.lo) {
+                range.lo - step
+            } else {
+                range.lo
+            };
+            let above = if range.contains(range.hi) {
+                range.hi + step
+            } else {
+                range.hi
+            };
+            for v in [below, above] {
+                let text = if f.ty == FieldType::Whole {
+                    format!("{v:.0}")
+                } else {
+                    format!("{v:?}")
+                };
+                let mut sets = setup.clone();
+                sets.push(format!("{path}={text}"));
+                let e = with(&sets).expect_err(&format!("{path}={text} outside {range} was accepted"));
+                let named = e.field.as_deref().unwrap_or_default();
+                assert!(
+                    named == path || (f.ty == FieldType::Whole && v < 0.0),
+                    "{path}={text}: refused as {named}: {e}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 100, "{checked}");
+    }
+
+    #[test]
+    fn a_path_with_indices_finds_its_generic_entry() {
+        assert_eq!(lookup("lure.rules[3].speed").unwrap().path, "lure.rules[].speed");
+        assert_eq!(lookup("model.grip").unwrap().ty, FieldType::Real);
+        assert_eq!(lookup("model.avoidance_iterations").unwrap().ty, FieldType::Whole);
+        assert_eq!(lookup("track.easement_length").unwrap().unit(), "m");
+        assert!(lookup("track.no_such_field").is_none());
+        assert!(markdown().contains("| `boxes.rail_clearance` | number | m |"));
+    }
+}
