@@ -50,6 +50,7 @@ pub mod render;
 pub mod report;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub mod track;
 pub mod validation;
 

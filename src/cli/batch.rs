@@ -37,7 +37,7 @@ pub struct BatchArgs {
     force: bool,
 }
 
-fn threads(t: Option<u64>) -> usize {
+pub(crate) fn threads(t: Option<u64>) -> usize {
     t.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |t| t as usize,
@@ -47,7 +47,7 @@ fn threads(t: Option<u64>) -> usize {
 /// Runs `work` with a progress callback (races done) that drives a bar
 /// with races/s and ETA over `total` races, on a terminal only (piped or
 /// redirected output stays clean); the bar is cleared when `work` returns.
-fn with_progress<T>(total: u64, work: impl FnOnce(&dyn Fn(u64)) -> T) -> T {
+pub(crate) fn with_progress<T>(total: u64, work: impl FnOnce(&dyn Fn(u64)) -> T) -> T {
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(total);
         b.set_style(

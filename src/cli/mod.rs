@@ -33,6 +33,7 @@ mod quiet_gpu;
 mod race;
 mod render;
 mod signals;
+mod sweep;
 mod track;
 mod validate;
 
@@ -77,6 +78,9 @@ enum Command {
     /// Run two scenarios on the same seeds and report paired differences.
     #[command(allow_negative_numbers = true)]
     Compare(batch::CompareArgs),
+    /// Run a grid of scenario settings on the same seeds: a batch per point, response curves.
+    #[command(allow_negative_numbers = true)]
+    Sweep(sweep::SweepArgs),
     /// Print or check scenario files.
     Scenario(ScenarioArgs),
 }
@@ -153,7 +157,11 @@ pub(crate) fn overrides(flag: &'static str, args: &[String]) -> Result<Vec<Overr
 /// Parses the command line, runs the command, returns the exit code.
 pub fn run() -> i32 {
     quiet_gpu::die_with_parent();
-    let cli = Cli::parse();
+    let matches = <Cli as clap::CommandFactory>::command().get_matches();
+    let mut cli = <Cli as clap::FromArgMatches>::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if let (Command::Sweep(args), Some(m)) = (&mut cli.command, matches.subcommand_matches("sweep")) {
+        args.record_order(m);
+    }
     let renders = match &cli.command {
         Command::Render(_) => true,
         Command::Race(args) => args.renders(),
@@ -177,6 +185,7 @@ pub fn run() -> i32 {
                 failed = true;
             }
         }),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Scenario(args) => run_scenario(&args),
     };
     let code = match result {

@@ -9,9 +9,11 @@ mod compare;
 mod congestion;
 mod input;
 mod kinds;
+mod sweep;
 
 pub use charts::{PLOT_FILES, PLOT_SIZE, write_plots};
 pub use compare::write_compare_plot;
+pub use sweep::{Curve, Panel, sweep_plot_size, write_sweep_plot};
 
 use crate::error::SimError;
 use crate::output::OutputDir;

@@ -14,7 +14,7 @@
 use super::model::{MODEL_FIELD_TYPES, MODEL_FIELDS};
 use super::range::{Check, Interval, count_in, in_range, problem};
 use super::runner_fields::RUNNER_FIELDS;
-use super::validate::{DT_RANGE, LURE_FIELDS, LURE_RULE_FIELDS};
+use super::{LureRule, LureSpec};
 use std::fmt;
 
 /// What a field holds.
@@ -89,6 +89,46 @@ impl FieldInfo {
         }
     }
 }
+
+/// The time steps that make physical sense, s: below 0.5 ms a tick moves a
+/// runner less than a centimetre (and the files grow without bound), above
+/// 50 ms it jumps past the body's own length at top speed.
+pub const DT_RANGE: (f64, f64) = (0.0005, 0.05);
+
+/// A real-valued field of a `T`: its name, allowed range and value.
+type FieldOf<T> = (&'static str, Interval, fn(&T) -> f64);
+
+/// The lure's real-valued fields, each with its allowed range.
+pub(crate) const LURE_FIELDS: [FieldOf<LureSpec>; 6] = [
+    ("initial_speed", Interval::closed(0.0, 40.0, "m/s"), |l| l.initial_speed),
+    (
+        "starting_acceleration",
+        Interval::open_closed(0.0, 50.0, "m/s^2"),
+        |l| l.starting_acceleration,
+    ),
+    (
+        "maintaining_acceleration",
+        Interval::open_closed(0.0, 50.0, "m/s^2"),
+        |l| l.maintaining_acceleration,
+    ),
+    ("target_separation", Interval::open_closed(0.0, 100.0, "m"), |l| {
+        l.target_separation
+    }),
+    ("offset_before_start", Interval::closed(0.0, 200.0, "m"), |l| {
+        l.offset_before_start
+    }),
+    (
+        "path_offset",
+        Interval::closed(-3.0, 0.0, "m (on or inside the inside rail)"),
+        |l| l.path_offset,
+    ),
+];
+
+/// The allowed ranges of a lure rule's `gap_over` and `speed`.
+pub(crate) const LURE_RULE_FIELDS: [FieldOf<LureRule>; 2] = [
+    ("gap_over", Interval::closed(0.0, 500.0, "m"), |r| r.gap_over),
+    ("speed", Interval::closed(0.0, 40.0, "m/s"), |r| r.speed),
+];
 
 use Allowed::{Rule, Within};
 use FieldType::{Boolean, List, Real, Text, Whole};

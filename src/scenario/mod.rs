@@ -30,6 +30,7 @@ mod survey_csv;
 mod validate;
 mod validate_track;
 
+pub use fields::DT_RANGE;
 pub use fields::{Allowed, FieldInfo, FieldType, fields, generic_path, lookup, markdown as fields_markdown};
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;
@@ -39,7 +40,7 @@ pub use render::{RenderSpec, Rug, RugPattern, parse_colour};
 pub use runner_fields::{RunnerCharacter, RunnerOverride, RunnersSpec};
 pub use runners::resolve_runners;
 pub use survey::{LoadedSurvey, SurveySpec, unused_track_fields};
-pub use validate::{DT_RANGE, TICK_LIMIT};
+pub use validate::TICK_LIMIT;
 
 use serde::{Deserialize, Serialize};
 

@@ -5,20 +5,15 @@
 //! loader can point at the field's line and column. The first problem found
 //! is reported; fields are checked in file order.
 
-use super::fields::{count_in_section, in_section_range};
+use super::fields::{LURE_FIELDS, LURE_RULE_FIELDS, count_in_section, in_section_range};
 use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
 use super::runner_fields::RUNNER_FIELDS;
 use super::validate_track::validate_track;
-use super::{Distribution, LureRule, LureSpec, RunnersSpec, Scenario};
+use super::{Distribution, LureSpec, RunnersSpec, Scenario};
 
 /// The most ticks one run may take: a scenario whose `time_limit / dt`
 /// exceeds it is refused (a run of a million ticks already writes ~1 GB).
 pub const TICK_LIMIT: u64 = 1_000_000;
-
-/// The time steps that make physical sense, s: below 0.5 ms a tick moves a
-/// runner less than a centimetre (and the files grow without bound), above
-/// 50 ms it jumps past the body's own length at top speed.
-pub const DT_RANGE: (f64, f64) = (0.0005, 0.05);
 
 /// Runs every check on `s`, returning the first problem.
 pub fn validate(s: &Scenario) -> Check {
@@ -231,41 +226,6 @@ fn validate_runners(r: &RunnersSpec, boxes: usize) -> Check {
     }
     Ok(())
 }
-
-/// A real-valued field of a `T`: its name, allowed range and value.
-type FieldOf<T> = (&'static str, Interval, fn(&T) -> f64);
-
-/// The lure's real-valued fields, each with its allowed range.
-pub(crate) const LURE_FIELDS: [FieldOf<LureSpec>; 6] = [
-    ("initial_speed", Interval::closed(0.0, 40.0, "m/s"), |l| l.initial_speed),
-    (
-        "starting_acceleration",
-        Interval::open_closed(0.0, 50.0, "m/s^2"),
-        |l| l.starting_acceleration,
-    ),
-    (
-        "maintaining_acceleration",
-        Interval::open_closed(0.0, 50.0, "m/s^2"),
-        |l| l.maintaining_acceleration,
-    ),
-    ("target_separation", Interval::open_closed(0.0, 100.0, "m"), |l| {
-        l.target_separation
-    }),
-    ("offset_before_start", Interval::closed(0.0, 200.0, "m"), |l| {
-        l.offset_before_start
-    }),
-    (
-        "path_offset",
-        Interval::closed(-3.0, 0.0, "m (on or inside the inside rail)"),
-        |l| l.path_offset,
-    ),
-];
-
-/// The allowed ranges of a lure rule's `gap_over` and `speed`.
-pub(crate) const LURE_RULE_FIELDS: [FieldOf<LureRule>; 2] = [
-    ("gap_over", Interval::closed(0.0, 500.0, "m"), |r| r.gap_over),
-    ("speed", Interval::closed(0.0, 40.0, "m/s"), |r| r.speed),
-];
 
 fn validate_lure(l: &LureSpec) -> Check {
     for (name, range, value) in LURE_FIELDS {

@@ -1,0 +1,269 @@
+//! The sweep's summary files: `sweep.csv` (one row per point and metric),
+//! `sweep.json`, `sweep.md`, `sweep.png` (the response curves) and
+//! `sweep.html` (the table and the curves on one self-contained page).
+//! Every interval is a 95 % interval of its own point (or of its own
+//! difference), not a simultaneous band over the points: the files say so.
+
+use super::{Sweep, SweepRow};
+use crate::batch::MetricKind;
+use crate::error::SimError;
+use crate::output::OutputDir;
+use crate::plots::{Curve, Panel, write_sweep_plot};
+use base64::Engine as _;
+use std::fmt::Write as _;
+
+/// What every file says of its intervals.
+pub const INTERVALS_NOTE: &str = "Intervals are 95 % intervals of each point (and of each point's paired \
+difference from point 0) on its own, not simultaneous over the points.";
+
+/// Writes every summary file of `sweep` with its `table` into `out`.
+pub fn write_all(sweep: &Sweep, table: &[SweepRow], out: &OutputDir) -> Result<(), SimError> {
+    out.write_with("sweep.csv", |w| w.write_all(csv(sweep, table).as_bytes()))?;
+    out.write_with("sweep.json", |w| {
+        serde_json::to_writer_pretty(&mut *w, &json(sweep, table))?;
+        writeln!(w)
+    })?;
+    out.write_with("sweep.md", |w| w.write_all(markdown(sweep, table).as_bytes()))?;
+    let title = format!("{}: {} races per point", sweep.scenarios[0].name, sweep.seeds.races);
+    write_sweep_plot(out, &title, &sweep.x_desc(), &panels(sweep, table))?;
+    let path = out.path().join("sweep.png");
+    let png = std::fs::read(&path).map_err(|e| SimError::io(&path, e))?;
+    out.write_with("sweep.html", |w| w.write_all(html(sweep, table, &png).as_bytes()))
+}
+
+/// `x` to 6 decimals, empty where there is none.
+fn num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.6}")
+    } else {
+        String::new()
+    }
+}
+
+/// The fields of every axis, in order.
+fn field_paths(sweep: &Sweep) -> Vec<&str> {
+    sweep
+        .axes
+        .iter()
+        .flat_map(|a| a.fields.iter().map(|f| f.path.as_str()))
+        .collect()
+}
+
+fn csv(sweep: &Sweep, table: &[SweepRow]) -> String {
+    let mut s = format!(
+        "point,{},metric,kind,races,mean,mean_lo,mean_hi,difference,difference_lo,difference_hi\n",
+        field_paths(sweep).join(",")
+    );
+    for r in table {
+        let values: Vec<&str> = sweep.points[r.point].values.iter().map(|(_, v)| v.as_str()).collect();
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            r.point,
+            values.join(","),
+            r.metric,
+            kind_name(r.kind),
+            r.races,
+            num(r.mean.value),
+            num(r.mean.lo),
+            num(r.mean.hi),
+            num(r.difference.value),
+            num(r.difference.lo),
+            num(r.difference.hi)
+        );
+    }
+    s
+}
+
+fn kind_name(kind: MetricKind) -> &'static str {
+    match kind {
+        MetricKind::WinShare => "win_share",
+        MetricKind::Time => "time",
+        MetricKind::Events => "events",
+        MetricKind::Jerk => "jerk",
+        MetricKind::Share => "share",
+    }
+}
+
+fn json(sweep: &Sweep, table: &[SweepRow]) -> serde_json::Value {
+    let folders = sweep.point_folders();
+    let axes: Vec<serde_json::Value> = sweep
+        .axes
+        .iter()
+        .map(|a| {
+            serde_json::Value::Array(
+                a.fields
+                    .iter()
+                    .map(|f| serde_json::json!({ "field": f.path, "unit": f.unit, "values": f.values }))
+                    .collect(),
+            )
+        })
+        .collect();
+    let points: Vec<serde_json::Value> = sweep
+        .points
+        .iter()
+        .zip(&folders)
+        .map(|(p, f)| {
+            let values: serde_json::Map<String, serde_json::Value> =
+                p.values.iter().map(|(k, v)| (k.clone(), v.clone().into())).collect();
+            let rows: Vec<&SweepRow> = table.iter().filter(|r| r.point == p.index).collect();
+            serde_json::json!({ "index": p.index, "folder": f, "values": values, "metrics": rows })
+        })
+        .collect();
+    serde_json::json!({
+        "scenario": sweep.scenarios[0].name,
+        "races": sweep.seeds.races,
+        "first_seed": sweep.seeds.first,
+        "set": sweep.set,
+        "intervals": INTERVALS_NOTE,
+        "axes": axes,
+        "points": points,
+    })
+}
+
+/// `e` as `v [lo, hi]` to `d` decimals.
+fn with_interval(e: &crate::batch::Estimate, d: usize, signed: bool) -> String {
+    let f = |x: f64| {
+        if !x.is_finite() {
+            "-".to_string()
+        } else if signed {
+            format!("{x:+.d$}")
+        } else {
+            format!("{x:.d$}")
+        }
+    };
+    format!("{} [{}, {}]", f(e.value), f(e.lo), f(e.hi))
+}
+
+/// The metrics' names in table order.
+fn metrics(table: &[SweepRow]) -> Vec<(&str, MetricKind)> {
+    table
+        .iter()
+        .filter(|r| r.point == 0)
+        .map(|r| (r.metric.as_str(), r.kind))
+        .collect()
+}
+
+fn markdown(sweep: &Sweep, table: &[SweepRow]) -> String {
+    let paths = field_paths(sweep);
+    let mut s = format!(
+        "# Sweep: {}\n\n{} points, {} races each on seeds {}..{} (common random numbers){}.\n\n{INTERVALS_NOTE}\n",
+        sweep.scenarios[0].name,
+        sweep.points.len(),
+        sweep.seeds.races,
+        sweep.seeds.first,
+        sweep.seeds.first + sweep.seeds.races - 1,
+        if sweep.set.is_empty() {
+            String::new()
+        } else {
+            format!("; every point with --set {}", sweep.set.join(" "))
+        }
+    );
+    for (metric, _) in metrics(table) {
+        let _ = write!(
+            s,
+            "\n## {metric}\n\n| point | {} | mean [95 % CI] | minus point 0 [95 % CI] |\n|---|{}---|---|\n",
+            paths.join(" | "),
+            "---|".repeat(paths.len())
+        );
+        for r in table.iter().filter(|r| r.metric == metric) {
+            let values: Vec<&str> = sweep.points[r.point].values.iter().map(|(_, v)| v.as_str()).collect();
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} |",
+                r.point,
+                values.join(" | "),
+                with_interval(&r.mean, 4, false),
+                with_interval(&r.difference, 4, true)
+            );
+        }
+    }
+    s
+}
+
+/// The response curves: one panel per metric but the first bend's
+/// breakdown by kind (its sum, `first_bend_incidents`, has a panel), x the
+/// first axis's varied field, one curve per combination of the other axes.
+fn panels(sweep: &Sweep, table: &[SweepRow]) -> Vec<Panel> {
+    let x_field = &sweep.axes[0].fields[0];
+    metrics(table)
+        .into_iter()
+        .filter(|(m, _)| !m.starts_with("first-bend "))
+        .map(|(metric, kind)| {
+            let mut curves: Vec<Curve> = Vec::new();
+            for r in table.iter().filter(|r| r.metric == metric) {
+                let p = &sweep.points[r.point];
+                let label: Vec<String> = sweep.axes[1..]
+                    .iter()
+                    .zip(&p.steps[1..])
+                    .map(|(a, &s)| format!("{}={}", a.fields[0].path, a.fields[0].text(s)))
+                    .collect();
+                let label = label.join(", ");
+                let xy = (x_field.values[p.steps[0]], r.mean.value, r.mean.lo, r.mean.hi);
+                match curves.iter_mut().find(|c| c.0 == label) {
+                    Some(c) => c.1.push(xy),
+                    None => curves.push((label, vec![xy])),
+                }
+            }
+            (metric.to_string(), kind.unit(), curves)
+        })
+        .collect()
+}
+
+/// `s` safe in HTML.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn html(sweep: &Sweep, table: &[SweepRow], png: &[u8]) -> String {
+    let name = escape(&sweep.scenarios[0].name);
+    let paths = field_paths(sweep);
+    let mut h = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name} - sweep</title>\
+         <style>body{{font-family:sans-serif;margin:2em;max-width:1700px}}table{{border-collapse:collapse;margin:1em 0}}\
+         td,th{{border:1px solid #999;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%;display:block;margin:1em 0}}</style>\
+         </head><body>\n<h1>Sweep: {name}</h1>\n<p>{} points, {} races each on seeds {}..{} (common random numbers).</p>\n<p>{}</p>\n\
+         <h2>Response curves</h2>\n<img id=\"curves\" alt=\"sweep.png: one response curve per metric\" src=\"data:image/png;base64,{}\">\n<h2>Table</h2>\n",
+        sweep.points.len(),
+        sweep.seeds.races,
+        sweep.seeds.first,
+        sweep.seeds.first + sweep.seeds.races - 1,
+        escape(INTERVALS_NOTE),
+        base64::engine::general_purpose::STANDARD.encode(png)
+    );
+    let _ = writeln!(
+        h,
+        "<table><tr><th>metric</th><th>point</th>{}<th>mean [95 % CI]</th><th>minus point 0 [95 % CI]</th></tr>",
+        paths
+            .iter()
+            .map(|p| format!("<th>{}</th>", escape(p)))
+            .collect::<String>()
+    );
+    for r in table {
+        let values: String = sweep.points[r.point]
+            .values
+            .iter()
+            .map(|(_, v)| format!("<td>{}</td>", escape(v)))
+            .collect();
+        let _ = writeln!(
+            h,
+            "<tr><td style=\"text-align:left\">{}</td><td>{}</td>{values}<td>{}</td><td>{}</td></tr>",
+            escape(&r.metric),
+            r.point,
+            with_interval(&r.mean, 4, false),
+            with_interval(&r.difference, 4, true)
+        );
+    }
+    h.push_str(
+        "</table>\n<script>window.__errors=0;window.addEventListener('error',function(){window.__errors++;});\
+         window.addEventListener('load',function(){var ok=0;var imgs=document.images;\
+         for(var i=0;i<imgs.length;i++){if(imgs[i].complete&&imgs[i].naturalWidth>0){ok++;}}\
+         var c=document.getElementById('curves');document.body.setAttribute('data-curves-width',c?c.naturalWidth:0);\
+         document.body.setAttribute('data-images-loaded',ok);document.body.setAttribute('data-images',imgs.length);\
+         document.body.setAttribute('data-errors',window.__errors);});</script>\n</body></html>\n",
+    );
+    h
+}
