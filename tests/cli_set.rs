@@ -143,3 +143,15 @@ fn a_bad_override_exits_2_naming_it_and_writes_nothing() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("has no `=`"));
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn the_readme_lists_every_field_as_scenario_fields_prints_it() {
+    let o = ok(bin().args(["scenario", "--fields"]).output().unwrap());
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.lines().count() > 100, "{table}");
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    assert!(
+        readme.contains(&table),
+        "README.md's field list is not `greyhound-sim scenario --fields`: paste its output there"
+    );
+}
