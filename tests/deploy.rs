@@ -230,6 +230,43 @@ fn the_slurm_scripts_refuse_bad_arguments_with_exit_2() {
         assert!(err.contains(says), "{args:?}: `{says}` not in {err}");
     }
     assert!(!dir.join("study").exists(), "nothing submitted, nothing made");
+    // The sweep's: its arguments are checked by the program's plan before
+    // anything is made or submitted.
+    for (args, says) in [
+        (vec![out.as_str(), "3"], "usage: submit-sweep.sh"),
+        (
+            vec![out.as_str(), "x", "--vary", "boxes.angle=0,3", "--races", "4"],
+            "SHARDS `x`",
+        ),
+        (
+            vec![out.as_str(), "3", "--vary", "track.nonsense=0,3", "--races", "4"],
+            "--vary track.nonsense=0,3",
+        ),
+        (
+            vec![out.as_str(), "3", "--vary", "boxes.angle=0:3:0", "--races", "4"],
+            "step",
+        ),
+    ] {
+        let (code, err) = slurm_script("submit-sweep.sh", &args, &[]);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: `{says}` not in {err}");
+    }
+    assert!(!dir.join("study").exists(), "nothing submitted, nothing made");
+    let (code, err) = slurm_script("sweep-shard.sbatch", &[&out, "3", "0", "--races", "4"], &[]);
+    assert_eq!((code, err.contains("not a job array task")), (Some(2), true), "{err}");
+    let (code, err) = slurm_script(
+        "sweep-merge.sbatch",
+        &[&out, "3", "x", "--races", "4"],
+        &[("SLURM_ARRAY_TASK_ID", "0")],
+    );
+    assert_eq!((code, err.contains("whole numbers")), (Some(2), true), "{err}");
+    // A step run on a folder no sweep prepared is refused by the program.
+    let (code, err) = slurm_script(
+        "sweep-shard.sbatch",
+        &[&out, "3", "0", "--vary", "boxes.angle=0,3", "--races", "4"],
+        &[("SLURM_ARRAY_TASK_ID", "1")],
+    );
+    assert_eq!((code, err.contains("--prepare-shards")), (Some(2), true), "{err}");
     // The shard script outside a job array, and with a bad shard count.
     let (code, err) = slurm_script("shard.sbatch", &["-", "8", "4", &out], &[]);
     assert_eq!(code, Some(2), "{err}");

@@ -2,10 +2,11 @@
 //! batch folder per point, and the response curves.
 
 use super::load_scenario;
+use greyhound_sim::batch::parse_shard;
 use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
 use greyhound_sim::output::manifest::Manifest;
-use greyhound_sim::sweep::{PLAN_FILE, Sweep, SweepBuild, plan, run_sweep};
+use greyhound_sim::sweep::{PLAN_FILE, PointRun, Sweep, SweepBuild, cluster, plan, run_sweep};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `greyhound-sim sweep`.
@@ -41,6 +42,22 @@ pub struct SweepArgs {
     /// Replace what an earlier run of another sweep wrote in the output folder.
     #[arg(long)]
     force: bool,
+    /// Cluster step 1 (deploy/slurm/submit-sweep.sh): write the plan and
+    /// the folders for K shards per point, print the point count.
+    #[arg(long, value_name = "K", value_parser = super::whole_in::<u64>(1, 1_000_000), conflicts_with_all = ["point", "summarise"])]
+    prepare_shards: Option<u64>,
+    /// Cluster step 2 or 3: the point (0-based) a --shard or --merge is of.
+    #[arg(long, value_name = "P", value_parser = super::whole_in::<u64>(0, 9_999), conflicts_with = "summarise")]
+    point: Option<u64>,
+    /// Cluster step 2: run shard I of K of --point into shards/<point>/shard-I/.
+    #[arg(long, value_name = "I/K", requires = "point", conflicts_with = "merge")]
+    shard: Option<String>,
+    /// Cluster step 3: merge the K shards of --point into points/<point>/.
+    #[arg(long, value_name = "K", requires = "point", value_parser = super::whole_in::<u64>(1, 1_000_000))]
+    merge: Option<u64>,
+    /// Cluster step 4: the summary files of a sweep whose points are all complete.
+    #[arg(long)]
+    summarise: bool,
     /// The --vary and --with arguments in command-line order (from clap's indices).
     #[arg(skip)]
     pub(crate) order: Vec<(&'static str, String)>,
@@ -98,8 +115,17 @@ pub fn run(args: &SweepArgs) -> Result<(), SimError> {
     let sweep = Sweep::new(axes, &set, args.races, args.seed, &load)?;
     let build = SweepBuild::current()?;
     let plan_text = sweep.plan_json();
+    if args.point.is_some() || args.summarise {
+        return cluster_step(args, &sweep, &build, &plan_text);
+    }
     let out = output(args, &plan_text)?;
     out.write_with(PLAN_FILE, |w| w.write_all(plan_text.as_bytes()))?;
+    if let Some(k) = args.prepare_shards {
+        cluster::prepare(&sweep, &out, k)?;
+        outln!("points {}", sweep.points.len());
+        outln!("tasks {}", sweep.points.len() as u64 * k);
+        return Ok(());
+    }
     let stop = super::signals::install();
     let started = std::time::Instant::now();
     let total = sweep.points.len() as u64 * sweep.seeds.races;
@@ -123,5 +149,51 @@ pub fn run(args: &SweepArgs) -> Result<(), SimError> {
     if !run.stopped {
         outln!("files -> {}", out.path().display());
     }
+    Ok(())
+}
+
+/// `--point P --shard I/K`, `--point P --merge K` or `--summarise`, in a
+/// folder prepared for this sweep.
+fn cluster_step(args: &SweepArgs, sweep: &Sweep, build: &SweepBuild, plan: &str) -> Result<(), SimError> {
+    if !same_sweep(&args.out, plan) {
+        return Err(InputError::file(
+            args.out.display().to_string(),
+            "holds no prepared run of this sweep: run it with --prepare-shards K first, with the same arguments",
+        )
+        .into());
+    }
+    let stop = super::signals::install();
+    let threads = super::batch::threads(args.threads);
+    let done = match (args.point, &args.shard, args.merge) {
+        (Some(p), Some(shard), None) => {
+            let (i, k) = parse_shard(shard)?;
+            cluster::run_shard(sweep, &args.out, build, p as usize, (i, k), threads, stop)?
+        }
+        (Some(p), None, Some(k)) => cluster::merge_point(sweep, &args.out, build, p as usize, k, stop)?,
+        (Some(_), _, _) => {
+            return Err(InputError::field(
+                "command line",
+                "--point",
+                "needs --shard I/K or --merge K",
+                "--point P with --shard I/K or with --merge K",
+            )
+            .into());
+        }
+        (None, ..) => {
+            let out = OutputDir::prepare(&args.out, true)?;
+            cluster::summarise_points(sweep, &out, build, stop)?;
+            outln!("files -> {}", out.path().display());
+            return Ok(());
+        }
+    };
+    outln!(
+        "point {}: {}",
+        args.point.unwrap_or_default(),
+        match done {
+            PointRun::Reused => "complete already, reused",
+            PointRun::Ran => "done",
+            PointRun::Stopped => "stopped early: re-run to finish",
+        }
+    );
     Ok(())
 }

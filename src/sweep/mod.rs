@@ -11,6 +11,7 @@
 //! `batch --set` with its values, and its difference from the first point
 //! is `compare`'s B − A.
 
+pub mod cluster;
 pub mod plan;
 pub mod run;
 pub mod summary;

@@ -10,9 +10,10 @@ use super::plan::Point;
 use crate::batch::{Seeds, run_batch};
 use crate::error::SimError;
 use crate::output::OutputDir;
-use crate::output::manifest::Written;
+use crate::output::manifest::{Manifest, Written};
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
+use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 /// The record of a completed point, `points/<folder>/point.json`.
@@ -93,10 +94,19 @@ fn scenario_sha256(scenario: &Scenario) -> Result<String, SimError> {
 
 /// Whether the point folder `dir` holds `expected`'s completed batch.
 pub fn is_complete(dir: &OutputDir, expected: &PointRecord) -> bool {
-    if !dir.is_own_file(POINT_FILE) || !BATCH_FILES.iter().all(|f| dir.is_own_file(f)) {
+    is_complete_at(dir.path(), expected)
+}
+
+/// [`is_complete`] of the folder at `dir`, its manifest only read (a
+/// scheduler's tasks ask it concurrently).
+pub fn is_complete_at(dir: &Path, expected: &PointRecord) -> bool {
+    let Some(manifest) = Manifest::read_only(dir) else {
+        return false;
+    };
+    if !manifest.is_own_file(POINT_FILE) || !BATCH_FILES.iter().all(|f| manifest.is_own_file(f)) {
         return false;
     }
-    std::fs::read_to_string(dir.path().join(POINT_FILE))
+    std::fs::read_to_string(dir.join(POINT_FILE))
         .ok()
         .and_then(|t| serde_json::from_str::<PointRecord>(&t).ok())
         .is_some_and(|r| r == *expected)
