@@ -16,6 +16,7 @@
 //! orientations → [`BoxesSpec`]; lure offset before racing →
 //! [`LureSpec::offset_before_start`].
 
+mod field_tables;
 mod fields;
 mod load;
 mod model;
@@ -30,8 +31,8 @@ mod survey_csv;
 mod validate;
 mod validate_track;
 
-pub use fields::DT_RANGE;
-pub use fields::{Allowed, FieldInfo, FieldType, fields, generic_path, lookup, markdown as fields_markdown};
+pub use field_tables::{Allowed, DT_RANGE, FieldInfo, FieldType};
+pub use fields::{fields, generic_path, lookup, markdown as fields_markdown};
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;
 pub use overrides::{Override, load_file_with, parse_with_overrides};

@@ -108,5 +108,5 @@ pub(crate) fn validate_render(r: &RenderSpec) -> Result<(), Problem> {
             }
         }
     }
-    super::fields::in_section_range("render.trail_seconds", "render.trail_seconds", r.trail_seconds)
+    super::field_tables::in_section_range("render.trail_seconds", "render.trail_seconds", r.trail_seconds)
 }

@@ -5,7 +5,7 @@
 //! loader can point at the field's line and column. The first problem found
 //! is reported; fields are checked in file order.
 
-use super::fields::{LURE_FIELDS, LURE_RULE_FIELDS, count_in_section, in_section_range};
+use super::field_tables::{LURE_FIELDS, LURE_RULE_FIELDS, count_in_section, in_section_range};
 use super::range::{Check, Interval, count_in, fmt_num, in_range, problem, text_in};
 use super::runner_fields::RUNNER_FIELDS;
 use super::validate_track::validate_track;

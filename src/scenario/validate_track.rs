@@ -3,7 +3,7 @@
 //! dotted field path and the allowed range, as [`super::validate`] does.
 
 use super::TrackSpec;
-use super::fields::in_section_range;
+use super::field_tables::in_section_range;
 use super::range::{Check, Interval, fmt_num, in_range, problem};
 use crate::track::{MAX_SURFACE_TRIANGLES, SectionKind, surface_triangles};
 use std::f64::consts::PI;
