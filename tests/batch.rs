@@ -250,7 +250,7 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
         .unwrap());
     let json: serde_json::Value = serde_json::from_str(&read(&dir.join("self/compare.json"))).unwrap();
     let rows = json["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 8 + 13);
+    assert_eq!(rows.len(), 8 + 14);
     let names: Vec<&str> = rows.iter().map(|r| r["metric"].as_str().unwrap()).collect();
     assert_eq!(
         names[8..],
@@ -268,6 +268,7 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
             "checks_and_crowds",
             "mean peak jerk (m/s^3)",
             "mean peak entry jerk (m/s^3)",
+            "share of runners interfered with",
         ]
     );
     let kinds: Vec<&str> = rows.iter().map(|r| r["kind"].as_str().unwrap()).collect();
@@ -275,7 +276,7 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
         (kinds[0], kinds[7], kinds[8], kinds[9], kinds[16], kinds[17]),
         ("win_share", "win_share", "time", "events", "events", "events")
     );
-    assert_eq!(kinds[18..], ["events", "jerk", "jerk"]);
+    assert_eq!(kinds[18..], ["events", "jerk", "jerk", "share"]);
     for r in rows {
         let d = &r["difference"];
         assert_eq!(d["value"].as_f64().unwrap(), 0.0, "{}", r["metric"]);

@@ -1,6 +1,6 @@
 //! `compare.png`: the paired differences B − A of a `compare`, one panel
-//! per kind of metric (win shares; times, s; events per race; lateral
-//! jerks, m/s³; shares of runners), each on its own scale, so a difference of 0.3 bumps per race and one of 0.02 in a
+//! per kind of metric (shares: win shares and runners interfered with;
+//! times, s; events per race; lateral jerks, m/s³), each on its own scale, so a difference of 0.3 bumps per race and one of 0.02 in a
 //! win share are both readable.
 
 use super::kinds::{Area, DrawResult, draw_name};
@@ -15,28 +15,23 @@ use std::path::Path;
 /// One bar: label, difference, interval low and high ends.
 type Bar = (String, f64, f64, f64);
 
-/// The panels in order: kind, caption, x-axis description.
-const PANELS: [(MetricKind, &str, &str); 5] = [
+/// The panels in order: the kinds each shows, caption, x-axis description.
+const PANELS: [(&[MetricKind], &str, &str); 4] = [
     (
-        MetricKind::WinShare,
-        "win shares",
-        "B - A, share of races (95 % interval)",
+        &[MetricKind::WinShare, MetricKind::Share],
+        "shares: of races won by each box, of runners interfered with",
+        "B - A, share (95 % interval)",
     ),
-    (MetricKind::Time, "times", "B - A, s (95 % interval)"),
+    (&[MetricKind::Time], "times", "B - A, s (95 % interval)"),
     (
-        MetricKind::Events,
+        &[MetricKind::Events],
         "events per race: whole race, then first bend",
         "B - A, events per race (95 % interval)",
     ),
     (
-        MetricKind::Jerk,
+        &[MetricKind::Jerk],
         "lateral jerk: mean of the runners' peaks",
         "B - A, m/s^3 (95 % interval)",
-    ),
-    (
-        MetricKind::Share,
-        "runners interfered with (bump, check, crowd or fall)",
-        "B - A, share of runners (95 % interval)",
     ),
 ];
 /// Height of a panel's caption, margins and x axis, px.
@@ -57,10 +52,10 @@ pub fn write_compare_plot(dir: &Path, title: &str, rows: &[CompareRow]) -> Resul
 fn panels(rows: &[CompareRow]) -> Vec<(&'static str, &'static str, Vec<Bar>)> {
     PANELS
         .iter()
-        .map(|&(kind, caption, x_desc)| {
+        .map(|&(kinds, caption, x_desc)| {
             let bars = rows
                 .iter()
-                .filter(|r| r.kind == kind)
+                .filter(|r| kinds.contains(&r.kind))
                 .map(|r| (r.metric.clone(), r.difference.value, r.difference.lo, r.difference.hi))
                 .collect();
             (caption, x_desc, bars)
