@@ -39,6 +39,7 @@ pub mod error;
 pub mod export;
 pub mod figures;
 pub mod input_file;
+pub mod inspector;
 pub mod json_file;
 pub mod json_number;
 pub mod output;

@@ -26,6 +26,12 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// Whether the folder's `report.html` holds the Inspector (`render`
+/// rewrites a report as it was: `race --no-inspector` leaves it out).
+pub fn has_inspector(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("report.html")).is_ok_and(|h| h.contains("id=\"gi-meta\""))
+}
+
 /// The replay video a report embeds, next to `report.html`.
 pub const VIDEO_FILE: &str = "race.mp4";
 
@@ -55,7 +61,7 @@ pub fn check_plots(dir: &Path) -> Result<(), InputError> {
 /// Writes `dir/report.html` from the race folder `dir` (after its plots,
 /// and after `race.mp4` where there is one: the page embeds the video
 /// only when it exists as the report is written).
-pub fn write_report(dir: &Path) -> Result<(), SimError> {
+pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
     let folder = RaceFolder::read(dir)?;
     let summary = &folder.summary;
     let figures = RaceFigures::from_folder(&folder);
@@ -67,7 +73,8 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name} - race report</title>\
          <style>body{{font-family:sans-serif;margin:2em;max-width:1250px}}table{{border-collapse:collapse;margin:1em 0}}\
          td,th{{border:1px solid #999;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%;display:block;margin:1em 0}}\
-         .fail{{color:#b00;font-weight:bold}}tr.fell td{{background:#eee;color:#555}}</style></head><body>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
+         .fail{{color:#b00;font-weight:bold}}tr.fell td{{background:#eee;color:#555}}</style></head><body>\n\
+         <script>window.__errors=0;window.addEventListener('error',function(){{window.__errors++;}});</script>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
         summary.seed,
         json(&summary.dt),
         json(&summary.race_distance_m),
@@ -82,6 +89,9 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
             "<h2>Replay</h2>\n<video id=\"replay\" controls preload=\"auto\" src=\"{VIDEO_FILE}\" \
              style=\"max-width:100%;display:block;margin:1em 0\"></video>"
         );
+    }
+    if inspector {
+        h.push_str(&crate::inspector::section(&folder));
     }
     result_table(&mut h, summary);
     h.push_str("</table>\n<h2>Published figures, this race</h2>\n<table><tr><th>figure</th><th>published</th><th>source</th><th>this race</th><th>tolerance</th><th>result</th></tr>\n");
@@ -120,8 +130,7 @@ pub fn write_report(dir: &Path) -> Result<(), SimError> {
     // how many script errors happened, and the video's readyState and
     // duration (s) or its media error, as attributes of <body>.
     h.push_str(
-        "<script>window.__errors=0;window.addEventListener('error',function(){window.__errors++;});\
-         var v=document.getElementById('replay');function videoState(){if(!v){return;}var b=document.body;\
+        "<script>var v=document.getElementById('replay');function videoState(){if(!v){return;}var b=document.body;\
          b.setAttribute('data-video-ready-state',v.readyState);b.setAttribute('data-video-duration',v.duration);\
          if(v.error){b.setAttribute('data-video-error',v.error.code+' '+v.error.message);}}\
          if(v){v.addEventListener('loadeddata',videoState);v.addEventListener('error',videoState);videoState();}\

@@ -108,7 +108,7 @@ fn every_kind_is_plotted_and_reported_with_its_severity_and_the_fallen_runner() 
     let dir = scratch("kinds");
     common::race_with_every_kind(&dir);
     greyhound_sim::plots::write_plots(&dir, None).unwrap();
-    greyhound_sim::report::write_report(&dir).unwrap();
+    greyhound_sim::report::write_report(&dir, true).unwrap();
     // congestion.png: each kind's bars in its own colour, well beyond
     // its legend patch (192 px), even the kinds of one or two events.
     let img = image::open(dir.join("plots/congestion.png")).unwrap().to_rgb8();
@@ -215,7 +215,7 @@ fn a_race_folder_written_before_lateral_jerk_still_reads_plots_and_replays() {
     );
     check_replay(&dir, &folder.scenario).unwrap();
     greyhound_sim::plots::write_plots(&dir, None).unwrap();
-    greyhound_sim::report::write_report(&dir).unwrap();
+    greyhound_sim::report::write_report(&dir, true).unwrap();
     for name in greyhound_sim::plots::PLOT_FILES {
         assert!(dir.join("plots").join(name).is_file(), "{name}");
     }

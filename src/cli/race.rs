@@ -31,6 +31,9 @@ pub struct RaceArgs {
     /// Skip the plots in DIR/plots/.
     #[arg(long)]
     no_plots: bool,
+    /// Leave the Inspector (the interactive race view) out of report.html.
+    #[arg(long)]
+    no_inspector: bool,
     /// The runner highlighted in plots/yaw_rate.png (default: the winner).
     #[arg(long, value_name = "N", value_parser = super::whole_in::<usize>(1, 12))]
     focus_box: Option<usize>,
@@ -106,7 +109,7 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
         stopped(stop)?;
         // After the race, so after race.mp4 is in place (the replay's
         // recorder finishes in `run_files`): the report embeds it.
-        greyhound_sim::report::write_report(out.path())
+        greyhound_sim::report::write_report(out.path(), !args.no_inspector)
     });
     // A fault or a failed plot: no result table (a missing ffmpeg: the
     // table, then its error).

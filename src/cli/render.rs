@@ -35,6 +35,7 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     };
     // SIGINT or SIGTERM: stop between ticks, nothing replaced, exit 130 or 143.
     let stop = super::signals::install();
+    let inspector = greyhound_sim::report::has_inspector(&args.dir);
     let rendered = replay_folder_until(&args.dir, options, stop);
     // The render put new frames or a new race.mp4 in place (the frames
     // even when the video then failed): a report.html of the folder is
@@ -43,7 +44,7 @@ pub fn run(args: &RenderArgs) -> Result<(), SimError> {
     // render's own error comes first.
     let stopped = stop.load(std::sync::atomic::Ordering::SeqCst);
     let report = if !stopped && has_report {
-        write_report(&args.dir)
+        write_report(&args.dir, inspector)
     } else {
         Ok(())
     };

@@ -223,7 +223,12 @@ pub fn race_scenario_into(scenario: &std::path::Path, out: &std::path::Path) {
 /// scripts (10 s of virtual time), its profile in `profile`. Chromium
 /// missing is a failure naming its Debian package.
 pub fn chromium_dom(page: &std::path::Path, profile: &std::path::Path) -> String {
-    let chromium = ["chromium", "chromium-browser"]
+    chromium_dom_url(&format!("file://{}", page.display()), profile)
+}
+
+/// The Chromium on this machine (a failure naming its package if none).
+fn chromium() -> &'static str {
+    ["chromium", "chromium-browser"]
         .into_iter()
         .find(|c| {
             Command::new(c)
@@ -231,22 +236,43 @@ pub fn chromium_dom(page: &std::path::Path, profile: &std::path::Path) -> String
                 .output()
                 .is_ok_and(|o| o.status.success())
         })
-        .expect(
-            "Chromium is needed for this test: Debian package `chromium` (installed by `cargo xtask test` as root)",
-        );
-    let o = Command::new(chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--virtual-time-budget=10000",
-            "--dump-dom",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("file://{}", page.display()))
+        .expect("Chromium is needed for this test: Debian package `chromium` (installed by `cargo xtask test` as root)")
+}
+
+/// Headless Chromium's flags for a page: 10 s of virtual time, the profile
+/// in `profile`.
+fn chromium_args(profile: &std::path::Path) -> Vec<String> {
+    vec![
+        "--headless".into(),
+        "--no-sandbox".into(),
+        "--disable-gpu".into(),
+        "--virtual-time-budget=10000".into(),
+        format!("--user-data-dir={}", profile.display()),
+    ]
+}
+
+/// [`chromium_dom`] of a URL (a `file://` page with a `#fragment`).
+pub fn chromium_dom_url(url: &str, profile: &std::path::Path) -> String {
+    let o = Command::new(chromium())
+        .args(chromium_args(profile))
+        .arg("--dump-dom")
+        .arg(url)
         .output()
         .unwrap();
     String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A screenshot of `url` in a `width` x `height` window into `png`.
+pub fn chromium_screenshot(url: &str, png: &std::path::Path, (width, height): (u32, u32), profile: &std::path::Path) {
+    let o = Command::new(chromium())
+        .args(chromium_args(profile))
+        .args(["--hide-scrollbars", "--force-device-scale-factor=1"])
+        .arg(format!("--window-size={width},{height}"))
+        .arg(format!("--screenshot={}", png.display()))
+        .arg(url)
+        .output()
+        .unwrap();
+    assert!(png.is_file(), "no screenshot: {}", String::from_utf8_lossy(&o.stderr));
 }
 
 /// A folder holding a fake `ffmpeg` that answers `-version` and then fails

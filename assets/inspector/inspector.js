@@ -1,0 +1,365 @@
+// The Inspector of report.html (src/inspector): decodes the embedded race,
+// draws the track and the field, and links the timeline, the runner panel,
+// the factor arrows, the plots and the page's address (#t=5.00&runner=3).
+(function () {
+  'use strict';
+  var body = document.body;
+  var meta = JSON.parse(document.getElementById('gi-meta').textContent);
+  var R = meta.boxes.length, N = meta.rows, C = meta.columns.length;
+  var D = null;
+  var col = {};
+  meta.columns.forEach(function (c, i) { col[c] = i; });
+  var FACTOR_COLOURS = ['#e6194b', '#3cb44b', '#ffe119', '#4363d8', '#f58231', '#911eb4', '#46f0f0',
+    '#f032e6', '#bcf60c', '#fabebe', '#008080', '#e6beff', '#9a6324', '#fffac8', '#800000', '#aaffc3'];
+  var KIND_COLOURS = { bump: '#d62728', check: '#ff7f0e', crowd: '#9467bd', fall: '#111111' };
+  var S = { row: 0, sel: -1, playing: false, speed: 1, follow: false, view: null, on: meta.factors.map(function () { return true; }), note: '' };
+  var $ = function (id) { return document.getElementById(id); };
+  var canvas = $('gi-canvas'), ctx = canvas.getContext('2d');
+
+  function v(name, r, i) { return D[(col[name] * R + r) * N + i]; }
+  function factor(f, r, i) {
+    var c = meta.factors[f];
+    return [D[(col[c + '_x'] * R + r) * N + i], D[(col[c + '_y'] * R + r) * N + i]];
+  }
+  // To 2 decimals, a negative that rounds to zero as 0.00.
+  function fixed(x) { if (!isFinite(x)) return '-'; var s = x.toFixed(2); return s === '-0.00' ? '0.00' : s; }
+
+  function decode() {
+    var text = $('gi-data').textContent.trim();
+    var bin = atob(text), bytes = new Uint8Array(bin.length);
+    for (var i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    var stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate'));
+    return new Response(stream).arrayBuffer().then(function (buf) {
+      var d = new Int32Array(buf), out = new Float64Array(d.length);
+      for (var k = 0; k < C * R; k++) {
+        var acc = 0, o = k * N;
+        for (var j = 0; j < N; j++) { acc = (acc + d[o + j]) | 0; out[o + j] = acc / 1e6; }
+      }
+      return out;
+    });
+  }
+
+  // The view: a pixel is (ox + x * scale, oy - y * scale).
+  function fit() {
+    var xs = [], ys = [];
+    meta.rails[1].forEach(function (p) { xs.push(p[0]); ys.push(p[1]); });
+    var x0 = Math.min.apply(null, xs), x1 = Math.max.apply(null, xs);
+    var y0 = Math.min.apply(null, ys), y1 = Math.max.apply(null, ys);
+    var m = 20, scale = Math.min((canvas.width - 2 * m) / (x1 - x0), (canvas.height - 2 * m) / (y1 - y0));
+    S.view = { scale: scale, ox: canvas.width / 2 - scale * (x0 + x1) / 2, oy: canvas.height / 2 + scale * (y0 + y1) / 2 };
+  }
+  function px(x, y) { return [S.view.ox + x * S.view.scale, S.view.oy - y * S.view.scale]; }
+  function zoom(k, cx, cy) {
+    var w = S.view;
+    w.ox = cx - (cx - w.ox) * k; w.oy = cy - (cy - w.oy) * k; w.scale *= k;
+    draw();
+  }
+  function keepInView() {
+    if (!S.follow || S.sel < 0) return;
+    var p = px(v('x', S.sel, S.row), v('y', S.sel, S.row));
+    S.view.ox += canvas.width / 2 - p[0]; S.view.oy += canvas.height / 2 - p[1];
+  }
+
+  function path(points) {
+    ctx.beginPath();
+    points.forEach(function (p, i) { var q = px(p[0], p[1]); if (i) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]); });
+    ctx.closePath();
+  }
+  function arrow(x, y, dx, dy, colour, dash) {
+    var a = px(x, y), k = Number($('gi-scale').value) || 0;
+    var b = [a[0] + dx * k, a[1] - dy * k];
+    ctx.strokeStyle = colour; ctx.fillStyle = colour; ctx.lineWidth = 2; ctx.setLineDash(dash ? [5, 3] : []);
+    ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke(); ctx.setLineDash([]);
+    var ang = Math.atan2(b[1] - a[1], b[0] - a[0]), h = 7;
+    ctx.beginPath(); ctx.moveTo(b[0], b[1]);
+    ctx.lineTo(b[0] - h * Math.cos(ang - 0.4), b[1] - h * Math.sin(ang - 0.4));
+    ctx.lineTo(b[0] - h * Math.cos(ang + 0.4), b[1] - h * Math.sin(ang + 0.4));
+    ctx.closePath(); ctx.fill();
+  }
+  function runnerRadius() { return Math.max(5, meta.radius * S.view.scale); }
+
+  function draw() {
+    keepInView();
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.fillStyle = '#2e6b30'; ctx.fillRect(0, 0, canvas.width, canvas.height);
+    path(meta.rails[1]); ctx.fillStyle = '#c8a46e'; ctx.fill();
+    path(meta.rails[0]); ctx.fillStyle = '#3f8a41'; ctx.fill();
+    ctx.lineWidth = 2; ctx.strokeStyle = '#ffffff'; path(meta.rails[0]); ctx.stroke(); path(meta.rails[1]); ctx.stroke();
+    var lure = meta.lure[S.row];
+    if (lure && isFinite(lure[0])) {
+      var l = px(lure[0], lure[1]);
+      ctx.fillStyle = '#ffffff'; ctx.fillRect(l[0] - 4, l[1] - 4, 8, 8);
+    }
+    var rad = runnerRadius();
+    for (var r = 0; r < R; r++) {
+      var p = px(v('x', r, S.row), v('y', r, S.row));
+      ctx.beginPath(); ctx.arc(p[0], p[1], rad, 0, 2 * Math.PI);
+      ctx.fillStyle = meta.rugs[r][0]; ctx.fill();
+      ctx.lineWidth = r === S.sel ? 3 : 1; ctx.strokeStyle = r === S.sel ? '#ff9900' : '#000000'; ctx.stroke();
+      ctx.fillStyle = meta.rugs[r][1]; ctx.font = 'bold ' + Math.round(rad * 1.3) + 'px sans-serif';
+      ctx.textAlign = 'center'; ctx.textBaseline = 'middle'; ctx.fillText(String(meta.boxes[r]), p[0], p[1] + 0.5);
+    }
+    if (S.sel >= 0) {
+      var x = v('x', S.sel, S.row), y = v('y', S.sel, S.row), sx = 0, sy = 0;
+      meta.factors.forEach(function (_, f) {
+        var d = factor(f, S.sel, S.row);
+        if (!S.on[f]) return;
+        sx += d[0]; sy += d[1];
+        arrow(x, y, d[0], d[1], FACTOR_COLOURS[f % FACTOR_COLOURS.length], false);
+      });
+      arrow(x, y, sx, sy, '#000000', true);
+    }
+    canvas.setAttribute('data-view', [S.view.scale, S.view.ox, S.view.oy].join(' '));
+    clock(); panel(); plots();
+  }
+
+  function clock() {
+    var i = S.row, sec = meta.sections[v('section', 0, i)] || '';
+    var who = S.sel >= 0 ? meta.sections[v('section', S.sel, i)] : sec;
+    $('gi-clock').textContent = 't ' + meta.times[i].toFixed(2) + ' s, tick ' + meta.ticks[i] + ', ' + (who || '');
+    $('gi-slider').value = String(i);
+  }
+
+  // Running order at this tick: finished runners by their places, then by distance run.
+  function placeNow(r) {
+    var key = function (q) {
+      var done = v('finished', q, S.row) > 0.5 && meta.places[q];
+      return done ? -1e9 + meta.places[q] : (v('fell', q, S.row) > 0.5 ? 1e9 : -v('distance', q, S.row));
+    };
+    var me = key(r), ahead = 0;
+    for (var q = 0; q < R; q++) if (q !== r && (key(q) < me || (key(q) === me && q < r))) ahead++;
+    return ahead + 1;
+  }
+
+  function panel() {
+    var el = $('gi-panel');
+    if (S.sel < 0) { el.innerHTML = '<p>Click a runner, or pick it above.</p>'; return; }
+    var r = S.sel, i = S.row, rows = [];
+    var status = v('fell', r, i) > 0.5 ? 'fell' : (v('finished', r, i) > 0.5 ? 'finished' : 'running');
+    var field = function (k, label, text) { rows.push('<tr><td class="gi-k">' + label + '</td><td data-field="' + k + '">' + text + '</td></tr>'); };
+    field('box', 'box', String(meta.boxes[r]) + (meta.names[r] ? ' (' + meta.names[r] + ')' : ''));
+    field('t', 'time (s)', meta.times[i].toFixed(2));
+    field('tick', 'tick', String(meta.ticks[i]));
+    field('x', 'x (m)', fixed(v('x', r, i)));
+    field('y', 'y (m)', fixed(v('y', r, i)));
+    field('speed', 'speed (m/s)', fixed(v('speed', r, i)));
+    field('heading', 'heading (rad)', fixed(v('heading', r, i)));
+    field('yaw_rate', 'yaw rate (rad/s)', fixed(v('yaw_rate', r, i)));
+    field('lateral_jerk', 'lateral jerk (m/s^3)', fixed(v('lateral_jerk', r, i)));
+    field('distance', 'distance run (m)', fixed(v('distance', r, i)));
+    field('rail_offset', 'rail offset (m)', fixed(v('rail_offset', r, i)));
+    field('section', 'section', meta.sections[v('section', r, i)] || '');
+    field('style', 'style', meta.styles[r] || '');
+    field('place', 'place now', String(placeNow(r)) + (meta.places[r] ? ' (finished ' + meta.places[r] + ')' : ''));
+    field('status', 'status', status);
+    var f = ['<tr><th></th><th>factor</th><th>x (m/s)</th><th>y (m/s)</th><th>|a| (m/s^2)</th></tr>'], sx = 0, sy = 0;
+    meta.factors.forEach(function (name, k) {
+      var d = factor(k, r, i);
+      if (S.on[k]) { sx += d[0]; sy += d[1]; }
+      f.push('<tr><td><input type="checkbox" data-factor="' + k + '"' + (S.on[k] ? ' checked' : '') + '></td><td class="gi-k"><i class="gi-sw" style="background:' +
+        FACTOR_COLOURS[k % FACTOR_COLOURS.length] + '"></i>' + name + '</td><td data-factor-x="' + name + '">' + fixed(d[0]) + '</td><td data-factor-y="' + name + '">' + fixed(d[1]) + '</td><td>' + fixed(Math.hypot(d[0], d[1]) / meta.dt) + '</td></tr>');
+    });
+    f.push('<tr><td></td><td class="gi-k"><b>sum</b> (dashed arrow)</td><td data-field="sum_x">' + fixed(sx) + '</td><td data-field="sum_y">' + fixed(sy) +
+      '</td><td>' + fixed(Math.hypot(sx, sy) / meta.dt) + '</td></tr>');
+    var every = meta.record_every * meta.every;
+    var note = (every > 1 ? '<p class="gi-note">Rows are ' + every + ' ticks apart: the sum is the velocity change of one tick, the recorded one, not of the ' + every + ' between rows.</p>' : '') +
+      (S.note ? '<p class="gi-note" id="gi-snap">' + S.note + '</p>' : '');
+    el.innerHTML = '<table>' + rows.join('') + '</table>' + note +
+      '<p>Velocity change this tick by factor and correction, m/s (their sum is the change of velocity; |a| is it over dt):</p><table>' + f.join('') + '</table>';
+    el.querySelectorAll('input[data-factor]').forEach(function (cb) {
+      cb.addEventListener('change', function () { S.on[Number(cb.getAttribute('data-factor'))] = cb.checked; draw(); });
+    });
+  }
+
+  function plot(id, name, unit) {
+    var c = $(id), g = c.getContext('2d');
+    g.setTransform(1, 0, 0, 1, 0, 0); g.fillStyle = '#ffffff'; g.fillRect(0, 0, c.width, c.height);
+    g.fillStyle = '#000000'; g.font = '12px sans-serif'; g.textAlign = 'left'; g.textBaseline = 'top';
+    if (S.sel < 0) { g.fillText(name + ': pick a runner', 8, 6); return; }
+    var lo = Infinity, hi = -Infinity;
+    for (var i = 0; i < N; i++) { var y = v(name, S.sel, i); if (isFinite(y)) { lo = Math.min(lo, y); hi = Math.max(hi, y); } }
+    if (!(hi > lo)) { hi = lo + 1; }
+    var m = 22, w = c.width - 2 * m, h = c.height - 2 * m;
+    g.strokeStyle = meta.rugs[S.sel][0] === '#f5f5f5' ? '#777777' : meta.rugs[S.sel][0]; g.lineWidth = 1.5; g.beginPath();
+    for (var j = 0; j < N; j++) {
+      var X = m + w * j / Math.max(1, N - 1), Y = m + h * (1 - (v(name, S.sel, j) - lo) / (hi - lo));
+      if (j) g.lineTo(X, Y); else g.moveTo(X, Y);
+    }
+    g.stroke();
+    var cx = m + w * S.row / Math.max(1, N - 1);
+    g.strokeStyle = '#000000'; g.beginPath(); g.moveTo(cx, m); g.lineTo(cx, m + h); g.stroke();
+    g.fillText(name.replace('_', ' ') + ' (' + unit + ') of box ' + meta.boxes[S.sel] + ': ' + fixed(v(name, S.sel, S.row)) +
+      '  [' + fixed(lo) + ', ' + fixed(hi) + ']', 8, 4);
+  }
+  function plots() { plot('gi-plot-speed', 'speed', 'm/s'); plot('gi-plot-yaw', 'yaw_rate', 'rad/s'); }
+
+  function nearestRow(t) {
+    var best = 0;
+    for (var i = 1; i < N; i++) if (Math.abs(meta.times[i] - t) < Math.abs(meta.times[best] - t)) best = i;
+    return best;
+  }
+  function setRow(i, why) {
+    S.row = Math.max(0, Math.min(N - 1, i));
+    S.note = why || '';
+    draw(); link();
+  }
+  function select(r) {
+    S.sel = r;
+    document.querySelectorAll('#gi-runners button').forEach(function (b, k) { b.classList.toggle('gi-on', k === r); });
+    draw(); link();
+  }
+  function link() {
+    var h = '#t=' + meta.times[S.row].toFixed(2) + (S.sel >= 0 ? '&runner=' + meta.boxes[S.sel] : '');
+    if (location.hash !== h && history.replaceState) history.replaceState(null, '', h);
+  }
+  function fromLink() {
+    var q = {};
+    location.hash.replace(/^#/, '').split('&').forEach(function (kv) { var p = kv.split('='); if (p[0]) q[p[0]] = decodeURIComponent(p[1] || ''); });
+    if (q.runner !== undefined) { var k = meta.boxes.indexOf(Number(q.runner)); if (k >= 0) S.sel = k; }
+    if (q.t !== undefined && isFinite(Number(q.t))) {
+      var t = Number(q.t), i = nearestRow(t);
+      S.row = i;
+      S.note = Math.abs(meta.times[i] - t) > 5e-7 ? 't = ' + t + ' s is not a recorded tick: showing the nearest, tick ' + meta.ticks[i] +
+        ' (t = ' + meta.times[i].toFixed(4) + ' s)' : '';
+    }
+  }
+
+  function controls() {
+    var slider = $('gi-slider');
+    slider.max = String(N - 1);
+    slider.addEventListener('input', function () { setRow(Number(slider.value)); });
+    $('gi-back').addEventListener('click', function () { setRow(S.row - 1); });
+    $('gi-fwd').addEventListener('click', function () { setRow(S.row + 1); });
+    $('gi-play').addEventListener('click', toggle);
+    $('gi-speed').addEventListener('change', function () { S.speed = Number($('gi-speed').value); });
+    $('gi-scale').addEventListener('input', draw);
+    $('gi-zoom-in').addEventListener('click', function () { zoom(1.25, canvas.width / 2, canvas.height / 2); });
+    $('gi-zoom-out').addEventListener('click', function () { zoom(0.8, canvas.width / 2, canvas.height / 2); });
+    $('gi-fit').addEventListener('click', function () { fit(); draw(); });
+    $('gi-follow').addEventListener('change', function () { S.follow = $('gi-follow').checked; draw(); });
+    document.addEventListener('keydown', function (e) {
+      var tag = (e.target && e.target.tagName) || '';
+      if (tag === 'INPUT' && e.target.type !== 'range' || tag === 'SELECT') return;
+      if (e.key === 'ArrowLeft') { setRow(S.row - 1); e.preventDefault(); }
+      else if (e.key === 'ArrowRight') { setRow(S.row + 1); e.preventDefault(); }
+      else if (e.key === ' ') { toggle(); e.preventDefault(); }
+    });
+    var drag = null;
+    canvas.addEventListener('mousedown', function (e) { drag = { x: e.offsetX, y: e.offsetY, moved: false }; });
+    canvas.addEventListener('mousemove', function (e) {
+      if (!drag) return;
+      var dx = e.offsetX - drag.x, dy = e.offsetY - drag.y;
+      if (Math.abs(dx) + Math.abs(dy) > 2) drag.moved = true;
+      if (drag.moved) { S.view.ox += dx; S.view.oy += dy; drag.x = e.offsetX; drag.y = e.offsetY; draw(); }
+    });
+    canvas.addEventListener('mouseup', function (e) { if (drag && !drag.moved) pick(e.offsetX, e.offsetY); drag = null; });
+    canvas.addEventListener('wheel', function (e) { e.preventDefault(); zoom(e.deltaY < 0 ? 1.15 : 1 / 1.15, e.offsetX, e.offsetY); }, { passive: false });
+    ['gi-plot-speed', 'gi-plot-yaw'].forEach(function (id) {
+      $(id).addEventListener('click', function (e) {
+        var c = $(id), m = 22, f = (e.offsetX - m) / (c.width - 2 * m);
+        setRow(Math.round(Math.max(0, Math.min(1, f)) * (N - 1)));
+      });
+    });
+  }
+  function pick(x, y) {
+    var best = -1, bestD = Math.max(12, runnerRadius() + 4);
+    for (var r = 0; r < R; r++) {
+      var p = px(v('x', r, S.row), v('y', r, S.row)), d = Math.hypot(p[0] - x, p[1] - y);
+      if (d <= bestD) { best = r; bestD = d; }
+    }
+    if (best >= 0) select(best);
+  }
+  var last = null;
+  function toggle() {
+    S.playing = !S.playing;
+    $('gi-play').textContent = S.playing ? 'pause' : 'play';
+    last = null;
+    if (S.playing) requestAnimationFrame(step);
+  }
+  function step(now) {
+    if (!S.playing) return;
+    if (last !== null) {
+      var t = meta.times[S.row] + (now - last) / 1000 * S.speed, i = S.row;
+      while (i < N - 1 && meta.times[i + 1] <= t) i++;
+      if (i !== S.row) setRow(i);
+      if (i >= N - 1) { toggle(); return; }
+    }
+    last = now;
+    requestAnimationFrame(step);
+  }
+
+  function runnerButtons() {
+    $('gi-runners').innerHTML = meta.boxes.map(function (b, r) {
+      return '<button data-runner="' + r + '" style="background:' + meta.rugs[r][0] + ';color:' + meta.rugs[r][1] + '" title="' +
+        (meta.names[r] || ('box ' + b)) + '">' + b + '</button>';
+    }).join('');
+    document.querySelectorAll('#gi-runners button').forEach(function (b) {
+      b.addEventListener('click', function () { select(Number(b.getAttribute('data-runner'))); });
+    });
+  }
+  function marks() {
+    var kinds = {};
+    $('gi-marks').innerHTML = meta.events.map(function (e, k) {
+      kinds[e.kind] = true;
+      var i = nearestTick(e.tick), left = 100 * i / Math.max(1, N - 1);
+      return '<button data-event="' + k + '" class="gi-mark gi-' + e.kind + '" style="left:' + left.toFixed(3) + '%;background:' + KIND_COLOURS[e.kind] +
+        '" title="' + e.kind + ' at ' + e.t.toFixed(2) + ' s: box ' + e.boxes.join(' and ') + '"></button>';
+    }).join('');
+    $('gi-mark-legend').innerHTML = Object.keys(kinds).map(function (k) { return '<span><i style="background:' + KIND_COLOURS[k] + '"></i>' + k + '</span>'; }).join('');
+    document.querySelectorAll('#gi-marks button').forEach(function (b) {
+      b.addEventListener('click', function () {
+        var e = meta.events[Number(b.getAttribute('data-event'))];
+        S.row = nearestTick(e.tick);
+        select(meta.boxes.indexOf(e.boxes[0]));
+      });
+    });
+  }
+  function nearestTick(tick) {
+    var best = 0;
+    for (var i = 1; i < N; i++) if (Math.abs(meta.ticks[i] - tick) < Math.abs(meta.ticks[best] - tick)) best = i;
+    return best;
+  }
+
+  // Actions from the address, run through the same handlers as a user's
+  // input (`#t=5&runner=3&do=click:120:80,key:ArrowRight,mark:0,slider:40`):
+  // a colleague's link can replay steps, and a headless browser test drives
+  // the page with them.
+  function actions(m) {
+    if (!m) return;
+    decodeURIComponent(m[1]).split(',').forEach(function (a) {
+      var p = a.split(':');
+      if (p[0] === 'click') {
+        var rect = canvas.getBoundingClientRect(), x = rect.left + Number(p[1]), y = rect.top + Number(p[2]);
+        ['mousedown', 'mouseup'].forEach(function (type) {
+          canvas.dispatchEvent(new MouseEvent(type, { clientX: x, clientY: y, bubbles: true }));
+        });
+      } else if (p[0] === 'key') {
+        document.dispatchEvent(new KeyboardEvent('keydown', { key: p[1] === 'Space' ? ' ' : p[1], bubbles: true }));
+      } else if (p[0] === 'mark') {
+        var b = document.querySelector('#gi-marks button[data-event="' + Number(p[1]) + '"]');
+        if (b) b.click();
+      } else if (p[0] === 'slider') {
+        var sl = $('gi-slider');
+        sl.value = p[1]; sl.dispatchEvent(new Event('input', { bubbles: true }));
+      }
+    });
+  }
+
+  var todo = /(?:^#|&)do=([^&]*)/.exec(location.hash);
+  decode().then(function (d) {
+    D = d;
+    fit(); runnerButtons(); marks(); controls(); fromLink();
+    if (S.sel >= 0) select(S.sel); else draw();
+    actions(todo);
+    var rect = canvas.getBoundingClientRect();
+    body.setAttribute('data-canvas-rect', [rect.left + window.scrollX, rect.top + window.scrollY].join(' '));
+    window.addEventListener('hashchange', function () { fromLink(); select(S.sel); });
+    body.setAttribute('data-inspector-ready', '1');
+    body.setAttribute('data-inspector-ms', String(Math.round(performance.now())));
+    body.setAttribute('data-errors', String(window.__errors || 0));
+  }).catch(function (e) {
+    body.setAttribute('data-inspector-error', String(e));
+    window.__errors = (window.__errors || 0) + 1;
+    body.setAttribute('data-errors', String(window.__errors));
+  });
+})();

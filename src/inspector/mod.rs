@@ -1,0 +1,41 @@
+//! The Inspector of `report.html`: the race top down on a canvas, a
+//! timeline at tick resolution with the incidents marked, a chosen
+//! runner's state and one arrow per velocity factor and correction, plots
+//! linked to the time, and deep links (`report.html#t=5.00&runner=3`).
+//!
+//! Self-contained: the data ([`data`]) is embedded as base64 of a zlib
+//! stream the page decodes with the browser's own `DecompressionStream`,
+//! and the script and styles (`assets/inspector/`) are inline, so the page
+//! works from `file://` and from any static server with no request.
+
+pub mod data;
+
+use crate::race_folder::RaceFolder;
+use base64::Engine as _;
+
+const SCRIPT: &str = include_str!("../../assets/inspector/inspector.js");
+const STYLE: &str = include_str!("../../assets/inspector/inspector.css");
+const MARKUP: &str = include_str!("../../assets/inspector/inspector.html");
+
+/// The Inspector's section of the report for `folder`: markup, styles,
+/// the packed data and the script.
+pub fn section(folder: &RaceFolder) -> String {
+    let packed = data::pack(folder);
+    let meta = serde_json::to_string(&packed.meta).unwrap_or_else(|_| "{}".into());
+    // `</` cannot end the script element early in JSON text.
+    let meta = meta.replace("</", "<\\/");
+    let note = if packed.meta.every > 1 {
+        format!(
+            "<p class=\"gi-note\">This race has more rows than the page embeds: every {}th recorded row is shown.</p>",
+            packed.meta.every
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        "<h2 id=\"inspector\">Inspector</h2>\n{note}<style>{STYLE}</style>\n{MARKUP}\n\
+         <script type=\"application/json\" id=\"gi-meta\">{meta}</script>\n\
+         <script type=\"application/octet-stream\" id=\"gi-data\">{}</script>\n<script>{SCRIPT}</script>\n",
+        base64::engine::general_purpose::STANDARD.encode(&packed.data)
+    )
+}

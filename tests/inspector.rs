@@ -1,0 +1,268 @@
+//! The Inspector of `report.html` (issue #27) in headless Chromium: at a
+//! deep link (`#t=..&runner=..`) its panel shows the numbers of
+//! `runners.csv` for that tick to 2 decimals, every factor's among them, a
+//! time between ticks snaps to the nearest and says so; a click on a
+//! runner's drawn position selects it, the arrow keys step, an incident
+//! mark jumps to its tick with its runner chosen, the slider scrubs; a
+//! screenshot has each runner's pixels where `runners.csv` puts it; the
+//! page has no script errors and the report stays under 6 MB;
+//! `race --no-inspector` leaves it out.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+mod common;
+use common::{bin, chromium_dom_url, chromium_screenshot, ok, scratch};
+
+/// `runners.csv` of `dir`: its header's columns and its rows by (tick, box).
+struct Runners {
+    columns: HashMap<String, usize>,
+    rows: HashMap<(u64, u64), Vec<String>>,
+    names: Vec<String>,
+}
+
+impl Runners {
+    fn read(dir: &Path) -> Self {
+        let text = std::fs::read_to_string(dir.join("runners.csv")).unwrap();
+        let mut lines = text.lines();
+        let names: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+        let columns = names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+        let rows = lines
+            .map(|l| {
+                let cells: Vec<String> = l.split(',').map(str::to_string).collect();
+                ((cells[0].parse().unwrap(), cells[2].parse().unwrap()), cells)
+            })
+            .collect();
+        Self { columns, rows, names }
+    }
+
+    fn cell(&self, tick: u64, runner: u64, column: &str) -> &str {
+        &self.rows[&(tick, runner)][self.columns[column]]
+    }
+
+    /// The factor columns' names (`stride`, ...), from the header.
+    fn factors(&self) -> Vec<String> {
+        self.names
+            .iter()
+            .filter_map(|n| n.strip_suffix("_x"))
+            .filter(|n| self.columns.contains_key(&format!("{n}_y")))
+            .map(str::to_string)
+            .collect()
+    }
+}
+
+/// Whether `shown` is the 6-decimal `csv` text to 2 decimals (either way at
+/// an exact tie, which JavaScript and Rust round differently).
+/// A negative that rounds to zero is shown as 0.00.
+fn same_to_2(shown: &str, csv: &str) -> bool {
+    let v: f64 = csv.parse().unwrap();
+    let tie = csv.ends_with("5000");
+    let two = |x: f64| {
+        let s = format!("{x:.2}");
+        if s == "-0.00" { "0.00".to_string() } else { s }
+    };
+    shown == two(v) || (tie && (shown == two(v + 1e-9) || shown == two(v - 1e-9)))
+}
+
+/// The page at `fragment`: its DOM and the panel's `data-field` cells.
+fn page(dir: &Path, fragment: &str) -> (String, HashMap<String, String>) {
+    let url = format!("file://{}#{fragment}", dir.join("report.html").display());
+    let dom = chromium_dom_url(&url, &dir.join("profile"));
+    assert!(
+        dom.contains("data-inspector-ready=\"1\""),
+        "{fragment}: not ready: {}",
+        &dom[..dom.len().min(500)]
+    );
+    assert!(
+        dom.contains("data-errors=\"0\"") && !dom.contains("data-inspector-error=\""),
+        "{fragment}: script errors"
+    );
+    let start = dom.find("id=\"gi-panel\"").expect("the panel");
+    let panel = &dom[start..start + dom[start..].find("</div>").unwrap()];
+    let mut cells = HashMap::new();
+    for part in panel.split("<td data-").skip(1) {
+        let (key, rest) = part.split_once("=\"").unwrap();
+        let (name, rest) = rest.split_once("\">").unwrap();
+        let value = rest.split('<').next().unwrap();
+        cells.insert(format!("{key}:{name}"), value.to_string());
+    }
+    (dom, cells)
+}
+
+fn race(dir: &Path, extra: &[&str]) {
+    ok(bin().args(["race", "--out"]).arg(dir).args(extra).output().unwrap());
+}
+
+#[test]
+fn a_deep_link_shows_runners_csv_for_that_tick_and_a_time_between_ticks_snaps() {
+    let dir = scratch("deep");
+    race(&dir, &[]);
+    let size = std::fs::metadata(dir.join("report.html")).unwrap().len();
+    assert!(size < 6_000_000, "report.html is {size} bytes");
+    let csv = Runners::read(&dir);
+    let factors = csv.factors();
+    assert!(factors.len() >= 9, "{factors:?}");
+    for (t, runner) in [("5.00", 3), ("12.34", 1), ("20.00", 8), ("27.50", 5)] {
+        let (_, cells) = page(&dir, &format!("t={t}&runner={runner}"));
+        let tick = (t.parse::<f64>().unwrap() * 100.0).round() as u64;
+        assert_eq!(cells["field:tick"], tick.to_string(), "t={t}");
+        assert_eq!(cells["field:t"], t);
+        assert!(cells["field:box"].starts_with(&runner.to_string()));
+        for (field, column) in [
+            ("x", "x"),
+            ("y", "y"),
+            ("speed", "speed"),
+            ("heading", "heading"),
+            ("yaw_rate", "yaw_rate"),
+            ("lateral_jerk", "lateral_jerk"),
+            ("distance", "distance"),
+            ("rail_offset", "rail_offset"),
+        ] {
+            let (shown, file) = (&cells[&format!("field:{field}")], csv.cell(tick, runner, column));
+            assert!(
+                same_to_2(shown, file),
+                "t={t} runner {runner} {field}: shown {shown}, runners.csv {file}"
+            );
+        }
+        assert_eq!(cells["field:section"], csv.cell(tick, runner, "section"));
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for f in &factors {
+            for axis in ["x", "y"] {
+                let file = csv.cell(tick, runner, &format!("{f}_{axis}"));
+                let shown = &cells[&format!("factor-{axis}:{f}")];
+                assert!(
+                    same_to_2(shown, file),
+                    "t={t} runner {runner} {f}_{axis}: {shown} vs {file}"
+                );
+            }
+            sx += csv.cell(tick, runner, &format!("{f}_x")).parse::<f64>().unwrap();
+            sy += csv.cell(tick, runner, &format!("{f}_y")).parse::<f64>().unwrap();
+        }
+        let sum: (f64, f64) = (
+            cells["field:sum_x"].parse().unwrap(),
+            cells["field:sum_y"].parse().unwrap(),
+        );
+        assert!(
+            (sum.0 - sx).abs() <= 0.0051 && (sum.1 - sy).abs() <= 0.0051,
+            "sum {sum:?} vs {sx}, {sy}"
+        );
+    }
+    // Between recorded ticks: the nearest, and the panel says which.
+    let (dom, cells) = page(&dir, "t=5.003&runner=2");
+    assert_eq!(cells["field:tick"], "500");
+    assert!(
+        dom.contains("t = 5.003 s is not a recorded tick: showing the nearest, tick 500"),
+        "no snap note"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_click_on_a_runner_keys_an_incident_mark_and_the_slider_drive_the_page() {
+    let dir = scratch("drive");
+    race(&dir, &[]);
+    let csv = Runners::read(&dir);
+    let (dom, _) = page(&dir, "t=5.00");
+    let view: Vec<f64> = attr(&dom, "data-view").split(' ').map(|v| v.parse().unwrap()).collect();
+    let at = |runner: u64| {
+        let x: f64 = csv.cell(500, runner, "x").parse().unwrap();
+        let y: f64 = csv.cell(500, runner, "y").parse().unwrap();
+        (view[1] + x * view[0], view[2] - y * view[0])
+    };
+    // The runner furthest from the others, so the click is unambiguous.
+    let lonely = (1..=8)
+        .max_by(|&a, &b| {
+            let gap = |r: u64| {
+                (1..=8)
+                    .filter(|&q| q != r)
+                    .map(|q| ((at(q).0 - at(r).0).powi(2) + (at(q).1 - at(r).1).powi(2)).sqrt())
+                    .fold(f64::MAX, f64::min)
+            };
+            gap(a).total_cmp(&gap(b))
+        })
+        .unwrap();
+    let (x, y) = at(lonely);
+    let (_, cells) = page(&dir, &format!("t=5.00&do=click:{x:.1}:{y:.1}"));
+    assert!(
+        cells["field:box"].starts_with(&lonely.to_string()),
+        "clicked box {lonely}: {:?}",
+        cells["field:box"]
+    );
+    let (_, cells) = page(
+        &dir,
+        "t=5.00&runner=2&do=key:ArrowRight,key:ArrowRight,key:ArrowRight,key:ArrowLeft",
+    );
+    assert_eq!(cells["field:tick"], "502");
+    let (_, cells) = page(&dir, "runner=2&do=slider:1234");
+    assert_eq!(cells["field:tick"], "1234");
+    // The first incident of events.csv: its tick, its first runner chosen.
+    let events = std::fs::read_to_string(dir.join("events.csv")).unwrap();
+    let header: Vec<&str> = events.lines().next().unwrap().split(',').collect();
+    let first: Vec<&str> = events
+        .lines()
+        .nth(1)
+        .expect("the default race has incidents")
+        .split(',')
+        .collect();
+    let get = |name: &str| first[header.iter().position(|h| *h == name).unwrap()];
+    let (_, cells) = page(&dir, "t=1.00&do=mark:0");
+    assert_eq!(cells["field:tick"], get("tick"));
+    assert!(cells["field:box"].starts_with(get("box_a")), "{:?}", cells["field:box"]);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// The value of the first `name="..."` attribute in `dom`.
+fn attr<'a>(dom: &'a str, name: &str) -> &'a str {
+    let start = dom.find(&format!("{name}=\"")).unwrap_or_else(|| panic!("no {name}")) + name.len() + 2;
+    &dom[start..start + dom[start..].find('"').unwrap()]
+}
+
+#[test]
+fn a_screenshot_at_a_deep_link_has_each_runner_where_runners_csv_puts_it() {
+    let dir = scratch("shot");
+    race(&dir, &[]);
+    let csv = Runners::read(&dir);
+    let (dom, _) = page(&dir, "t=12.00");
+    let view: Vec<f64> = attr(&dom, "data-view").split(' ').map(|v| v.parse().unwrap()).collect();
+    let rect: Vec<f64> = attr(&dom, "data-canvas-rect")
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let url = format!("file://{}#t=12.00", dir.join("report.html").display());
+    let png = dir.join("shot.png");
+    chromium_screenshot(&url, &png, (1400, 1000), &dir.join("profile"));
+    let img = image::open(&png).unwrap().to_rgb8();
+    // Red (box 1), blue (box 4), green (box 6): rugs unlike the track's colours.
+    for (runner, rug) in [
+        (1u64, [0xd3, 0x2f, 0x2f]),
+        (4, [0x1e, 0x40, 0xc8]),
+        (6, [0x2e, 0x7d, 0x32]),
+    ] {
+        let x: f64 = csv.cell(1200, runner, "x").parse().unwrap();
+        let y: f64 = csv.cell(1200, runner, "y").parse().unwrap();
+        let (px, py) = (rect[0] + view[1] + x * view[0], rect[1] + view[2] - y * view[0]);
+        let near = |p: &image::Rgb<u8>| p.0.iter().zip(rug).all(|(&a, b)| (i32::from(a) - b).abs() < 24);
+        let found = (-2i32..=2).any(|dx| {
+            (-2i32..=2).any(|dy| {
+                let (qx, qy) = ((px.round() as i32 + dx) as u32, (py.round() as i32 + dy) as u32);
+                qx < img.width() && qy < img.height() && near(img.get_pixel(qx, qy))
+            })
+        });
+        assert!(found, "box {runner}: no rug pixel within 2 px of ({px:.1}, {py:.1})");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn no_inspector_leaves_it_out_and_the_default_page_is_self_contained() {
+    let dir = scratch("none");
+    race(&dir, &["--no-inspector"]);
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(!html.contains("id=\"gi-meta\"") && !html.contains("Inspector"));
+    let with = scratch("with");
+    race(&with, &[]);
+    let html = std::fs::read_to_string(with.join("report.html")).unwrap();
+    assert!(html.contains("id=\"gi-meta\"") && !html.contains("http://") && !html.contains("https://"));
+    std::fs::remove_dir_all(dir).unwrap();
+    std::fs::remove_dir_all(with).unwrap();
+}
