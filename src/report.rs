@@ -74,7 +74,9 @@ pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
          <style>body{{font-family:sans-serif;margin:2em;max-width:1250px}}table{{border-collapse:collapse;margin:1em 0}}\
          td,th{{border:1px solid #999;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%;display:block;margin:1em 0}}\
          .fail{{color:#b00;font-weight:bold}}tr.fell td{{background:#eee;color:#555}}</style></head><body>\n\
-         <script>window.__errors=0;window.addEventListener('error',function(){{window.__errors++;}});</script>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
+         <script>window.__errors=0;window.addEventListener('error',function(){{window.__errors++;}});\
+         window.addEventListener('unhandledrejection',function(){{window.__errors++;}});\
+         (function(){{var e=console.error;console.error=function(){{window.__errors++;return e.apply(console,arguments);}};}})();</script>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
         summary.seed,
         json(&summary.dt),
         json(&summary.race_distance_m),

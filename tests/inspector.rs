@@ -266,3 +266,78 @@ fn no_inspector_leaves_it_out_and_the_default_page_is_self_contained() {
     std::fs::remove_dir_all(dir).unwrap();
     std::fs::remove_dir_all(with).unwrap();
 }
+
+#[test]
+fn a_race_too_long_to_embed_keeps_every_kth_row_and_says_so() {
+    let dir = scratch("thin");
+    race(&dir, &["--no-plots"]);
+    let folder = greyhound_sim::race_folder::RaceFolder::read(&dir).unwrap();
+    let all = greyhound_sim::inspector::data::pack(&folder);
+    assert_eq!((all.meta.every, all.meta.rows), (1, folder.runners[0].rows.len()));
+    let budget = (all.meta.rows * all.meta.columns.len() * all.meta.boxes.len()).div_ceil(3);
+    let thin = greyhound_sim::inspector::data::pack_within(&folder, budget);
+    assert_eq!(thin.meta.every, 3);
+    assert_eq!(thin.meta.rows, all.meta.rows.div_ceil(3));
+    assert_eq!(thin.meta.ticks[1], all.meta.ticks[3]);
+    let html = greyhound_sim::inspector::section_of(&thin);
+    assert!(
+        html.contains("1 recorded row in 3 is shown (one every 3 ticks)"),
+        "no note"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn rows_ticks_apart_say_the_sum_is_one_ticks_and_the_page_works_from_a_web_server() {
+    let dir = scratch("served");
+    race(&dir, &["--set", "outputs.record_every=5"]);
+    let (dom, cells) = page(&dir, "t=5.00&runner=4");
+    assert_eq!(cells["field:tick"], "500");
+    assert!(
+        dom.contains("Rows are 5 ticks apart: the sum is the velocity change of one tick"),
+        "no note"
+    );
+    // The same page from a plain static web server.
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port();
+    let root = dir.clone();
+    std::thread::spawn(move || {
+        use std::io::{Read, Write};
+        for stream in listener.incoming().flatten() {
+            let mut stream = stream;
+            let mut buf = [0u8; 4096];
+            let n = stream.read(&mut buf).unwrap_or(0);
+            let request = String::from_utf8_lossy(&buf[..n]);
+            let path = request
+                .split_whitespace()
+                .nth(1)
+                .unwrap_or("/")
+                .trim_start_matches('/')
+                .to_string();
+            let reply = match std::fs::read(root.join(&path)) {
+                Ok(body) => {
+                    let mut r = format!(
+                        "HTTP/1.1 200 OK\r\nContent-Type: text/html; charset=utf-8\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
+                        body.len()
+                    )
+                    .into_bytes();
+                    r.extend(body);
+                    r
+                }
+                Err(_) => b"HTTP/1.1 404 Not Found\r\nContent-Length: 0\r\nConnection: close\r\n\r\n".to_vec(),
+            };
+            let _ = stream.write_all(&reply);
+        }
+    });
+    let url = format!("http://127.0.0.1:{port}/report.html#t=10.00&runner=6");
+    let served = chromium_dom_url(&url, &dir.join("profile-http"));
+    assert!(
+        served.contains("data-inspector-ready=\"1\"") && served.contains("data-errors=\"0\""),
+        "served page"
+    );
+    assert!(
+        served.contains("<td data-field=\"tick\">1000</td>"),
+        "served page's panel"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -11,8 +11,9 @@
   meta.columns.forEach(function (c, i) { col[c] = i; });
   var FACTOR_COLOURS = ['#e6194b', '#3cb44b', '#ffe119', '#4363d8', '#f58231', '#911eb4', '#46f0f0',
     '#f032e6', '#bcf60c', '#fabebe', '#008080', '#e6beff', '#9a6324', '#fffac8', '#800000', '#aaffc3'];
-  var KIND_COLOURS = { bump: '#d62728', check: '#ff7f0e', crowd: '#9467bd', fall: '#111111' };
-  var S = { row: 0, sel: -1, playing: false, speed: 1, follow: false, view: null, on: meta.factors.map(function () { return true; }), note: '' };
+  var KIND_COLOURS = {};
+  meta.kind_colours.forEach(function (kc) { KIND_COLOURS[kc[0]] = kc[1]; });
+  var S = { row: 0, sel: -1, also: [], playing: false, speed: 1, follow: false, view: null, on: meta.factors.map(function () { return true; }), note: '' };
   var $ = function (id) { return document.getElementById(id); };
   var canvas = $('gi-canvas'), ctx = canvas.getContext('2d');
 
@@ -95,7 +96,8 @@
       var p = px(v('x', r, S.row), v('y', r, S.row));
       ctx.beginPath(); ctx.arc(p[0], p[1], rad, 0, 2 * Math.PI);
       ctx.fillStyle = meta.rugs[r][0]; ctx.fill();
-      ctx.lineWidth = r === S.sel ? 3 : 1; ctx.strokeStyle = r === S.sel ? '#ff9900' : '#000000'; ctx.stroke();
+      var picked = r === S.sel, involved = S.also.indexOf(r) >= 0;
+      ctx.lineWidth = picked || involved ? 3 : 1; ctx.strokeStyle = picked ? '#ff9900' : (involved ? '#00e5ff' : '#000000'); ctx.stroke();
       ctx.fillStyle = meta.rugs[r][1]; ctx.font = 'bold ' + Math.round(rad * 1.3) + 'px sans-serif';
       ctx.textAlign = 'center'; ctx.textBaseline = 'middle'; ctx.fillText(String(meta.boxes[r]), p[0], p[1] + 0.5);
     }
@@ -152,6 +154,7 @@
     field('style', 'style', meta.styles[r] || '');
     field('place', 'place now', String(placeNow(r)) + (meta.places[r] ? ' (finished ' + meta.places[r] + ')' : ''));
     field('status', 'status', status);
+    if (S.also.length) field('with', 'incident with', S.also.map(function (q) { return 'box ' + meta.boxes[q]; }).join(', '));
     var f = ['<tr><th></th><th>factor</th><th>x (m/s)</th><th>y (m/s)</th><th>|a| (m/s^2)</th></tr>'], sx = 0, sy = 0;
     meta.factors.forEach(function (name, k) {
       var d = factor(k, r, i);
@@ -203,8 +206,9 @@
     S.note = why || '';
     draw(); link();
   }
-  function select(r) {
+  function select(r, also) {
     S.sel = r;
+    S.also = also || [];
     document.querySelectorAll('#gi-runners button').forEach(function (b, k) { b.classList.toggle('gi-on', k === r); });
     draw(); link();
   }
@@ -310,7 +314,8 @@
       b.addEventListener('click', function () {
         var e = meta.events[Number(b.getAttribute('data-event'))];
         S.row = nearestTick(e.tick);
-        select(meta.boxes.indexOf(e.boxes[0]));
+        var involved = e.boxes.map(function (b) { return meta.boxes.indexOf(b); });
+        select(involved[0], involved.slice(1));
       });
     });
   }
@@ -321,7 +326,8 @@
   }
 
   // Actions from the address, run through the same handlers as a user's
-  // input (`#t=5&runner=3&do=click:120:80,key:ArrowRight,mark:0,slider:40`):
+  // input (`#t=5&runner=3&do=click:120:80,key:ArrowRight,mark:0,slider:40,
+  // follow,zoom:3`):
   // a colleague's link can replay steps, and a headless browser test drives
   // the page with them.
   function actions(m) {
@@ -338,6 +344,8 @@
       } else if (p[0] === 'mark') {
         var b = document.querySelector('#gi-marks button[data-event="' + Number(p[1]) + '"]');
         if (b) b.click();
+      } else if (p[0] === 'zoom' || p[0] === 'follow') {
+        for (var k = 0; k < (Number(p[1]) || 1); k++) $(p[0] === 'zoom' ? 'gi-zoom-in' : 'gi-follow').click();
       } else if (p[0] === 'slider') {
         var sl = $('gi-slider');
         sl.value = p[1]; sl.dispatchEvent(new Event('input', { bubbles: true }));

@@ -74,6 +74,8 @@ pub struct Meta {
     pub lure: Vec<[f32; 2]>,
     /// The incidents: tick, time, kind, boxes.
     pub events: Vec<Event>,
+    /// Each incident kind's colour, as every plot and frame draws it.
+    pub kind_colours: Vec<(&'static str, String)>,
     /// The runners' mean body radius, m (their drawn size).
     pub radius: f64,
 }
@@ -150,8 +152,14 @@ fn value(row: &crate::race_folder::RunnerRecord, c: usize) -> f64 {
     }
 }
 
-/// Packs `folder`'s race for the Inspector.
+/// Packs `folder`'s race for the Inspector, within [`MAX_VALUES`].
 pub fn pack(folder: &RaceFolder) -> Packed {
+    pack_within(folder, MAX_VALUES)
+}
+
+/// Packs `folder`'s race keeping at most about `max_values` numbers: every
+/// k-th recorded row, k the least that fits.
+pub fn pack_within(folder: &RaceFolder, max_values: usize) -> Packed {
     let rows = folder.runners.iter().map(|r| r.rows.len()).min().unwrap_or(0);
     let columns: Vec<String> = STATE_COLUMNS
         .iter()
@@ -164,21 +172,9 @@ pub fn pack(folder: &RaceFolder) -> Packed {
         )
         .collect();
     let per_row = columns.len() * folder.runners.len();
-    let every = (rows * per_row).div_ceil(MAX_VALUES).max(1);
+    let every = (rows * per_row).div_ceil(max_values.max(1)).max(1);
     let kept: Vec<usize> = (0..rows).step_by(every).collect();
-    let mut numbers: Vec<i32> = Vec::with_capacity(kept.len() * per_row);
-    for c in 0..columns.len() {
-        for runner in &folder.runners {
-            let mut last = 0i32;
-            for &i in &kept {
-                let v = micro(value(&runner.rows[i], c));
-                numbers.push(v.wrapping_sub(last));
-                last = v;
-            }
-        }
-    }
-    let bytes: Vec<u8> = numbers.iter().flat_map(|v| v.to_le_bytes()).collect();
-    let data = compress(&bytes);
+    let data = compress(&numbers(folder, columns.len(), &kept));
     let track = Track::new(&folder.scenario.track);
     let first = &folder.runners[0].rows;
     let meta = Meta {
@@ -223,9 +219,33 @@ pub fn pack(folder: &RaceFolder) -> Packed {
                 boxes: std::iter::once(e.box_a).chain(e.box_b).collect(),
             })
             .collect(),
+        kind_colours: crate::sim::components::EventKind::ALL
+            .iter()
+            .map(|&k| {
+                let [r, g, b] = crate::render::event_colour(k);
+                (k.name(), format!("#{r:02x}{g:02x}{b:02x}"))
+            })
+            .collect(),
         radius: folder.scenario.runners.body_radius.mean,
     };
     Packed { meta, data }
+}
+
+/// The numbers of the `kept` rows, `[column][runner][row]`, each run of
+/// rows as its first value then the changes, as little-endian bytes.
+fn numbers(folder: &RaceFolder, columns: usize, kept: &[usize]) -> Vec<u8> {
+    let mut out: Vec<u8> = Vec::with_capacity(kept.len() * columns * folder.runners.len() * 4);
+    for c in 0..columns {
+        for runner in &folder.runners {
+            let mut last = 0i32;
+            for &i in kept {
+                let v = micro(value(&runner.rows[i], c));
+                out.extend(v.wrapping_sub(last).to_le_bytes());
+                last = v;
+            }
+        }
+    }
+    out
 }
 
 /// `value` of each stored runner's result, in storage order.

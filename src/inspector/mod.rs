@@ -20,14 +20,20 @@ const MARKUP: &str = include_str!("../../assets/inspector/inspector.html");
 /// The Inspector's section of the report for `folder`: markup, styles,
 /// the packed data and the script.
 pub fn section(folder: &RaceFolder) -> String {
-    let packed = data::pack(folder);
+    section_of(&data::pack(folder))
+}
+
+/// The Inspector's section for the packed race `packed`.
+pub fn section_of(packed: &data::Packed) -> String {
     let meta = serde_json::to_string(&packed.meta).unwrap_or_else(|_| "{}".into());
     // `</` cannot end the script element early in JSON text.
     let meta = meta.replace("</", "<\\/");
     let note = if packed.meta.every > 1 {
         format!(
-            "<p class=\"gi-note\">This race has more rows than the page embeds: every {}th recorded row is shown.</p>",
-            packed.meta.every
+            "<p class=\"gi-note\" id=\"gi-thinned\">This race has more rows than the page embeds: 1 recorded row in {} \
+             is shown (one every {} ticks).</p>",
+            packed.meta.every,
+            packed.meta.every * packed.meta.record_every as usize
         )
     } else {
         String::new()
