@@ -88,9 +88,9 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         )
         .into());
     }
-    let out = OutputDir::for_run(&args.out, args.force)?;
     // SIGINT or SIGTERM: the races finished are written, then exit 130 or 143.
     let stop = super::signals::install();
+    let out = OutputDir::for_run(&args.out, args.force)?;
     let started = std::time::Instant::now();
     let run = with_progress(seeds.iter().count() as u64, |progress| {
         run_batch(&scenario, seeds, threads(args.threads), &out, stop, progress)
@@ -166,9 +166,9 @@ pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
         .iter()
         .map(|d| greyhound_sim::output::lock::lock(d, false))
         .collect::<Result<Vec<_>, _>>()?;
-    let out = OutputDir::for_run(&args.out, args.force)?;
     // SIGINT or SIGTERM: stop before the next file, no summary, exit 130 or 143.
     let stop = super::signals::install();
+    let out = OutputDir::for_run(&args.out, args.force)?;
     let dirs: Vec<&std::path::Path> = args.dirs.iter().map(PathBuf::as_path).collect();
     // A failure part-way (a full disk, a stop) leaves nothing new.
     let merged = merge(&dirs, &out, stop).inspect_err(|_| {
@@ -341,9 +341,9 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
     }
     let first = args.seed.unwrap_or(a.simulation.seed);
     check_seed_range(first, args.races)?;
-    let out = OutputDir::for_run(&args.out, args.force)?;
     // SIGINT or SIGTERM: stop before the next chunk, nothing written, exit 130 or 143.
     let stop = super::signals::install();
+    let out = OutputDir::for_run(&args.out, args.force)?;
     let rows = with_progress(args.races, |progress| {
         compare(&a, &b, args.races, first, threads(args.threads), progress, stop)
     })?;

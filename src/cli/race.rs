@@ -95,12 +95,13 @@ pub fn run(args: &RaceArgs) -> Result<(), SimError> {
     if render.as_ref().is_some_and(|o| o.pngs) {
         greyhound_sim::output::inside(&dir, &["frames"])?;
     }
-    let out = OutputDir::for_run(&dir, args.force)?;
-    write_scenario(&out, &scenario)?;
     // SIGINT or SIGTERM: the race stops at the next tick, its files are
     // kept under a summary marked incomplete, and the process exits 130 or
-    // 143 (`cli::signals`).
+    // 143 (`cli::signals`). Caught before the folder is touched, so a stop
+    // while it is prepared leaves no temporary either.
     let stop = super::signals::install();
+    let out = OutputDir::for_run(&dir, args.force)?;
+    write_scenario(&out, &scenario)?;
     let mut race = Race::new(&scenario);
     race.add_recorder(Box::new(StopOnSignal(stop)))?;
     if let Some(options) = render {

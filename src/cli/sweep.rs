@@ -118,6 +118,9 @@ pub fn run(args: &SweepArgs) -> Result<(), SimError> {
     if args.point.is_some() || args.summarise {
         return cluster_step(args, &sweep, &build, &plan_text);
     }
+    // Caught before the folder is prepared: a stop while it is leaves no
+    // temporary.
+    let stop = super::signals::install();
     let out = output(args, &plan_text)?;
     out.write_with(PLAN_FILE, |w| w.write_all(plan_text.as_bytes()))?;
     if let Some(k) = args.prepare_shards {
@@ -126,7 +129,6 @@ pub fn run(args: &SweepArgs) -> Result<(), SimError> {
         outln!("tasks {}", sweep.points.len() as u64 * k);
         return Ok(());
     }
-    let stop = super::signals::install();
     let started = std::time::Instant::now();
     let total = sweep.points.len() as u64 * sweep.seeds.races;
     let threads = super::batch::threads(args.threads);

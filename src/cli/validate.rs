@@ -30,9 +30,10 @@ pub struct ValidateArgs {
 /// Runs the command; `Ok(false)` when a figure fails.
 pub fn run(args: &ValidateArgs) -> Result<bool, SimError> {
     let scenario = load_scenario(args.scenario.as_deref(), &args.set.overrides()?)?;
-    let out = OutputDir::for_run(&args.out, args.force)?;
-    // SIGINT or SIGTERM: stop between races, the hidden race folder removed.
+    // SIGINT or SIGTERM: stop between races, the hidden race folder removed
+    // (caught before the folder is prepared).
     let stop = super::signals::install();
+    let out = OutputDir::for_run(&args.out, args.force)?;
     let figures = simulate_until(&scenario, args.races, out.path(), stop)?;
     let rows = validate(&figures);
     let title = format!(

@@ -6,10 +6,13 @@
 //! The manifest is `.greyhound-sim-manifest.csv` in the folder, rows
 //! `kind,name,size,sha256` (`kind`: `file`, `dir` or `gone`; `name` relative
 //! to the folder). A row is appended as each file is put in place, with one
-//! `write` on a file opened for appending, so a run stopped at any moment
-//! leaves a manifest that lists at most what is there; a later row for a
-//! name replaces the earlier ones. A file written but not yet recorded when
-//! the run was killed is, to the next run, someone else's: kept, and named.
+//! `write` on a file opened for appending. A file's row is appended *before*
+//! the file is renamed into place, so a run stopped at any moment (even by
+//! SIGKILL between the rename and the row) leaves nothing of its own
+//! unrecorded: a later row for a name is the version the program put or
+//! was about to put there, and the file at that name is the program's own
+//! when it matches any version recorded for it since it was last removed
+//! or given up.
 //!
 //! A folder that already held files but no manifest was written by hand or
 //! by a version before manifests (*legacy*): there the program overwrites
@@ -78,6 +81,10 @@ pub struct Manifest {
     folder: PathBuf,
     legacy: bool,
     files: BTreeMap<String, Written>,
+    /// Versions recorded for a name before its latest one since it was
+    /// last removed or given up: a run killed between a row and its rename
+    /// leaves one of these on disk.
+    earlier: BTreeMap<String, Vec<Written>>,
     dirs: BTreeSet<String>,
     /// Files the program wrote that were changed since (the user's now).
     kept: BTreeSet<String>,
@@ -93,6 +100,7 @@ impl Manifest {
             folder: folder.to_path_buf(),
             legacy: false,
             files: BTreeMap::new(),
+            earlier: BTreeMap::new(),
             dirs: BTreeSet::new(),
             kept: BTreeSet::new(),
             log: None,
@@ -129,6 +137,7 @@ impl Manifest {
                             names::excerpt(&why)
                         );
                         manifest.files.clear();
+                        manifest.earlier.clear();
                         manifest.dirs.clear();
                         manifest.kept.clear();
                         manifest.rewrite()?;
@@ -175,18 +184,25 @@ impl Manifest {
                         return Err(format!("file row `{}` without its size and hash", row.name));
                     };
                     self.kept.remove(&row.name);
-                    self.files.insert(row.name, Written { size, sha256 });
+                    let latest = Written { size, sha256 };
+                    if let Some(before) = self.files.insert(row.name.clone(), latest.clone())
+                        && before != latest
+                    {
+                        self.earlier.entry(row.name).or_default().push(before);
+                    }
                 }
                 RowKind::Dir => {
                     self.dirs.insert(row.name);
                 }
                 RowKind::Gone => {
                     self.files.remove(&row.name);
+                    self.earlier.remove(&row.name);
                     self.dirs.remove(&row.name);
                 }
                 RowKind::Legacy => self.legacy = true,
                 RowKind::Kept => {
                     self.files.remove(&row.name);
+                    self.earlier.remove(&row.name);
                     self.kept.insert(row.name);
                 }
             }
@@ -233,8 +249,11 @@ impl Manifest {
         log.write_all(&line).map_err(|e| SimError::io(&path, e))
     }
 
-    /// Records `name` as put in place with `written`.
-    pub fn record_file(&mut self, name: &str, written: Written) -> Result<(), SimError> {
+    /// Records `name` as about to be put in place with `written`: called
+    /// before the rename, so that a kill between the two leaves a file the
+    /// next run knows for its own (either version). [`Manifest::record_placed`]
+    /// follows once the file is in place.
+    pub fn record_intent(&mut self, name: &str, written: Written) -> Result<(), SimError> {
         own_name(name, is_own_file_name(name))?;
         self.append(&Row {
             kind: RowKind::File,
@@ -243,9 +262,19 @@ impl Manifest {
             sha256: Some(written.sha256.clone()),
         })?;
         self.kept.remove(name);
-        self.files.insert(name.to_string(), written);
-        self.this_run.push(name.to_string());
+        if let Some(before) = self.files.insert(name.to_string(), written.clone())
+            && before != written
+        {
+            self.earlier.entry(name.to_string()).or_default().push(before);
+        }
         Ok(())
+    }
+
+    /// Records that `name`, announced by [`Manifest::record_intent`], is in
+    /// place: only its latest version is there now.
+    pub fn record_placed(&mut self, name: &str) {
+        self.earlier.remove(name);
+        self.this_run.push(name.to_string());
     }
 
     /// Removes the files put in place in this run that are still as
@@ -280,6 +309,7 @@ impl Manifest {
 
     fn record_kept(&mut self, name: &str) -> Result<(), SimError> {
         self.files.remove(name);
+        self.earlier.remove(name);
         self.kept.insert(name.to_string());
         self.append(&Row {
             kind: RowKind::Kept,
@@ -291,6 +321,7 @@ impl Manifest {
 
     fn record_gone(&mut self, name: &str) -> Result<(), SimError> {
         self.files.remove(name);
+        self.earlier.remove(name);
         self.dirs.remove(name);
         self.append(&Row {
             kind: RowKind::Gone,
@@ -311,19 +342,21 @@ impl Manifest {
     }
 
     /// Whether the file at `name` is still as the program wrote it: a
-    /// regular file (not a link, with no other hard link) of the recorded
-    /// size and hash, under a name the program writes.
+    /// regular file (not a link, with no other hard link) of a recorded
+    /// size and hash (its latest version, or an earlier one a killed run
+    /// left in place), under a name the program writes.
     pub fn is_own_file(&self, name: &str) -> bool {
-        let Some(written) = self.files.get(name) else {
+        let Some(latest) = self.files.get(name) else {
             return false;
         };
         if !is_own_file_name(name) {
             return false;
         }
+        let versions = || std::iter::once(latest).chain(self.earlier.get(name).into_iter().flatten());
         let path = self.folder.join(name);
         match fs::symlink_metadata(&path) {
-            Ok(m) if m.is_file() && m.nlink() == 1 && m.len() == written.size => {
-                open_plain(&path).is_ok() && Written::of_file(&path).is_ok_and(|now| now == *written)
+            Ok(m) if m.is_file() && m.nlink() == 1 && versions().any(|w| m.len() == w.size) => {
+                open_plain(&path).is_ok() && Written::of_file(&path).is_ok_and(|now| versions().any(|w| now == *w))
             }
             _ => false,
         }
@@ -351,6 +384,7 @@ impl Manifest {
             let mut fresh = Manifest::empty(&self.folder);
             if !changed_by_user && fresh.read(&on_disk).is_ok() && fresh.is_own_file(name) {
                 self.files = fresh.files;
+                self.earlier = fresh.earlier;
                 self.dirs = fresh.dirs;
                 return Ok(());
             }
@@ -466,8 +500,12 @@ impl Manifest {
             size: None,
             sha256: None,
         });
+        let versions = self
+            .earlier
+            .iter()
+            .flat_map(|(name, ws)| ws.iter().map(move |w| (name, w)));
         let rows: Vec<Row> = (legacy.into_iter())
-            .chain(self.files.iter().map(|(name, w)| Row {
+            .chain(versions.chain(self.files.iter()).map(|(name, w)| Row {
                 kind: RowKind::File,
                 name: name.clone(),
                 size: Some(w.size),

@@ -175,21 +175,22 @@ impl OutputDir {
         self.manifest().is_legacy()
     }
 
-    /// Records `name`, moved here from `from`'s `from_name` (its size and
-    /// hash as recorded there).
-    pub fn record_moved(&self, name: &str, from: &OutputDir, from_name: &str) -> Result<(), SimError> {
-        let written = from.manifest().written(from_name);
-        match written {
-            Some(w) => self.manifest().record_file(name, w),
-            None => self.record_existing(name),
-        }
+    /// Moves `from`, a finished file outside the program's naming (a
+    /// staging folder's, ffmpeg's temporary), to `name` in this folder,
+    /// recorded with `written` (its size and hash; read whole when `None`).
+    /// Refused when a file the program did not write stands at `name`.
+    pub fn place(&self, name: &str, from: &Path, written: Option<Written>) -> Result<(), SimError> {
+        self.check_replaceable(name)?;
+        let written = match written {
+            Some(w) => w,
+            None => Written::of_file(from).map_err(|e| SimError::io(from, e))?,
+        };
+        place_recorded(&self.manifest, name, from, &self.path.join(name), written)
     }
 
-    /// Records `name`, put in place by another writer (ffmpeg), read whole.
-    pub fn record_existing(&self, name: &str) -> Result<(), SimError> {
-        let path = self.path.join(name);
-        let written = Written::of_file(&path).map_err(|e| SimError::io(&path, e))?;
-        self.manifest().record_file(name, written)
+    /// What the program recorded writing at `name` (size and hash).
+    pub fn written(&self, name: &str) -> Option<Written> {
+        self.manifest().written(name)
     }
 
     /// Starts writing `name` inside the folder: refused when a file the
@@ -369,6 +370,7 @@ impl AtomicFile {
 
     fn commit_with(mut self, sync: bool) -> Result<(), SimError> {
         let writer = self.writer.take().expect("commit once");
+        let manifest = self.manifest.take();
         let result = writer
             .into_inner()
             .map_err(|e| SimError::io(&self.tmp, e.into_error()))
@@ -378,24 +380,32 @@ impl AtomicFile {
                 }
                 Ok(Written::from_hasher(hashed.size, hashed.hasher))
             })
-            .and_then(|written| {
-                fs::rename(&self.tmp, &self.path).map_err(|e| SimError::io(&self.path, e))?;
-                Ok(written)
+            .and_then(|written| match &manifest {
+                Some((manifest, name)) => place_recorded(manifest, name, &self.tmp, &self.path, written),
+                None => fs::rename(&self.tmp, &self.path).map_err(|e| SimError::io(&self.path, e)),
             });
-        match result {
-            Err(e) => {
-                let _ = fs::remove_file(&self.tmp);
-                Err(e)
-            }
-            Ok(written) => match self.manifest.take() {
-                Some((manifest, name)) => manifest
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .record_file(&name, written),
-                None => Ok(()),
-            },
+        if result.is_err() {
+            let _ = fs::remove_file(&self.tmp);
         }
+        result
     }
+}
+
+/// Renames `from` to `to`, the file `name` of `manifest`'s folder, recorded
+/// as `written` before the rename (a kill between the two leaves a file the
+/// next run knows for its own) and as placed after it.
+fn place_recorded(
+    manifest: &Mutex<Manifest>,
+    name: &str,
+    from: &Path,
+    to: &Path,
+    written: Written,
+) -> Result<(), SimError> {
+    let lock = || manifest.lock().unwrap_or_else(|e| e.into_inner());
+    lock().record_intent(name, written)?;
+    fs::rename(from, to).map_err(|e| SimError::io(to, e))?;
+    lock().record_placed(name);
+    Ok(())
 }
 
 impl Drop for AtomicFile {
@@ -452,6 +462,36 @@ mod tests {
         assert!(!dir.join("a.md").exists() && !dir.join("old.png").exists());
         assert_eq!(fs::read_to_string(dir.join("mine.txt")).unwrap(), "mine");
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_kill_between_a_files_row_and_its_rename_leaves_it_the_programs_own() {
+        let dir = scratch("kill-before-rename");
+        let out = OutputDir::prepare(&dir, false).unwrap();
+        out.write_with("a.csv", |w| writeln!(w, "first")).unwrap();
+        out.write_with("b.csv", |w| writeln!(w, "first")).unwrap();
+        // The second version's row is written, then the run is killed
+        // before its rename: the first version is still on disk.
+        let elsewhere = scratch("kill-before-rename-v2");
+        fs::create_dir_all(&elsewhere).unwrap();
+        fs::write(elsewhere.join("v2"), "second\n").unwrap();
+        let second = Written::of_file(&elsewhere.join("v2")).unwrap();
+        out.manifest().record_intent("a.csv", second.clone()).unwrap();
+        out.manifest().record_intent("b.csv", second).unwrap();
+        drop(out);
+        // The user edits b.csv afterwards: that one is theirs.
+        fs::write(dir.join("b.csv"), "mine\n").unwrap();
+        let again = OutputDir::prepare(&dir, true).unwrap();
+        assert!(
+            again.is_own_file("a.csv"),
+            "the version a killed run left is the program's own"
+        );
+        assert!(!again.is_own_file("b.csv"), "an edited file is never the program's own");
+        again.write_with("a.csv", |w| writeln!(w, "third")).unwrap();
+        assert!(again.check_replaceable("b.csv").is_err());
+        assert_eq!(fs::read_to_string(dir.join("b.csv")).unwrap(), "mine\n");
+        fs::remove_dir_all(&dir).unwrap();
+        fs::remove_dir_all(&elsewhere).unwrap();
     }
 
     #[test]

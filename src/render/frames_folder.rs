@@ -91,18 +91,12 @@ pub(super) fn place_frames(out: &OutputDir, staging: &ScratchDir, count: u64) ->
     for index in 0..count {
         let name = frame_name(index);
         let from = staging.out().path().join(&name);
-        let to = folder.path().join(&name);
-        folder.check_replaceable(&name)?;
-        std::fs::rename(&from, &to).map_err(|e| SimError::io(&to, e))?;
-        folder.record_moved(&name, staging.out(), &name)?;
+        folder.place(&name, &from, staging.out().written(&name))?;
     }
     Ok(())
 }
 
 /// Renames the finished video `tmp` over `race.mp4` and records it.
 pub(super) fn place_video(out: &OutputDir, tmp: &Path) -> Result<(), SimError> {
-    out.check_replaceable(VIDEO_FILE)?;
-    let path = out.path().join(VIDEO_FILE);
-    std::fs::rename(tmp, &path).map_err(|e| SimError::io(&path, e))?;
-    out.record_existing(VIDEO_FILE)
+    out.place(VIDEO_FILE, tmp, None)
 }
