@@ -2,7 +2,8 @@
 //! network): the replay, when the folder has a `race.mp4`, as a `<video>`
 //! of that relative path (the page's one outside file, next to it); the
 //! result table (each runner's style, its congestion counts, its peak
-//! lateral jerks and whether it fell), the summary figures, the validation rows for this race and the
+//! lateral jerks and whether it fell), the summary figures, where this race falls beside the published
+//! figures' bands (never a pass or fail: a band is for many races) and the
 //! congestion events of every kind with their severity.
 
 use crate::error::{InputError, SimError};
@@ -96,7 +97,7 @@ pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">{}<title>{name} - race report</title>\
          <style>body{{font-family:sans-serif;margin:2em;max-width:1250px}}table{{border-collapse:collapse;margin:1em 0}}\
          td,th{{border:1px solid #999;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%;display:block;margin:1em 0}}\
-         .fail{{color:#b00;font-weight:bold}}tr.fell td{{background:#eee;color:#555}}</style></head><body>\n\
+         tr.fell td{{background:#eee;color:#555}}</style></head><body>\n\
          <script>{ERRORS_SCRIPT}</script>\n<h1>{name}</h1>\n<p>Seed {}, dt {} s, {} m, {} ticks; winning time {:.3} s.</p>\n",
         crate::csp::csp_meta(scripts),
         summary.seed,
@@ -118,12 +119,21 @@ pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
         h.push_str(&crate::inspector::section(&folder));
     }
     result_table(&mut h, summary);
-    h.push_str("</table>\n<h2>Published figures, this race</h2>\n<table><tr><th>figure</th><th>published</th><th>source</th><th>this race</th><th>tolerance</th><th>result</th></tr>\n");
+    // One race is one draw of the model: a band is for a figure over many
+    // races (`validate` judges the model there), so this table says only
+    // where the race falls, never pass or fail (issue #39, point 7).
+    h.push_str(
+        "</table>\n<h2>This race beside the published figures</h2>\n<p>The published bands are for a figure \
+         over many races: one race varies from race to race, and falling outside a band says nothing about the \
+         model. <code>greyhound-sim validate --races 200</code> judges the model against them.</p>\n\
+         <table><tr><th>figure</th><th>published</th><th>source</th><th>this race</th><th>band (over many races)</th>\
+         <th>this race is</th></tr>\n",
+    );
     for r in &rows {
         let tol = escape(&tolerance_text(r.tolerance));
         let _ = writeln!(
             h,
-            "<tr><td style=\"text-align:left\">{} {}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{tol}</td><td{}>{}</td></tr>",
+            "<tr><td style=\"text-align:left\">{} {}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{tol}</td><td>{}</td></tr>",
             escape(r.figure),
             if r.unit.is_empty() {
                 String::new()
@@ -133,8 +143,13 @@ pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
             escape(r.published),
             escape(r.source),
             r.mean,
-            if r.pass { "" } else { " class=\"fail\"" },
-            if r.pass { "pass" } else { "fail" }
+            if !r.mean.is_finite() {
+                "not measured"
+            } else if r.pass {
+                "inside the band"
+            } else {
+                "outside the band"
+            }
         );
     }
     h.push_str("</table>\n");

@@ -75,6 +75,15 @@ fn the_report_opens_in_headless_chromium_with_every_image() {
     let plots = greyhound_sim::plots::PLOT_FILES.len();
     assert_eq!(plots, 11, "the plots of PLOTS, lateral_jerk.png among them");
     assert_eq!(html.matches("data:image/png;base64,").count(), plots);
+    // One race beside the published bands: where it falls, never a pass or
+    // fail of the model (issue #39, point 7).
+    assert!(html.contains("This race beside the published figures"));
+    let placed = html.matches("inside the band</td>").count() + html.matches("outside the band</td>").count();
+    assert!(placed >= 5, "every published figure placed against its band: {placed}");
+    assert!(
+        !html.contains(">fail<") && !html.contains(">pass<"),
+        "a band judged on one race"
+    );
     // No race.mp4 in the folder: no video element (tests/report_video.rs
     // has the report with one).
     assert!(!html.contains("<video"), "a video element without race.mp4");
