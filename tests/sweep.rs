@@ -96,6 +96,16 @@ fn a_point_is_the_batch_of_its_values_and_two_points_are_the_comparison() {
         .output()
         .unwrap());
     let (c, s) = (json(&cmp.join("compare.json")), json(&out.join("sweep.json")));
+    // #39 point 4: each point's derived geometry beside point 0's; a lure
+    // change moves none of it.
+    let geometry = s["points"][1]["geometry"].as_array().unwrap();
+    assert_eq!(geometry.len(), 7);
+    assert!(geometry.iter().all(|g| g["changed"] == false), "{geometry:?}");
+    let sweep_md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+    assert!(
+        sweep_md.contains("## Derived geometry") && sweep_md.contains("| 1 | none |"),
+        "{sweep_md}"
+    );
     let rows = c["rows"].as_array().unwrap();
     assert!(rows.len() >= 20, "{}", rows.len());
     // #39: a `--set-b` comparison of one scenario names what B was given.
@@ -111,6 +121,19 @@ fn a_point_is_the_batch_of_its_values_and_two_points_are_the_comparison() {
     );
     let md = std::fs::read_to_string(cmp.join("compare.md")).unwrap();
     assert!(md.contains("with `--set-b lure.target_separation=12.5`"), "{md}");
+    // #39 point 4: what else the sides' fields moved; a lure change moves
+    // no part of the geometry.
+    let geometry = c["geometry"].as_array().unwrap();
+    assert_eq!(geometry.len(), 7, "{geometry:?}");
+    assert!(
+        geometry.iter().all(|g| g["changed"] == false && g["difference"] == 0.0),
+        "{geometry:?}"
+    );
+    assert!(
+        md.contains("## Derived geometry of each side")
+            && md.contains("| lap at the running line (m) | 446.726 | 446.726 | held |"),
+        "{md}"
+    );
     let metric = |p: usize, name: &str| -> serde_json::Value {
         s["points"][p]["metrics"]
             .as_array()

@@ -5,6 +5,7 @@ use super::load_scenario;
 use greyhound_sim::batch::{CompareRow, Seeds, check_seed_range, compare, merge, parse_shard, run_batch};
 use greyhound_sim::error::{InputError, SimError};
 use greyhound_sim::output::OutputDir;
+use greyhound_sim::track::GeometryChange;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -257,6 +258,7 @@ fn write_compare(
     names: (&str, &str),
     first: u64,
     rows: &[CompareRow],
+    geometry: &[GeometryChange],
 ) -> Result<(), SimError> {
     let (a_name, b_name) = names;
     // Each side as run: its scenario and every override it got, so two
@@ -275,14 +277,15 @@ fn write_compare(
         side(b_name, &args.set_b, "--set-b"),
     );
     let md = format!(
-        "# {label_a} (A) vs {label_b} (B)\n\n- A: `{}`{}\n- B: `{}`{}\n\n{} races each on seeds {first}..{} (common random numbers).\n\n{}",
+        "# {label_a} (A) vs {label_b} (B)\n\n- A: `{}`{}\n- B: `{}`{}\n\n{} races each on seeds {first}..{} (common random numbers).\n\n{}\n{}",
         args.a.display(),
         settings(&args.set, &args.set_a, "--set-a"),
         args.b.display(),
         settings(&args.set, &args.set_b, "--set-b"),
         args.races,
         first + args.races - 1,
-        table(rows)
+        table(rows),
+        geometry_table(geometry)
     );
     out!("{md}");
     out.write_with("compare.md", |w| w.write_all(md.as_bytes()))?;
@@ -299,23 +302,49 @@ fn write_compare(
             "set_b": args.set_b,
             "races": args.races,
             "first_seed": first,
-            "rows": rows
+            "rows": rows,
+            "geometry": geometry
         });
         serde_json::to_writer_pretty(&mut *w, &doc)?;
         writeln!(w)
     })?;
     // The figure's title fits its width: a long list of overrides is cut
     // there (compare.md and compare.json hold it whole).
-    let short = |l: &str| {
-        if l.chars().count() > 70 {
-            format!("{}…", l.chars().take(69).collect::<String>())
-        } else {
-            l.to_string()
-        }
-    };
+    let short = |l: &str| short_line(l, 70);
     let title = format!("A: {} vs B: {}", short(&label_a), short(&label_b));
-    greyhound_sim::plots::write_compare_plot(out.path(), &title, rows)?;
+    let moved = format!(
+        "derived geometry B - A: {}",
+        greyhound_sim::track::changes_line(geometry)
+    );
+    greyhound_sim::plots::write_compare_plot(out.path(), (&title, &short_line(&moved, 150)), rows)?;
     Ok(())
+}
+
+/// `line` cut to `max` characters (with `…`).
+fn short_line(line: &str, max: usize) -> String {
+    if line.chars().count() > max {
+        format!("{}…", line.chars().take(max - 1).collect::<String>())
+    } else {
+        line.to_string()
+    }
+}
+
+/// `compare.md`'s table of what the two sides' fields set together: every
+/// derived quantity, A, B and B − A, or "held" where it did not move.
+pub(crate) fn geometry_table(geometry: &[GeometryChange]) -> String {
+    let mut t = String::from(
+        "## Derived geometry of each side\n\nWhat the fields set together (a design change named in one field \
+         may move these with it):\n\n| quantity | A | B | B - A |\n|---|---|---|---|\n",
+    );
+    for g in geometry {
+        let moved = if g.changed {
+            format!("{:+.3}", g.difference)
+        } else {
+            "held".into()
+        };
+        t.push_str(&format!("| {} | {:.3} | {:.3} | {moved} |\n", g.quantity, g.a, g.b));
+    }
+    t
 }
 
 /// Runs `compare`.
@@ -347,7 +376,8 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
     let rows = with_progress(args.races, |progress| {
         compare(&a, &b, args.races, first, threads(args.threads), progress, stop)
     })?;
-    write_compare(&out, args, (&a.name, &b.name), first, &rows)?;
+    let geometry = greyhound_sim::track::geometry_changes(&a, &b);
+    write_compare(&out, args, (&a.name, &b.name), first, &rows, &geometry)?;
     outln!("files -> {}", out.path().display());
     Ok(())
 }

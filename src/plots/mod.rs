@@ -13,7 +13,7 @@ mod sweep;
 
 pub use charts::{PLOT_FILES, PLOT_SIZE, write_plots};
 pub use compare::write_compare_plot;
-pub use sweep::{Curve, Panel, sweep_plot_size, write_sweep_plot};
+pub use sweep::{Curve, CurvePoint, Panel, sweep_plot_size, write_sweep_plot};
 
 use crate::error::SimError;
 use crate::output::OutputDir;

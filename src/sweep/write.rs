@@ -8,7 +8,8 @@ use super::{Sweep, SweepRow};
 use crate::batch::MetricKind;
 use crate::error::SimError;
 use crate::output::OutputDir;
-use crate::plots::{Curve, Panel, write_sweep_plot};
+use crate::plots::{Curve, CurvePoint, Panel, write_sweep_plot};
+use crate::track::{changes_line, derived_geometry, geometry_changes};
 use base64::Engine as _;
 use std::fmt::Write as _;
 
@@ -24,8 +25,16 @@ pub fn write_all(sweep: &Sweep, table: &[SweepRow], out: &OutputDir) -> Result<(
         writeln!(w)
     })?;
     out.write_with("sweep.md", |w| w.write_all(markdown(sweep, table).as_bytes()))?;
-    let title = format!("{}: {} races per point", sweep.scenarios[0].name, sweep.seeds.races);
-    write_sweep_plot(out, &title, &sweep.x_desc(), &panels(sweep, table))?;
+    let title = format!(
+        "{}: {} races per point, each point minus point 0 on common seeds",
+        sweep.scenarios[0].name, sweep.seeds.races
+    );
+    write_sweep_plot(
+        out,
+        (&title, &settings_line(sweep)),
+        &sweep.x_desc(),
+        &panels(sweep, table),
+    )?;
     let path = out.path().join("sweep.png");
     let png = std::fs::read(&path).map_err(|e| SimError::io(&path, e))?;
     out.write_with("sweep.html", |w| w.write_all(html(sweep, table, &png).as_bytes()))
@@ -125,7 +134,10 @@ fn json(sweep: &Sweep, table: &[SweepRow]) -> serde_json::Value {
             let values: serde_json::Map<String, serde_json::Value> =
                 p.values.iter().map(|(k, v)| (k.clone(), v.clone().into())).collect();
             let rows: Vec<&SweepRow> = table.iter().filter(|r| r.point == p.index).collect();
-            serde_json::json!({ "index": p.index, "folder": f, "values": values, "metrics": rows })
+            let geometry = geometry_changes(&sweep.scenarios[0], &sweep.scenarios[p.index]);
+            serde_json::json!({
+                "index": p.index, "folder": f, "values": values, "geometry": geometry, "metrics": rows
+            })
         })
         .collect();
     serde_json::json!({
@@ -177,6 +189,7 @@ fn markdown(sweep: &Sweep, table: &[SweepRow]) -> String {
             format!("; every point with --set {}", sweep.set.join(" "))
         }
     );
+    s.push_str(&geometry_md(sweep));
     for (metric, _) in metrics(table) {
         let _ = write!(
             s,
@@ -199,14 +212,96 @@ fn markdown(sweep: &Sweep, table: &[SweepRow]) -> String {
     s
 }
 
-/// The response curves: one panel per metric but the first bend's
-/// breakdown by kind (its sum, `first_bend_incidents`, has a panel), x the
-/// first axis's varied field, one curve per combination of the other axes.
+/// `sweep.md`'s section of what each point's fields set together beside
+/// point 0's (issue #39, point 4): every derived quantity of point 0, then
+/// each point's moves.
+fn geometry_md(sweep: &Sweep) -> String {
+    let mut s = String::from(
+        "\n## Derived geometry\n\nWhat the fields set together (a design change named in one field may move these \
+         with it). Point 0:\n\n",
+    );
+    for d in derived_geometry(&sweep.scenarios[0]) {
+        let _ = writeln!(s, "- {}: {:.3}", d.quantity, d.value);
+    }
+    s.push_str("\n| point | moved from point 0 |\n|---|---|\n");
+    for p in &sweep.points[1..] {
+        let changes = geometry_changes(&sweep.scenarios[0], &sweep.scenarios[p.index]);
+        let _ = writeln!(s, "| {} | {} |", p.index, changes_line(&changes));
+    }
+    s
+}
+
+/// The derived quantities that move anywhere in the sweep (short names),
+/// or `"none"`.
+fn moved_anywhere(sweep: &Sweep) -> String {
+    let mut moved: Vec<&str> = Vec::new();
+    for sc in &sweep.scenarios[1..] {
+        for c in geometry_changes(&sweep.scenarios[0], sc) {
+            if c.changed && !moved.contains(&c.short.0) {
+                moved.push(c.short.0);
+            }
+        }
+    }
+    if moved.is_empty() {
+        "none".into()
+    } else {
+        moved.join(", ")
+    }
+}
+
+/// Every setting the sweep gave its points, in one line: `--set` for all,
+/// then each axis's `--vary` and `--with` fields with their values.
+fn settings_line(sweep: &Sweep) -> String {
+    let mut parts: Vec<String> = sweep.set.iter().map(|x| format!("--set {x}")).collect();
+    for axis in &sweep.axes {
+        for f in &axis.fields {
+            parts.push(format!("{} {}={}", f.flag, f.path, f.texts.join(",")));
+        }
+    }
+    parts.push(format!("| derived geometry moved: {}", moved_anywhere(sweep)));
+    let line = parts.join("  ");
+    if line.chars().count() > 190 {
+        format!("{}…", line.chars().take(189).collect::<String>())
+    } else {
+        line
+    }
+}
+
+/// Where a metric's panel comes in `sweep.png`: the ones users study first
+/// (first-bend incidents, falls, checks and crowds, the share interfered
+/// with, jerk, box fairness), then the first bend's breakdown, then the
+/// rest in table order, the win shares last.
+fn panel_rank(metric: &str) -> usize {
+    const FIRST: [&str; 7] = [
+        "first_bend_incidents",
+        "falls per race",
+        "checks_and_crowds",
+        "share of runners interfered with",
+        "mean peak jerk",
+        "mean peak entry jerk",
+        "box fairness",
+    ];
+    if let Some(i) = FIRST.iter().position(|f| metric.starts_with(f)) {
+        i
+    } else if metric.starts_with("first-bend ") {
+        10
+    } else if metric.starts_with("win share") {
+        30
+    } else {
+        20
+    }
+}
+
+/// One panel per metric in [`panel_rank`] order, x the first axis's varied
+/// field, one curve per combination of the other axes (labelled with every
+/// field each of them moves); each point's paired difference from point 0
+/// and its own mean.
 fn panels(sweep: &Sweep, table: &[SweepRow]) -> Vec<Panel> {
     let x_field = &sweep.axes[0].fields[0];
-    metrics(table)
+    let mut metrics = metrics(table);
+    metrics.sort_by_key(|(m, _)| panel_rank(m));
+    metrics
         .into_iter()
-        .filter(|(m, _)| !m.starts_with("first-bend "))
         .map(|(metric, kind)| {
             let mut curves: Vec<Curve> = Vec::new();
             for r in table.iter().filter(|r| r.metric == metric) {
@@ -214,13 +309,17 @@ fn panels(sweep: &Sweep, table: &[SweepRow]) -> Vec<Panel> {
                 let label: Vec<String> = sweep.axes[1..]
                     .iter()
                     .zip(&p.steps[1..])
-                    .map(|(a, &s)| format!("{}={}", a.fields[0].path, a.fields[0].text(s)))
+                    .flat_map(|(a, &s)| a.fields.iter().map(move |f| format!("{}={}", f.path, f.text(s))))
                     .collect();
                 let label = label.join(", ");
-                let xy = (x_field.values[p.steps[0]], r.mean.value, r.mean.lo, r.mean.hi);
+                let point = CurvePoint {
+                    x: x_field.values[p.steps[0]],
+                    difference: (r.difference.value, r.difference.lo, r.difference.hi),
+                    mean: r.mean.value,
+                };
                 match curves.iter_mut().find(|c| c.0 == label) {
-                    Some(c) => c.1.push(xy),
-                    None => curves.push((label, vec![xy])),
+                    Some(c) => c.1.push(point),
+                    None => curves.push((label, vec![point])),
                 }
             }
             (metric.to_string(), kind.unit(), curves)
@@ -253,7 +352,7 @@ fn html(sweep: &Sweep, table: &[SweepRow], png: &[u8]) -> String {
          <style>body{{font-family:sans-serif;margin:2em;max-width:1700px}}table{{border-collapse:collapse;margin:1em 0}}\
          td,th{{border:1px solid #999;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%;display:block;margin:1em 0}}</style>\
          </head><body>\n<h1>Sweep: {name}</h1>\n<p>{} points, {} races each on seeds {}..{} (common random numbers).</p>\n<p>{}</p>\n\
-         <h2>Response curves</h2>\n<img id=\"curves\" alt=\"sweep.png: one response curve per metric\" src=\"data:image/png;base64,{}\">\n<h2>Table</h2>\n",
+         <h2>Response curves</h2>\n<img id=\"curves\" alt=\"sweep.png: each metric, each point minus point 0\" src=\"data:image/png;base64,{}\">\n<h2>Table</h2>\n",
         crate::csp::csp_meta(&[PAGE_SCRIPT]),
         sweep.points.len(),
         sweep.seeds.races,
@@ -285,6 +384,55 @@ fn html(sweep: &Sweep, table: &[SweepRow], png: &[u8]) -> String {
             with_interval(&r.difference, 4, true)
         );
     }
+    h.push_str(
+        "</table>\n<h2>Derived geometry</h2>\n<p>What the fields set together (a design change named in one \
+         field may move these with it).</p>\n<table><tr><th>point</th><th>moved from point 0</th></tr>\n",
+    );
+    for p in &sweep.points {
+        let changes = geometry_changes(&sweep.scenarios[0], &sweep.scenarios[p.index]);
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td style=\"text-align:left\">{}</td></tr>",
+            p.index,
+            escape(&changes_line(&changes))
+        );
+    }
     let _ = writeln!(h, "</table>\n<script>{PAGE_SCRIPT}</script>\n</body></html>");
     h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_metrics_users_study_come_first_and_win_shares_last() {
+        let names = [
+            "win share box 1",
+            "winning time (s)",
+            "first-bend falls per race",
+            "share of runners interfered with",
+            "falls per race",
+            "first_bend_incidents",
+            "box fairness (worst box's win share / best's)",
+            "checks_and_crowds",
+            "mean peak jerk (m/s^3)",
+        ];
+        let mut sorted = names.to_vec();
+        sorted.sort_by_key(|m| panel_rank(m));
+        assert_eq!(
+            sorted,
+            [
+                "first_bend_incidents",
+                "falls per race",
+                "checks_and_crowds",
+                "share of runners interfered with",
+                "mean peak jerk (m/s^3)",
+                "box fairness (worst box's win share / best's)",
+                "first-bend falls per race",
+                "winning time (s)",
+                "win share box 1",
+            ]
+        );
+    }
 }

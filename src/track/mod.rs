@@ -11,6 +11,7 @@
 
 mod bends;
 mod camber;
+mod derived;
 mod egg;
 mod fit;
 mod grid;
@@ -23,6 +24,7 @@ mod start;
 mod surface;
 
 pub use camber::CamberProfile;
+pub use derived::{Derived, GeometryChange, changes_line, derived_geometry, geometry_changes};
 pub use egg::{egg_lap_length, egg_turnings};
 pub use fit::{SurveyFit, fit_rail};
 pub use grid::UniformGrid;
