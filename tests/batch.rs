@@ -236,6 +236,41 @@ fn merge_refuses_repeated_seeds_and_other_scenarios_and_marks_a_partial_merge() 
     std::fs::remove_dir_all(dir).unwrap();
 }
 
+/// Issue #39 point 9: `compare` with no file is the embedded default
+/// against itself with the `--set-b` change, and a run whose stderr is not
+/// a terminal logs a progress line at each tenth, the last at 100 %.
+#[test]
+fn compare_without_files_compares_the_default_with_its_change_and_logs_progress() {
+    let dir = scratch("compare-default");
+    let o = bin()
+        .args([
+            "compare",
+            "--set",
+            "race.distance=100",
+            "--set-b",
+            "lure.target_separation=12",
+            "--races",
+            "3",
+            "--out",
+        ])
+        .arg(dir.join("c"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let json: serde_json::Value = serde_json::from_str(&read(&dir.join("c/compare.json"))).unwrap();
+    assert_eq!(json["a_file"], "(embedded default: The Meadows 525 m)");
+    assert_eq!(json["b_file"], json["a_file"]);
+    assert_eq!(json["set_b"], serde_json::json!(["lure.target_separation=12"]));
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("progress: races")).collect();
+    assert!(!lines.is_empty() && lines.len() <= 10, "{err}");
+    assert!(
+        lines.last().unwrap().starts_with("progress: races 3/3 (100 %)"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
 #[test]
 fn compare_with_itself_is_zero_and_the_design_pairs_run() {
     let dir = scratch("compare");

@@ -215,3 +215,36 @@ fn a_seed_past_2_63_is_refused_by_set_and_never_drops_the_overrides() {
     assert!(!dir.join("both").exists(), "written on a refusal");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Issue #39 point 9: a misspelt field, on the command line or in a file,
+/// gets the field it meant.
+#[test]
+fn a_misspelt_field_gets_the_field_it_meant() {
+    let dir = scratch("set-typo");
+    let typo = scenario(&dir, "typo.toml", "easement_length = ", "easment_length = ");
+    for (args, file) in [
+        (vec!["race", "--set", "track.easment_length=30"], None),
+        (
+            vec!["sweep", "--vary", "boxes.rail_clearence=0.5,0.75", "--races", "2"],
+            None,
+        ),
+        (vec!["race", "--scenario"], Some(&typo)),
+    ] {
+        let mut cmd = bin();
+        cmd.args(&args);
+        if let Some(f) = file {
+            cmd.arg(f);
+        }
+        let o = cmd.arg("--out").arg(dir.join("out")).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let meant = if args.iter().any(|a| a.contains("clearence")) {
+            "did you mean `boxes.rail_clearance`?"
+        } else {
+            "did you mean `track.easement_length`?"
+        };
+        assert!(err.contains(meant), "{args:?}: {err}");
+        assert!(!dir.join("out").exists(), "nothing written");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

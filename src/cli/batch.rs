@@ -18,8 +18,9 @@ pub struct BatchArgs {
     /// Scenario fields overridden before validation.
     #[command(flatten)]
     set: super::SetArgs,
-    /// Number of races, 1..=100000000 (seeds S, S+1, ...).
-    #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(1, 100_000_000))]
+    /// Number of races, 1..=100000000 (seeds S, S+1, ...); 200 by default,
+    /// as for `compare`, `sweep` and `validate`.
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = super::whole_in::<u64>(1, 100_000_000))]
     races: u64,
     /// First seed (default: the scenario's).
     #[arg(long, value_name = "S", value_parser = super::whole_in::<u64>(0, u64::MAX))]
@@ -46,8 +47,10 @@ pub(crate) fn threads(t: Option<u64>) -> usize {
 }
 
 /// Runs `work` with a progress callback (races done) that drives a bar
-/// with races/s and ETA over `total` races, on a terminal only (piped or
-/// redirected output stays clean); the bar is cleared when `work` returns.
+/// with races/s and ETA over `total` races on a terminal (cleared when
+/// `work` returns); with stderr redirected (a log, a scheduler's output
+/// file) a plain line instead at each tenth of the work, so a long run
+/// says how far it is without filling its log (stdout stays clean).
 pub(crate) fn with_progress<T>(total: u64, work: impl FnOnce(&dyn Fn(u64)) -> T) -> T {
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(total);
@@ -57,15 +60,37 @@ pub(crate) fn with_progress<T>(total: u64, work: impl FnOnce(&dyn Fn(u64)) -> T)
         );
         b
     });
+    let started = std::time::Instant::now();
+    // The last tenth logged (without a terminal).
+    let logged = std::sync::atomic::AtomicU64::new(0);
     let result = work(&|done| {
         if let Some(b) = &bar {
             b.set_position(done);
+            return;
+        }
+        let tenth = (done * 10).checked_div(total).unwrap_or(10).min(10);
+        if tenth > logged.fetch_max(tenth, std::sync::atomic::Ordering::Relaxed) {
+            eprintln!("{}", progress_line(done, total, started.elapsed().as_secs_f64()));
         }
     });
     if let Some(b) = bar {
         b.finish_and_clear();
     }
     result
+}
+
+/// A progress line for a log: `progress: races 300/1000 (30 %), 41.2 races/s, eta 17 s`.
+fn progress_line(done: u64, total: u64, elapsed_s: f64) -> String {
+    let rate = if elapsed_s > 0.0 { done as f64 / elapsed_s } else { 0.0 };
+    let eta = if rate > 0.0 {
+        format!("{:.0} s", (total - done.min(total)) as f64 / rate)
+    } else {
+        "-".into()
+    };
+    format!(
+        "progress: races {done}/{total} ({} %), {rate:.1} races/s, eta {eta}",
+        (done * 100).checked_div(total).unwrap_or(100)
+    )
 }
 
 /// Runs `batch`.
@@ -190,12 +215,13 @@ pub fn run_merge(args: &MergeArgs) -> Result<(), SimError> {
 /// Arguments of `greyhound-sim compare`.
 #[derive(clap::Args)]
 pub struct CompareArgs {
-    /// Scenario A.
+    /// Scenario A (default: the embedded 525 m race at The Meadows).
     #[arg(value_name = "A.toml")]
-    a: PathBuf,
-    /// Scenario B.
+    a: Option<PathBuf>,
+    /// Scenario B (default: A again, so `compare --set-b FIELD=VALUE` is
+    /// one scenario against itself with one change).
     #[arg(value_name = "B.toml")]
-    b: PathBuf,
+    b: Option<PathBuf>,
     /// Races per scenario (the same seeds for both), 1..=10000000.
     #[arg(long, value_name = "N", default_value_t = 200, value_parser = super::whole_in::<u64>(1, 10_000_000))]
     races: u64,
@@ -278,9 +304,9 @@ fn write_compare(
     );
     let md = format!(
         "# {label_a} (A) vs {label_b} (B)\n\n- A: `{}`{}\n- B: `{}`{}\n\n{} races each on seeds {first}..{} (common random numbers).\n\n{}\n{}",
-        args.a.display(),
+        file_name(args.a.as_deref()),
         settings(&args.set, &args.set_a, "--set-a"),
-        args.b.display(),
+        file_name(b_file(args)),
         settings(&args.set, &args.set_b, "--set-b"),
         args.races,
         first + args.races - 1,
@@ -295,8 +321,8 @@ fn write_compare(
             "b": b_name,
             "a_label": label_a,
             "b_label": label_b,
-            "a_file": args.a.display().to_string(),
-            "b_file": args.b.display().to_string(),
+            "a_file": file_name(args.a.as_deref()),
+            "b_file": file_name(b_file(args)),
             "set": args.set,
             "set_a": args.set_a,
             "set_b": args.set_b,
@@ -318,6 +344,20 @@ fn write_compare(
     );
     greyhound_sim::plots::write_compare_plot(out.path(), (&title, &short_line(&moved, 150)), rows)?;
     Ok(())
+}
+
+/// The scenario file B is read from: B's, else A's (`None`: the embedded
+/// default).
+fn b_file(args: &CompareArgs) -> Option<&std::path::Path> {
+    args.b.as_deref().or(args.a.as_deref())
+}
+
+/// A scenario file's name as the outputs give it; the embedded default's.
+fn file_name(path: Option<&std::path::Path>) -> String {
+    path.map_or_else(
+        || "(embedded default: The Meadows 525 m)".to_string(),
+        |p| p.display().to_string(),
+    )
 }
 
 /// `line` cut to `max` characters (with `…`).
@@ -352,17 +392,17 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
     let both = super::overrides("--set", &args.set)?;
     let a_only = [both.clone(), super::overrides("--set-a", &args.set_a)?].concat();
     let b_only = [both, super::overrides("--set-b", &args.set_b)?].concat();
-    let a = load_scenario(Some(&args.a), &a_only)?;
-    let b = load_scenario(Some(&args.b), &b_only)?;
+    let a = load_scenario(args.a.as_deref(), &a_only)?;
+    let b = load_scenario(b_file(args), &b_only)?;
     if a.runners.count != b.runners.count {
         return Err(InputError::field(
-            args.b.display().to_string(),
+            file_name(b_file(args)),
             "runners.count",
             format!(
                 "{} runners against {} in {}",
                 b.runners.count,
                 a.runners.count,
-                args.a.display()
+                file_name(args.a.as_deref())
             ),
             "the same number of runners in both scenarios",
         )

@@ -27,8 +27,9 @@ pub struct SweepArgs {
     /// values): --vary track.easement_length=0,10,20 --with track.straight_length=60,50,40.
     #[arg(long = "with", value_name = "FIELD=VALUES")]
     with: Vec<String>,
-    /// Races per point, the same seeds at every point, 1..=10000000.
-    #[arg(long, value_name = "N", value_parser = super::whole_in::<u64>(1, 10_000_000))]
+    /// Races per point, the same seeds at every point, 1..=10000000; 200 by
+    /// default, as for `batch`, `compare` and `validate`.
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = super::whole_in::<u64>(1, 10_000_000))]
     races: u64,
     /// First seed (default: the scenario's).
     #[arg(long, value_name = "S", value_parser = super::whole_in::<u64>(0, u64::MAX))]

@@ -16,8 +16,9 @@ pub struct ValidateArgs {
     /// Scenario fields overridden before validation.
     #[command(flatten)]
     set: super::SetArgs,
-    /// Number of races (seeds from the scenario's seed up), 1..=100000.
-    #[arg(long, value_name = "N", default_value_t = 20, value_parser = super::whole_in::<u64>(1, 100_000))]
+    /// Number of races (seeds from the scenario's seed up), 1..=100000; 200
+    /// by default, as for `batch`, `compare` and `sweep`.
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = super::whole_in::<u64>(1, 100_000))]
     races: u64,
     /// Output folder for validation.md and validation.json.
     #[arg(long, value_name = "DIR", default_value = "validation-out")]

@@ -78,6 +78,27 @@ pub fn lookup(path: &str) -> Option<FieldInfo> {
     fields().into_iter().find(|f| f.path == generic)
 }
 
+/// The registry's field closest to the misspelt `path` (`track.easment_length`
+/// gives `track.easement_length`), when one is close: at most 3 edits and
+/// under a third of the path's length, as a typo is.
+pub fn suggest(path: &str) -> Option<String> {
+    let generic = generic_path(path);
+    fields()
+        .into_iter()
+        .map(|f| (strsim::levenshtein(&generic, &f.path), f.path))
+        .filter(|(d, _)| *d > 0 && *d <= 3 && 3 * d < generic.len())
+        .min_by(|a, b| a.cmp(b))
+        .map(|(_, p)| p)
+}
+
+/// `message` with "; did you mean `X`?" where [`suggest`] finds a field.
+pub fn with_suggestion(message: String, path: &str) -> String {
+    match suggest(path) {
+        Some(p) => format!("{message}; did you mean `{p}`?"),
+        None => message,
+    }
+}
+
 /// The plausible range of the field at `path`: a `[model]` constant, or
 /// the population mean or sd of a runner trait (`runners.<trait>.mean`).
 fn plausible(path: &str) -> Option<super::Uncertainty> {
@@ -242,5 +263,26 @@ mod tests {
         assert_eq!(lookup("track.easement_length").unwrap().unit(), "m");
         assert!(lookup("track.no_such_field").is_none());
         assert!(markdown().contains("| `boxes.rail_clearance` | number | m |"));
+    }
+}
+
+#[cfg(test)]
+mod suggest_tests {
+    use super::*;
+
+    #[test]
+    fn a_typo_gets_the_field_it_meant_and_nonsense_gets_none() {
+        assert_eq!(
+            suggest("track.easment_length").as_deref(),
+            Some("track.easement_length")
+        );
+        assert_eq!(suggest("boxes.rail_clearence").as_deref(), Some("boxes.rail_clearance"));
+        assert_eq!(suggest("lure.rules[2].sped").as_deref(), Some("lure.rules[].speed"));
+        assert_eq!(suggest("track.no_such_field"), None);
+        assert_eq!(suggest("track.easement_length"), None, "a field is no typo");
+        assert!(
+            with_suggestion("`x` is not a scenario field".into(), "model.gripp")
+                .ends_with("did you mean `model.grip`?")
+        );
     }
 }

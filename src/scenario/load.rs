@@ -140,6 +140,11 @@ fn parse_error(text: &str, file: &str, e: &toml::de::Error) -> InputError {
         err.field = Some(table);
         return err;
     }
+    let message = if message.starts_with("unknown field") {
+        super::fields::with_suggestion(message, &field)
+    } else {
+        message
+    };
     let mut err = InputError::file(file, message).at(line, col);
     if !field.is_empty() {
         err.allowed = allowed_range_of(&field);

@@ -34,7 +34,7 @@ mod validate;
 mod validate_track;
 
 pub use field_tables::{Allowed, DT_RANGE, FieldInfo, FieldType};
-pub use fields::{fields, generic_path, lookup, markdown as fields_markdown};
+pub use fields::{fields, generic_path, lookup, markdown as fields_markdown, suggest, with_suggestion};
 pub use load::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, crowded_start, load_file, parse_str};
 pub use model::ModelSpec;
 pub use overrides::{Override, load_file_with, parse_with_overrides};

@@ -159,7 +159,7 @@ fn check_against_registry(flag: &str, arg: &str, path: &str, value: &toml::Value
         return Err(bad_arg(
             flag,
             arg,
-            format!("`{path}` is not a scenario field"),
+            super::fields::with_suggestion(format!("`{path}` is not a scenario field"), path),
             "a field of `greyhound-sim scenario --fields`",
         ));
     };

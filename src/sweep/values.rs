@@ -145,7 +145,7 @@ fn number_field(flag: &str, arg: &str, path: &str) -> Result<FieldInfo, InputErr
         bad(
             flag,
             arg,
-            format!("`{path}` is not a scenario field"),
+            crate::scenario::with_suggestion(format!("`{path}` is not a scenario field"), path),
             "a field of `greyhound-sim scenario --fields`",
         )
     })?;
