@@ -271,6 +271,34 @@ fn compare_without_files_compares_the_default_with_its_change_and_logs_progress(
     std::fs::remove_dir_all(dir).unwrap();
 }
 
+/// Issue #39 point 9: `--json` prints the folder's summary document on
+/// stdout, and nothing else there.
+#[test]
+fn json_on_stdout_is_the_summary_the_folder_holds() {
+    let dir = scratch("json-stdout");
+    let sc = short_scenario(&dir);
+    for (cmd, file) in [("batch", "summary.json"), ("compare", "compare.json")] {
+        let mut c = bin();
+        c.arg(cmd);
+        if cmd == "batch" {
+            c.arg("--scenario").arg(&sc);
+        } else {
+            c.arg(&sc).args(["--set-b", "lure.target_separation=12"]);
+        }
+        let o = c
+            .args(["--races", "3", "--json", "--out"])
+            .arg(dir.join(cmd))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let printed: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is one JSON document");
+        let held: serde_json::Value = serde_json::from_str(&read(&dir.join(cmd).join(file))).unwrap();
+        assert_eq!(printed, held, "{cmd}");
+        assert_eq!(printed["races"], 3);
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
 #[test]
 fn compare_with_itself_is_zero_and_the_design_pairs_run() {
     let dir = scratch("compare");

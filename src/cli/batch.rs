@@ -37,6 +37,10 @@ pub struct BatchArgs {
     /// Write into a non-empty output folder.
     #[arg(long)]
     force: bool,
+    /// Print the summary as JSON on stdout (the document the folder's
+    /// file holds) instead of the text table, for scripts and notebooks.
+    #[arg(long)]
+    json: bool,
 }
 
 pub(crate) fn threads(t: Option<u64>) -> usize {
@@ -122,6 +126,10 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
         run_batch(&scenario, seeds, threads(args.threads), &out, stop, progress)
     })?;
     let secs = started.elapsed().as_secs_f64();
+    if args.json {
+        print_json(&run.summary)?;
+        return Ok(());
+    }
     outln!(
         "{} races in {secs:.1} s ({:.0} races/s){}",
         run.races,
@@ -151,6 +159,13 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
     );
     outln!("intervals: {}", run.summary.intervals);
     outln!("files -> {}", out.path().display());
+    Ok(())
+}
+
+/// `doc` as pretty JSON on stdout (`--json`).
+fn print_json(doc: &impl serde::Serialize) -> Result<(), SimError> {
+    let text = serde_json::to_string_pretty(doc).map_err(|e| SimError::Runtime(format!("--json: {e}")))?;
+    outln!("{text}");
     Ok(())
 }
 
@@ -247,6 +262,10 @@ pub struct CompareArgs {
     /// Write into a non-empty output folder.
     #[arg(long)]
     force: bool,
+    /// Print the summary as JSON on stdout (the document the folder's
+    /// file holds) instead of the text table, for scripts and notebooks.
+    #[arg(long)]
+    json: bool,
 }
 
 fn table(rows: &[CompareRow]) -> String {
@@ -313,10 +332,11 @@ fn write_compare(
         table(rows),
         geometry_table(geometry)
     );
-    out!("{md}");
+    if !args.json {
+        out!("{md}");
+    }
     out.write_with("compare.md", |w| w.write_all(md.as_bytes()))?;
-    out.write_with("compare.json", |w| {
-        let doc = serde_json::json!({
+    let doc = serde_json::json!({
             "a": a_name,
             "b": b_name,
             "a_label": label_a,
@@ -330,10 +350,14 @@ fn write_compare(
             "first_seed": first,
             "rows": rows,
             "geometry": geometry
-        });
+    });
+    out.write_with("compare.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &doc)?;
         writeln!(w)
     })?;
+    if args.json {
+        print_json(&doc)?;
+    }
     // The figure's title fits its width: a long list of overrides is cut
     // there (compare.md and compare.json hold it whole).
     let short = |l: &str| short_line(l, 70);
@@ -418,6 +442,8 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), SimError> {
     })?;
     let geometry = greyhound_sim::track::geometry_changes(&a, &b);
     write_compare(&out, args, (&a.name, &b.name), first, &rows, &geometry)?;
-    outln!("files -> {}", out.path().display());
+    if !args.json {
+        outln!("files -> {}", out.path().display());
+    }
     Ok(())
 }
