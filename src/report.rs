@@ -279,3 +279,41 @@ fn events_table(h: &mut String, summary: &RaceSummary, events: &[CongestionEvent
     h.push_str(&meanings.join("; "));
     h.push_str(".</p>\n");
 }
+
+impl crate::sim::Race {
+    /// Runs the race to its end into the folder `dir` and writes the same
+    /// folder as the `race` command does: [`Race::run_to_folder`]'s files,
+    /// then the plots (`plots/`) and `report.html` with its Inspector,
+    /// own factors included (their columns in `runners.csv` are read by
+    /// header, so they appear among the Inspector's arrows). `summary.json`
+    /// says complete only once the plots and the report exist, as the
+    /// command's does. Returns the outcome, or the fault that stopped it.
+    ///
+    /// [`Race::run_to_folder`]: crate::sim::Race::run_to_folder
+    pub fn run_to_report_folder(
+        &mut self,
+        scenario: &crate::scenario::Scenario,
+        dir: &Path,
+        force: bool,
+    ) -> Result<crate::sim::RaceOutcome, SimError> {
+        use crate::race_files::{run_files, write_scenario, write_summary};
+        let out = OutputDir::for_run(dir, force)?;
+        write_scenario(&out, scenario)?;
+        let (outcome, result) = run_files(self, &out, scenario.outputs.record_every)?;
+        // The plots read the folder: a summary marked incomplete first, as
+        // the command writes it.
+        let pending = SimError::Runtime("stopped before the plots and report.html were written".into());
+        write_summary(
+            &out,
+            scenario,
+            &outcome,
+            Some(result.as_ref().err().unwrap_or(&pending)),
+        )?;
+        let result = result.and_then(|()| {
+            crate::plots::write_plots(out.path(), None)?;
+            write_report(out.path(), true)
+        });
+        write_summary(&out, scenario, &outcome, result.as_ref().err())?;
+        result.map(|()| outcome)
+    }
+}

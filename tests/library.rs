@@ -77,5 +77,23 @@ fn a_factor_from_the_prelude_runs_and_the_race_writes_its_folder() {
     // A second run into the same folder: refused without force, done with it.
     assert!(Race::new(&scenario).run_to_folder(&scenario, &out, false).is_err());
     Race::new(&scenario).run_to_folder(&scenario, &out, true).unwrap();
+    // Issue #39 point 8: the folder `race` writes, report and Inspector
+    // included, with the own factor among the Inspector's arrows.
+    let mut race = Race::new(&scenario);
+    race.add_factor::<BackStraightDrift, _>(drift).unwrap();
+    let full = dir.join("full");
+    race.run_to_report_folder(&scenario, &full, false).unwrap();
+    for plot in greyhound_sim::plots::PLOT_FILES {
+        assert!(full.join("plots").join(plot).is_file(), "{plot}");
+    }
+    let html = std::fs::read_to_string(full.join("report.html")).unwrap();
+    assert!(html.contains("id=\"gi-meta\""), "the Inspector is in the report");
+    assert!(
+        html.contains("back_straight_drift"),
+        "the own factor is in the Inspector"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(full.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["complete"], true);
     std::fs::remove_dir_all(dir).unwrap();
 }
