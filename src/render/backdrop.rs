@@ -25,8 +25,8 @@ pub(super) const CLEAR: wgpu::Color = wgpu::Color {
 };
 
 /// Largest side of a moving view's track picture, px (the default track
-/// at the follow camera's 21.3 px/m of a 1280 px frame: 4,224 × 2,518 px,
-/// 43 MB of RGBA8).
+/// at the follow camera's 32 px/m of a 1280 px frame: about 6,336 × 3,777
+/// px, 96 MB of RGBA8).
 pub const PICTURE_MAX_SIDE: u32 = 8192;
 /// Side of the tiles the track picture is drawn in, px (the 4× MSAA tile
 /// target is 4 MB).

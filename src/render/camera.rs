@@ -20,8 +20,12 @@ pub enum CameraKind {
     Pack,
 }
 
-/// Width of the follow view, m.
-pub const FOLLOW_WIDTH: f64 = 60.0;
+/// Width of the follow view, m: 40 m puts 32 px on a metre of a 1280 px
+/// broadcast frame, so a greyhound's 0.3 m wide body is ~10 px, not the 6 px
+/// of a 60 m view (issue #39, point 10), and still holds a leader and the
+/// 12 m the camera aims ahead of it with the pack behind (the whole field:
+/// `--camera pack`).
+pub const FOLLOW_WIDTH: f64 = 40.0;
 /// Natural period of the cameras' springs, s.
 const FOLLOW_PERIOD: f64 = 1.5;
 /// Farthest the moving cameras aim ahead of the field, m (a field at
@@ -166,7 +170,7 @@ impl Camera {
     /// What the renderer draws the track as: one fixed view, or a picture
     /// of the whole track (its bounds with a 2 m margin) at the follow
     /// view's scale. The pack view, which zooms in closer, magnifies it
-    /// (up to 60/36 = 1.7× at its narrowest) rather than hold a picture
+    /// (up to 40/36 = 1.1× at its narrowest) rather than hold a picture
     /// 2.8 times the size.
     pub fn backdrop(&self) -> Backdrop {
         let (lo, hi) = self.bounds;

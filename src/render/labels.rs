@@ -117,6 +117,51 @@ impl Placer {
     }
 }
 
+impl Placer {
+    /// Places a label of `size` px next to `anchor` (px) only where it
+    /// overlaps nothing taken and lies wholly in the frame (a label that
+    /// may be left out: a distance mark's number); `None` otherwise.
+    pub fn place_free(&mut self, anchor: DVec2, size: DVec2, gap: f64) -> Option<PxRect> {
+        for ring in 0..RINGS {
+            for (dx, dy) in DIRECTIONS {
+                let reach = gap * (ring + 1) as f64;
+                let centre = anchor + DVec2::new(dx * (reach + 0.5 * size.x), dy * (reach + 0.5 * size.y));
+                let rect = PxRect::centred(centre, size);
+                if rect.outside(self.frame) == 0.0 && self.taken.iter().all(|t| rect.overlap(t) == 0.0) {
+                    self.taken.push(rect);
+                    return Some(rect);
+                }
+            }
+        }
+        None
+    }
+}
+
+/// Draws `text` (small, on a translucent dark back) beside `anchor` (px)
+/// where there is room for it, else not at all: the distance marks'
+/// numbers give way to the runners' tags and the incidents' labels.
+pub fn quiet_tag(m: &mut Mesh, view: &View, atlas: &Atlas, placer: &mut Placer, anchor: DVec2, text: &str) {
+    let k = view.frame_px().y / 720.0;
+    let pad = (2.0 * k).round().max(1.0);
+    let size = DVec2::new(
+        atlas.width(TextSize::Label, text) + 2.0 * pad,
+        atlas.line_height(TextSize::Label) + pad,
+    );
+    let Some(rect) = placer.place_free(anchor, size, (3.0 * k).max(2.0)) else {
+        return;
+    };
+    rect.fill(m, view, [0.0, 0.0, 0.0, 0.45]);
+    let baseline = rect.lo.y + 0.5 * pad + atlas.ascent(TextSize::Label);
+    atlas.draw(
+        m,
+        view,
+        text,
+        DVec2::new(rect.lo.x + pad, baseline),
+        TextSize::Label,
+        [1.0, 1.0, 1.0, 0.9],
+    );
+}
+
 /// Draws a tag: `text` on a `back` rectangle placed by `placer` beside
 /// `anchor` (px), a leader line from `anchor` when it had to move out.
 #[allow(clippy::too_many_arguments)]
@@ -162,6 +207,28 @@ pub fn tag(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_label_that_may_be_left_out_is_placed_only_where_nothing_is() {
+        let frame = DVec2::new(1280.0, 720.0);
+        let size = DVec2::new(40.0, 14.0);
+        // Free: placed on the first ring, clear of the anchor's block.
+        let mut free = Placer::new(frame, &[]);
+        free.block(PxRect::centred(DVec2::new(600.0, 300.0), DVec2::splat(10.0)));
+        let rect = free
+            .place_free(DVec2::new(600.0, 300.0), size, 3.0)
+            .expect("room for it");
+        assert!(rect.overlap(&PxRect::centred(DVec2::new(600.0, 300.0), DVec2::splat(10.0))) == 0.0);
+        // Everything round the anchor taken: left out, nothing added.
+        let all = PxRect::centred(DVec2::new(600.0, 300.0), DVec2::splat(400.0));
+        let mut full = Placer::new(frame, &[all]);
+        assert_eq!(full.place_free(DVec2::new(600.0, 300.0), size, 3.0), None);
+        assert_eq!(full.taken.len(), 1);
+        // At the frame's edge only the spots inside it count.
+        let mut edge = Placer::new(frame, &[]);
+        let r = edge.place_free(DVec2::new(1279.0, 719.0), size, 3.0).expect("inside");
+        assert!(r.hi.x <= frame.x && r.hi.y <= frame.y && r.lo.x >= 0.0);
+    }
 
     #[test]
     fn labels_of_a_bunched_field_never_overlap() {

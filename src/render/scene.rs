@@ -9,7 +9,7 @@
 
 use super::camera::CameraKind;
 use super::frame_state::{FrameState, Rugs};
-use super::labels::{Placer, PxRect, tag};
+use super::labels::{Placer, PxRect, quiet_tag, tag};
 use super::marks::{EventMark, draw_mark, opacity};
 use super::mesh::{Mesh, Rgba, rgb};
 use super::overlay::{MiniTrack, board, heads_up, minimap};
@@ -33,20 +33,44 @@ pub struct Scene {
     pub minimap: Option<MiniTrack>,
     /// The board centred (the overview's infield) or in the corner.
     pub board_centred: bool,
+    /// The distance marks every 50 m from the start line: the world point
+    /// just inside the rail their number is drawn by, and the number
+    /// (`"150 m"`).
+    pub distance_marks: Vec<(DVec2, String)>,
 }
 
 impl Scene {
     /// For frames `frame_height` px high of `track` through `camera`.
     pub fn new(track: &Track, layout: RaceLayout, render: &RenderSpec, frame_height: u32, camera: CameraKind) -> Self {
         let overview = camera == CameraKind::Overview;
+        let distance_marks = distance_marks(track, &layout);
         Self {
             layout,
             rugs: Rugs::new(render),
             atlas: Atlas::new(frame_height),
             minimap: (!overview).then(|| MiniTrack::new(track)),
             board_centred: overview,
+            distance_marks,
         }
     }
+}
+
+/// Every 50 m from the start line short of the finish: the running-line
+/// distance from the start (m), the mark's point 1 m inside the rail (over
+/// the infield) and its number.
+fn distance_marks(track: &Track, layout: &RaceLayout) -> Vec<(DVec2, String)> {
+    let line = track.line();
+    (1..)
+        .map(|k| 50.0 * f64::from(k))
+        .take_while(|&d| d < layout.distance)
+        .map(|d| {
+            let at = line.to_world(TrackCoord {
+                s: layout.start_s + d,
+                n: -1.0,
+            });
+            (at, format!("{d:.0} m"))
+        })
+        .collect()
 }
 
 /// Track-side colours.
@@ -268,6 +292,14 @@ fn labels(m: &mut Mesh, state: &FrameState, scene: &Scene, view: &View, panels: 
             [1.0, 1.0, 1.0, a],
         );
     }
+    // The distance marks' numbers last: only where nothing else is.
+    for (at, text) in &scene.distance_marks {
+        let anchor = view.px_of_world(*at);
+        let frame = view.frame_px();
+        if anchor.x >= 0.0 && anchor.y >= 0.0 && anchor.x <= frame.x && anchor.y <= frame.y {
+            quiet_tag(m, view, &scene.atlas, &mut placer, anchor, text);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -278,6 +310,29 @@ mod tests {
     use super::*;
     use crate::scenario::{DEFAULT_SCENARIO_NAME, DEFAULT_SCENARIO_TOML, parse_str};
     use crate::sim::components::EventKind;
+
+    #[test]
+    fn every_50_m_mark_short_of_the_finish_carries_its_number() {
+        let scenario = parse_str(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_NAME).unwrap();
+        let track = Track::new(&scenario.track);
+        let layout = RaceLayout::new(&track, scenario.race.distance, &scenario.boxes, &scenario.lure);
+        let marks = distance_marks(&track, &layout);
+        let names: Vec<&str> = marks.iter().map(|m| m.1.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "50 m", "100 m", "150 m", "200 m", "250 m", "300 m", "350 m", "400 m", "450 m", "500 m"
+            ]
+        );
+        // Each 1 m over the infield from the rail at its distance.
+        for (k, (at, _)) in marks.iter().enumerate() {
+            let c = track.to_track(*at).expect("on the plan");
+            assert!((c.n + 1.0).abs() < 1e-6, "{c:?}");
+            let d = (c.s - layout.start_s).rem_euclid(track.lap());
+            let want = (50.0 * (k + 1) as f64).rem_euclid(track.lap());
+            assert!((d - want).abs() < 1e-6, "mark {k}: {d} vs {want}");
+        }
+    }
 
     /// The moving part of a frame of two runners side by side, box 2
     /// `fallen`, with one mark of `kind` between them.
