@@ -195,6 +195,24 @@ fn a_click_on_a_runner_keys_an_incident_mark_and_the_slider_drive_the_page() {
     assert_eq!(cells["field:tick"], "502");
     let (_, cells) = page(&dir, "runner=2&do=slider:1234");
     assert_eq!(cells["field:tick"], "1234");
+    // Issue #39 point 6: several do= run in order; a `;` is said on the
+    // page, not taken for a separator; zoom centres on the chosen runner.
+    let (_, cells) = page(&dir, "t=5.00&runner=2&do=key:ArrowRight&do=key:ArrowRight");
+    assert_eq!(cells["field:tick"], "502");
+    let (dom, _) = page(&dir, "t=5.00&runner=2&do=key:ArrowRight;key:ArrowRight");
+    assert!(dom.contains("separated by commas"), "the `;` said on the page");
+    let (dom, _) = page(&dir, "t=5.00&runner=2&do=zoom:6");
+    let zoomed: Vec<f64> = attr(&dom, "data-view").split(' ').map(|v| v.parse().unwrap()).collect();
+    assert!(zoomed[0] > 3.0 * view[0], "zoomed in: {zoomed:?} vs {view:?}");
+    let (x2, y2): (f64, f64) = (
+        csv.cell(500, 2, "x").parse().unwrap(),
+        csv.cell(500, 2, "y").parse().unwrap(),
+    );
+    let (cx, cy) = (zoomed[1] + x2 * zoomed[0], zoomed[2] - y2 * zoomed[0]);
+    assert!(
+        (cx - 480.0).abs() < 1.0 && (cy - 270.0).abs() < 1.0,
+        "box 2 at ({cx:.1}, {cy:.1}), not the centre"
+    );
     // The first incident of events.csv: its tick, its first runner chosen.
     let events = std::fs::read_to_string(dir.join("events.csv")).unwrap();
     let header: Vec<&str> = events.lines().next().unwrap().split(',').collect();

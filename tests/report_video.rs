@@ -116,6 +116,26 @@ fn the_report_embeds_the_replay_and_chromium_plays_it() {
         .unwrap());
     assert!(dir.join("race.mp4").is_file());
     let at_5 = assert_plays(&dir, 5);
+    // Issue #39 point 6: a deep link opens scrolled to the Inspector, below
+    // the video; the page without one opens at its top.
+    let scroll_y = |fragment: &str, profile: &str| -> f64 {
+        let url = format!("file://{}{fragment}", dir.join("report.html").display());
+        let dom = common::chromium_dom_url(&url, &root.join(profile));
+        let body = &dom[dom.find("<body").unwrap()..];
+        let body = &body[..body.find('>').unwrap() + 1];
+        attribute(body, "scroll")
+            .unwrap_or_else(|| panic!("no scroll: {body}"))
+            .split(' ')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        scroll_y("#t=5.00&runner=3", "profile-link") > 0.0,
+        "a deep link left at the video"
+    );
+    assert_eq!(scroll_y("", "profile-top"), 0.0);
     let render = |flags: &[&str], path: Option<&Path>| {
         let mut cmd = bin();
         cmd.arg("render").arg(&dir).args(flags);

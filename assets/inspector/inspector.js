@@ -79,12 +79,22 @@
     var y0 = Math.min.apply(null, ys), y1 = Math.max.apply(null, ys);
     var m = 20, scale = Math.min((canvas.width - 2 * m) / (x1 - x0), (canvas.height - 2 * m) / (y1 - y0));
     S.view = { scale: scale, ox: canvas.width / 2 - scale * (x0 + x1) / 2, oy: canvas.height / 2 + scale * (y0 + y1) / 2 };
+    S.fitScale = scale;
   }
   function px(x, y) { return [S.view.ox + x * S.view.scale, S.view.oy - y * S.view.scale]; }
   function zoom(k, cx, cy) {
     var w = S.view;
     w.ox = cx - (cx - w.ox) * k; w.oy = cy - (cy - w.oy) * k; w.scale *= k;
     draw();
+  }
+  // The zoom buttons (and do=zoom): about the chosen runner, brought to
+  // the canvas's centre, else about the centre; not into the infield.
+  function zoomButton(k) {
+    if (S.sel >= 0) {
+      var p = px(v('x', S.sel, S.row), v('y', S.sel, S.row));
+      S.view.ox += canvas.width / 2 - p[0]; S.view.oy += canvas.height / 2 - p[1];
+    }
+    zoom(k, canvas.width / 2, canvas.height / 2);
   }
   function keepInView() {
     if (!S.follow || S.sel < 0) return;
@@ -98,7 +108,9 @@
     ctx.closePath();
   }
   function arrow(x, y, dx, dy, colour, dash) {
-    var a = px(x, y), k = Number($('gi-scale').value) || 0;
+    // px per m/s at the fitted view, growing with the zoom so an arrow
+    // keeps its size against the runner's body.
+    var a = px(x, y), k = (Number($('gi-scale').value) || 0) * (S.view.scale / (S.fitScale || S.view.scale));
     var b = [a[0] + dx * k, a[1] - dy * k];
     ctx.strokeStyle = colour; ctx.fillStyle = colour; ctx.lineWidth = 2; ctx.setLineDash(dash ? [5, 3] : []);
     ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke(); ctx.setLineDash([]);
@@ -292,8 +304,8 @@
     $('gi-play').addEventListener('click', toggle);
     $('gi-speed').addEventListener('change', function () { S.speed = Number($('gi-speed').value); });
     $('gi-scale').addEventListener('input', draw);
-    $('gi-zoom-in').addEventListener('click', function () { zoom(1.25, canvas.width / 2, canvas.height / 2); });
-    $('gi-zoom-out').addEventListener('click', function () { zoom(0.8, canvas.width / 2, canvas.height / 2); });
+    $('gi-zoom-in').addEventListener('click', function () { zoomButton(1.25); });
+    $('gi-zoom-out').addEventListener('click', function () { zoomButton(0.8); });
     $('gi-fit').addEventListener('click', function () { fit(); draw(); });
     $('gi-follow').addEventListener('change', function () { S.follow = $('gi-follow').checked; draw(); });
     document.addEventListener('keydown', function (e) {
@@ -423,22 +435,39 @@
       said('`' + short(p[0]) + '` is not an action (click, key, mark, zoom, follow, slider); skipped.');
     }
   }
-  function actions(m) {
-    if (!m) return;
-    var text = unescapeLink(m[1], 'do');
-    if (text === null) return;
-    text.split(',').slice(0, 200).forEach(function (a) {
-      try { action(a.split(':')); } catch (e) { said('do=' + short(a) + ' failed: ' + short(e)); }
+  // Every do= of the link, in order; its steps separated by commas (a `;`
+  // is said on the page, not taken for a separator).
+  function actions(all) {
+    var steps = 0;
+    all.forEach(function (m) {
+      var text = unescapeLink(m, 'do');
+      if (text === null) return;
+      if (text.indexOf(';') >= 0) said('do= steps are separated by commas, not `;`: ' + short(text) + ' was read as one step.');
+      text.split(',').forEach(function (a) {
+        if (++steps > 200) return;
+        try { action(a.split(':')); } catch (e) { said('do=' + short(a) + ' failed: ' + short(e)); }
+      });
     });
+    if (steps > 200) said('do= has ' + steps + ' steps: the first 200 were run.');
   }
 
-  var todo = /(?:^#|&)do=([^&]*)/.exec(location.hash);
+  var todo = [], re = /(?:^#|&)do=([^&]*)/g, found;
+  while ((found = re.exec(location.hash)) !== null) todo.push(found[1]);
+  // A link that asks for a time, a runner or steps opens at the Inspector.
+  var deep = /(?:^#|&)(t|runner|do)=/.test(location.hash);
   decode().then(function (d) {
     D = d;
     fit(); runnerButtons(); marks(); controls(); fromLink();
     if (S.sel >= 0) select(S.sel); else draw();
     actions(todo);
     showLink();
+    // Only when the canvas is not wholly in the window already (a report
+    // with its video above the Inspector).
+    var cr = canvas.getBoundingClientRect();
+    if (deep && (cr.top < 0 || cr.bottom > window.innerHeight)) {
+      var h = document.getElementById('inspector'); if (h && h.scrollIntoView) h.scrollIntoView();
+    }
+    body.setAttribute('data-scroll', [window.scrollX, window.scrollY].join(' '));
     var rect = canvas.getBoundingClientRect();
     body.setAttribute('data-canvas-rect', [rect.left + window.scrollX, rect.top + window.scrollY].join(' '));
     window.addEventListener('hashchange', function () { fromLink(); showLink(); select(S.sel); });
