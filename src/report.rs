@@ -119,6 +119,30 @@ pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
         h.push_str(&crate::inspector::section(&folder));
     }
     result_table(&mut h, summary);
+    figures_table(&mut h, &rows);
+    h.push_str("</table>\n");
+    events_table(&mut h, summary, &folder.events);
+    h.push_str("<h2>Plots</h2>\n");
+    for name in PLOT_FILES {
+        let path = dir.join("plots").join(name);
+        let label = path.display().to_string();
+        let bytes = crate::input_file::read_bytes(&path, &label, "the race folder's plot")?;
+        let _ = writeln!(
+            h,
+            "<img alt=\"{name}\" src=\"data:image/png;base64,{}\">",
+            base64::engine::general_purpose::STANDARD.encode(bytes)
+        );
+    }
+    // Lets a headless browser check the page (CHECK_SCRIPT).
+    let _ = writeln!(h, "<script>{CHECK_SCRIPT}</script>");
+    h.push_str("</body></html>\n");
+    let out = OutputDir::prepare(dir, true)?;
+    out.write_with("report.html", |w| w.write_all(h.as_bytes()))
+}
+
+/// The published figures' rows for one race: where it falls beside each
+/// band, never pass or fail.
+fn figures_table(h: &mut String, rows: &[crate::validation::ValidationRow]) {
     // One race is one draw of the model: a band is for a figure over many
     // races (`validate` judges the model there), so this table says only
     // where the race falls, never pass or fail (issue #39, point 7).
@@ -129,7 +153,7 @@ pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
          <table><tr><th>figure</th><th>published</th><th>source</th><th>this race</th><th>band (over many races)</th>\
          <th>this race is</th></tr>\n",
     );
-    for r in &rows {
+    for r in rows {
         let tol = escape(&tolerance_text(r.tolerance));
         let _ = writeln!(
             h,
@@ -152,24 +176,6 @@ pub fn write_report(dir: &Path, inspector: bool) -> Result<(), SimError> {
             }
         );
     }
-    h.push_str("</table>\n");
-    events_table(&mut h, summary, &folder.events);
-    h.push_str("<h2>Plots</h2>\n");
-    for name in PLOT_FILES {
-        let path = dir.join("plots").join(name);
-        let label = path.display().to_string();
-        let bytes = crate::input_file::read_bytes(&path, &label, "the race folder's plot")?;
-        let _ = writeln!(
-            h,
-            "<img alt=\"{name}\" src=\"data:image/png;base64,{}\">",
-            base64::engine::general_purpose::STANDARD.encode(bytes)
-        );
-    }
-    // Lets a headless browser check the page (CHECK_SCRIPT).
-    let _ = writeln!(h, "<script>{CHECK_SCRIPT}</script>");
-    h.push_str("</body></html>\n");
-    let out = OutputDir::prepare(dir, true)?;
-    out.write_with("report.html", |w| w.write_all(h.as_bytes()))
 }
 
 /// A number of `digits` decimals, or `-` where the summary has none (a

@@ -136,7 +136,7 @@ fn every_kind_is_plotted_and_reported_with_its_severity_and_the_fallen_runner() 
     ] {
         assert!(html.contains(head), "{head}");
     }
-    let result = &html[html.find("<h2>Result").unwrap()..html.find("<h2>Published").unwrap()];
+    let result = &html[html.find("<h2>Result").unwrap()..html.find("<h2>This race beside").unwrap()];
     let rows: Vec<&str> = result.lines().filter(|l| l.starts_with("<tr")).collect();
     assert_eq!(rows.len(), 8);
     assert!(
@@ -230,7 +230,7 @@ fn a_race_folder_written_before_lateral_jerk_still_reads_plots_and_replays() {
     }
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("<th>peak jerk (m/s³)</th>"));
-    let result = &html[html.find("<h2>Result").unwrap()..html.find("<h2>Published").unwrap()];
+    let result = &html[html.find("<h2>Result").unwrap()..html.find("<h2>This race beside").unwrap()];
     // One row per runner (a fallen one's with its class), after the header.
     let rows: Vec<&str> = result
         .lines()

@@ -112,14 +112,20 @@ fn x_extent(curves: &[Curve]) -> (f64, f64) {
     (x0 - pad, x1 + pad)
 }
 
-fn draw_panel(area: &Area, x_desc: &str, (metric, unit, curves): &Panel) -> DrawResult {
-    let (x0, x1) = x_extent(curves);
+/// A panel's ranges: x, the differences' (0 included) and the means'.
+type Ranges = ((f64, f64), (f64, f64), (f64, f64));
+
+fn ranges(curves: &[Curve]) -> Ranges {
     let points = || curves.iter().flat_map(|c| c.1.iter());
-    let (y0, y1) = padded(
+    let differences = padded(
         points().flat_map(|p| [p.difference.0, p.difference.1, p.difference.2]),
         Some(0.0),
     );
-    let (m0, m1) = padded(points().map(|p| p.mean), None);
+    (x_extent(curves), differences, padded(points().map(|p| p.mean), None))
+}
+
+fn draw_panel(area: &Area, x_desc: &str, (metric, unit, curves): &Panel) -> DrawResult {
+    let ((x0, x1), (y0, y1), (m0, m1)) = ranges(curves);
     let mut chart = ChartBuilder::on(area)
         .caption(metric, ("sans-serif", 17))
         .margin(10)
