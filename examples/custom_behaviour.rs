@@ -27,9 +27,13 @@ pub struct Startle {
 }
 
 greyhound_sim::velocity_factor!(
-    /// The startle factor: a push away from the disturbance, m/s.
+    /// The startle factor: a push away from the disturbance, m/s. A reflex
+    /// by nature, not part of the line the runner chooses: declared
+    /// `Reflex`, the integrator adds it on top of the gait's jerk-limited
+    /// line (within the grip) instead of smoothing it as a turn.
     StartleFactor,
-    "startle"
+    "startle",
+    Reflex
 );
 
 /// Writes the startle factor: runners within 15 m veer away, harder the closer.

@@ -56,7 +56,7 @@ pub struct Heat(pub usize);
 /// state is required where the world is built
 /// (`sim::spawn::require_runner_state`), so this file names no factor.
 #[derive(Component, Debug, Clone, Copy, Default)]
-#[require(Senses, VelocitySum, TickStart, Landing, Forced, FallHazard, AskedTurn)]
+#[require(Senses, VelocitySum, ReflexSum, TickStart, Landing, Forced, FallHazard, AskedTurn)]
 pub struct Runner;
 
 /// The turn rate a runner's factors ask for by choice this tick, rad/s
@@ -297,6 +297,12 @@ pub struct Neighbour {
 /// integrates, m/s, before its limits.
 #[derive(Component, Debug, Clone, Copy, Default)]
 pub struct VelocitySum(pub DVec2);
+
+/// The part of [`VelocitySum`] from the [`Reflex`](crate::sim::FactorKind::Reflex)
+/// factors this tick, m/s: the integrator limits the rest (the gait's line)
+/// by the jerk limit and adds this on top, within the grip.
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct ReflexSum(pub DVec2);
 
 /// A runner's own random stream (v7), seeded from the scenario seed and the
 /// box number.

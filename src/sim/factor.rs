@@ -20,7 +20,7 @@
 //! [`FactorRegistry`] is the one list of what a race sums and records: the
 //! recorders' columns, the inspector and the fault report all read it.
 
-use super::components::VelocitySum;
+use super::components::{ReflexSum, VelocitySum};
 use crate::error::SimError;
 use bevy_ecs::prelude::*;
 use bevy_ecs::system::ScheduleSystem;
@@ -42,12 +42,29 @@ pub(crate) trait RegisterFactor {
     fn register_idle_factor<F: VelocityFactor>(&mut self) -> Result<usize, SimError>;
 }
 
+/// What kind of change a factor makes, which decides how the integrator
+/// limits it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FactorKind {
+    /// Part of the line the runner chooses to run (its stride, its aim at
+    /// the lure, its turn): the gait's lateral jerk limit applies to it
+    /// (`model.lateral_jerk_limit`).
+    Gait,
+    /// A reflex or a push from outside (a dodge of another runner or of the
+    /// rail, the camber's slope, the ground's unevenness): added on top of
+    /// the gait-limited line, within the grip only.
+    Reflex,
+}
+
 /// A velocity factor component: one change of a runner's velocity this
 /// tick, m/s.
 pub trait VelocityFactor: Component + Default + Send + Sync + 'static {
     /// Snake-case name, used for the `<name>_x,<name>_y` columns and the
     /// inspector.
     const NAME: &'static str;
+    /// How the integrator limits it: [`FactorKind::Gait`] unless declared
+    /// otherwise.
+    const KIND: FactorKind = FactorKind::Gait;
     /// The change of velocity, m/s.
     fn velocity(&self) -> DVec2;
 }
@@ -61,9 +78,20 @@ pub trait VelocityFactor: Component + Default + Send + Sync + 'static {
 ///     GustFactor,
 ///     "gust"
 /// );
-/// use greyhound_sim::sim::VelocityFactor;
+/// greyhound_sim::velocity_factor!(
+///     /// A flinch from a noise, m/s: a reflex, not part of the gait.
+///     FlinchFactor,
+///     "flinch",
+///     Reflex
+/// );
+/// use greyhound_sim::sim::{FactorKind, VelocityFactor};
 /// assert_eq!(GustFactor::NAME, "gust");
+/// assert_eq!(GustFactor::KIND, FactorKind::Gait);
+/// assert_eq!(FlinchFactor::KIND, FactorKind::Reflex);
 /// ```
+///
+/// The optional third argument is its [`FactorKind`](crate::sim::FactorKind)
+/// (`Gait`, the default, or `Reflex`).
 ///
 /// Its paths go through this crate (`greyhound_sim::bevy_ecs`,
 /// `greyhound_sim::glam`), so the crate using it needs no dependency of its
@@ -71,6 +99,9 @@ pub trait VelocityFactor: Component + Default + Send + Sync + 'static {
 #[macro_export]
 macro_rules! velocity_factor {
     ($(#[$meta:meta])* $ty:ident, $name:literal) => {
+        $crate::velocity_factor!($(#[$meta])* $ty, $name, Gait);
+    };
+    ($(#[$meta:meta])* $ty:ident, $name:literal, $kind:ident) => {
         $(#[$meta])*
         #[derive(Debug, Clone, Copy, Default, PartialEq)]
         pub struct $ty(pub $crate::glam::DVec2);
@@ -85,6 +116,7 @@ macro_rules! velocity_factor {
 
         impl $crate::sim::VelocityFactor for $ty {
             const NAME: &'static str = $name;
+            const KIND: $crate::sim::FactorKind = $crate::sim::FactorKind::$kind;
             fn velocity(&self) -> $crate::glam::DVec2 {
                 self.0
             }
@@ -93,10 +125,16 @@ macro_rules! velocity_factor {
 }
 pub(crate) use velocity_factor;
 
-/// Adds factor `F`'s change of velocity to each runner's [`VelocitySum`].
-pub fn accumulate<F: VelocityFactor>(mut runners: Query<(&F, &mut VelocitySum), With<super::components::Running>>) {
-    for (factor, mut sum) in &mut runners {
+/// Adds factor `F`'s change of velocity to each runner's [`VelocitySum`]
+/// (and, for a [`FactorKind::Reflex`], to its [`ReflexSum`] too).
+pub fn accumulate<F: VelocityFactor>(
+    mut runners: Query<(&F, &mut VelocitySum, &mut ReflexSum), With<super::components::Running>>,
+) {
+    for (factor, mut sum, mut reflex) in &mut runners {
         sum.0 += factor.velocity();
+        if F::KIND == FactorKind::Reflex {
+            reflex.0 += factor.velocity();
+        }
     }
 }
 

@@ -39,11 +39,11 @@
 //! driver names the factor that produced it.
 
 use super::components::{
-    Character, Fallen, Heat, Kinematics, Landing, RaceClock, RaceParams, RaceProgress, Runner, Running, Senses,
-    TickStart, TrackEntity, TrackGeometry, VelocitySum,
+    Character, Fallen, Heat, Kinematics, Landing, RaceClock, RaceParams, RaceProgress, ReflexSum, Runner, Running,
+    Senses, TickStart, TrackEntity, TrackGeometry, VelocitySum,
 };
 use super::factor::velocity_factor;
-use super::factors::{AvoidanceFactor, CamberFactor, G, RailAvoidanceFactor, SurfaceFactor};
+use super::factors::G;
 use super::fence::FenceTouch;
 use super::tolerance::{DIRECTION_MIN_SPEED, TIME_EPSILON};
 use crate::angle::{signed_angle, turn};
@@ -147,7 +147,9 @@ pub fn start_runners(
     }
 }
 
-/// A running runner as the limits read it (its sum of factors, the reflex factors), and what they write.
+/// A running runner as the limits read it (its sum of factors and the
+/// reflexes' part of it: the integrator names no factor, each factor's
+/// [`FactorKind`](crate::sim::FactorKind) decides), and what they write.
 #[derive(QueryData)]
 #[query_data(mutable)]
 pub struct LimitedRunner {
@@ -155,12 +157,7 @@ pub struct LimitedRunner {
     character: &'static Character,
     velocity_sum: &'static VelocitySum,
     senses: &'static Senses,
-    reflexes: (
-        &'static AvoidanceFactor,
-        &'static RailAvoidanceFactor,
-        &'static CamberFactor,
-        &'static SurfaceFactor,
-    ),
+    reflex_sum: &'static ReflexSum,
     kinematics: &'static mut Kinematics,
     tick_start: &'static mut TickStart,
     limits_change: &'static mut LimitsChange,
@@ -180,7 +177,7 @@ pub fn apply_limits(
         character: Character(c),
         velocity_sum: sum,
         senses,
-        reflexes,
+        reflex_sum,
         kinematics: mut k,
         tick_start: mut start,
         limits_change: mut change,
@@ -192,10 +189,10 @@ pub fn apply_limits(
             continue;
         }
         // The line first, at the gait's jerk limit; then the reflexes (the
-        // dodges of others and of the rail) and the ground's pushes (camber,
-        // stride variation) on top, the total within the grip.
-        let (avoid, rail, camber, surface) = reflexes;
-        let reflex = avoid.0 + rail.0 + camber.0 + surface.0;
+        // dodges of others and of the rail, the ground's pushes: camber,
+        // stride variation, and any factor of one's own declared `Reflex`)
+        // on top, the total within the grip.
+        let reflex = reflex_sum.0;
         let (line, line_lateral) = within_gait(wanted - reflex, &k, m.lateral_jerk_limit, clock.dt);
         let grip = Grip {
             mu: m.grip,

@@ -49,7 +49,7 @@ pub mod sense;
 mod spawn;
 pub mod tolerance;
 
-pub use factor::{FactorRegistry, VelocityFactor};
+pub use factor::{FactorKind, FactorRegistry, VelocityFactor};
 pub use inspect::EntitySelector;
 pub use outcome::{RaceOutcome, RunnerResult};
 pub use race::Race;

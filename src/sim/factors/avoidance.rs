@@ -48,7 +48,8 @@ use glam::DVec2;
 velocity_factor!(
     /// v4: collision-avoidance correction, m/s.
     AvoidanceFactor,
-    "avoidance"
+    "avoidance",
+    Reflex
 );
 
 /// Writes [`AvoidanceFactor`] for every runner.

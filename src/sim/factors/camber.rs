@@ -20,7 +20,8 @@ use glam::DVec2;
 velocity_factor!(
     /// v5: camber down-slope push, m/s.
     CamberFactor,
-    "camber"
+    "camber",
+    Reflex
 );
 
 /// Writes [`CamberFactor`] for every runner.

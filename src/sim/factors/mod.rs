@@ -28,8 +28,8 @@ pub use steering::{SteeringFactor, steering};
 pub use stride::{StrideFactor, stride};
 pub use surface::{SurfaceFactor, surface};
 
-use super::components::{Kinematics, Running, Senses, VelocitySum};
-use super::factor::{RegisterFactor, VelocityFactor};
+use super::components::{Kinematics, ReflexSum, Running, Senses, VelocitySum};
+use super::factor::{FactorKind, RegisterFactor, VelocityFactor};
 use crate::error::SimError;
 use crate::scenario::{ModelSpec, RunnerCharacter};
 use bevy_ecs::prelude::*;
@@ -40,7 +40,10 @@ use bevy_ecs::prelude::*;
 /// its system runs after theirs. Bevy's tuples of query data take up to 15
 /// factors.
 macro_rules! built_in_factors {
-    ($($ty:ident => $system:ident $(after [$($before:ident),+])?),+ $(,)?) => {
+    (
+        $($ty:ident => $system:ident $(after [$($before:ident),+])?),+ $(,)?;
+        reflexes in order [$first_reflex:ident $(, $reflex:ident)*]
+    ) => {
         /// Registers the built-in factors with `race`, in summation order;
         /// a factor named in `off` (`simulation.factors_off`) gets its
         /// component and column but not its system, so it stays zero.
@@ -62,11 +65,27 @@ macro_rules! built_in_factors {
         /// every built-in factor, in list order: one system instead of one
         /// [`accumulate`](crate::sim::factor::accumulate) per factor (a system
         /// costs ~70 ns per tick to dispatch), the same sum in the same order.
-        pub fn sum_built_ins(mut runners: Query<(&Kinematics, &mut VelocitySum, ($(&$ty,)+)), With<Running>>) {
-            for (k, mut sum, ($($system,)+)) in &mut runners {
+        ///
+        /// Sets its [`ReflexSum`] to the built-in reflexes' sum, in the order
+        /// `reflexes in order` names them (the order the integrator has
+        /// always added them in, so results stay bit for bit; a test holds
+        /// that list to the factors declared `Reflex`).
+        pub fn sum_built_ins(
+            mut runners: Query<(&Kinematics, &mut VelocitySum, &mut ReflexSum, ($(&$ty,)+)), With<Running>>,
+        ) {
+            for (k, mut sum, mut reflex, ($($system,)+)) in &mut runners {
                 sum.0 = k.velocity $(+ $system.velocity())+;
+                reflex.0 = $first_reflex.velocity() $(+ $reflex.velocity())*;
             }
         }
+
+        /// The built-in factors [`sum_built_ins`] adds to the reflex sum, by
+        /// their systems' names (each its factor's name), in that order.
+        pub const BUILT_IN_REFLEXES: &[&str] = &[stringify!($first_reflex) $(, stringify!($reflex))*];
+
+        /// The built-in factors' kinds, in summation order.
+        pub const BUILT_IN_KINDS: &[(&str, FactorKind)] =
+            &[$((<$ty as VelocityFactor>::NAME, <$ty as VelocityFactor>::KIND)),+];
     };
 }
 
@@ -79,7 +98,10 @@ built_in_factors! {
     CamberFactor => camber,
     RailAvoidanceFactor => rail_avoidance,
     SurfaceFactor => surface,
-    RailOffsetHabitFactor => rail_offset_habit,
+    RailOffsetHabitFactor => rail_offset_habit;
+    // By their systems' names (their bindings in the sum), in the order the
+    // integrator has always added them.
+    reflexes in order [avoidance, rail_avoidance, camber, surface]
 }
 
 /// The turn rate a runner wants toward its sight direction, rad/s: the gap
@@ -99,4 +121,23 @@ pub const G: f64 = 9.806_65;
 /// holds top speed; see `stride`).
 pub fn drag_constant(c: &RunnerCharacter, m: &ModelSpec) -> f64 {
     m.drag_share * c.stride_acceleration / c.top_speed
+}
+
+#[cfg(test)]
+mod kind_tests {
+    use super::*;
+
+    #[test]
+    fn the_reflex_sum_adds_exactly_the_factors_declared_reflex() {
+        let mut reflexes: Vec<&str> = BUILT_IN_KINDS
+            .iter()
+            .filter(|(_, k)| *k == FactorKind::Reflex)
+            .map(|(n, _)| *n)
+            .collect();
+        let mut summed = BUILT_IN_REFLEXES.to_vec();
+        reflexes.sort_unstable();
+        summed.sort_unstable();
+        assert_eq!(reflexes, summed);
+        assert_eq!(summed, ["avoidance", "camber", "rail_avoidance", "surface"]);
+    }
 }

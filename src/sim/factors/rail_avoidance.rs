@@ -48,7 +48,8 @@ use glam::DVec2;
 velocity_factor!(
     /// v6: push away from the rail and fence, m/s.
     RailAvoidanceFactor,
-    "rail_avoidance"
+    "rail_avoidance",
+    Reflex
 );
 
 /// How far a runner may move before its [`RailNeighbourhood`] is looked

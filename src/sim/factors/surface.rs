@@ -20,7 +20,8 @@ use rand_distr::{Distribution, StandardNormal};
 velocity_factor!(
     /// v7: stride and surface variation, m/s.
     SurfaceFactor,
-    "surface"
+    "surface",
+    Reflex
 );
 
 /// Writes [`SurfaceFactor`] for every runner, advancing its stride.
