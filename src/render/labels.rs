@@ -137,20 +137,18 @@ impl Placer {
     }
 }
 
-/// Draws `text` (small, on a translucent dark back) beside `anchor` (px)
-/// where there is room for it, else not at all: the distance marks'
-/// numbers give way to the runners' tags and the incidents' labels.
-pub fn quiet_tag(m: &mut Mesh, view: &View, atlas: &Atlas, placer: &mut Placer, anchor: DVec2, text: &str) {
-    let k = view.frame_px().y / 720.0;
-    let pad = (2.0 * k).round().max(1.0);
-    let size = DVec2::new(
+/// The size (px) of a label of `text` with `pad` px round it.
+fn label_size(atlas: &Atlas, text: &str, pad: f64) -> DVec2 {
+    DVec2::new(
         atlas.width(TextSize::Label, text) + 2.0 * pad,
         atlas.line_height(TextSize::Label) + pad,
-    );
-    let Some(rect) = placer.place_free(anchor, size, (3.0 * k).max(2.0)) else {
-        return;
-    };
-    rect.fill(m, view, [0.0, 0.0, 0.0, 0.45]);
+    )
+}
+
+/// Fills `rect` with `back` and writes `text` in `ink` inside it, `pad` px in.
+#[allow(clippy::too_many_arguments)]
+fn fill_label(m: &mut Mesh, view: &View, atlas: &Atlas, rect: PxRect, pad: f64, text: &str, back: Rgba, ink: Rgba) {
+    rect.fill(m, view, back);
     let baseline = rect.lo.y + 0.5 * pad + atlas.ascent(TextSize::Label);
     atlas.draw(
         m,
@@ -158,8 +156,29 @@ pub fn quiet_tag(m: &mut Mesh, view: &View, atlas: &Atlas, placer: &mut Placer, 
         text,
         DVec2::new(rect.lo.x + pad, baseline),
         TextSize::Label,
-        [1.0, 1.0, 1.0, 0.9],
+        ink,
     );
+}
+
+/// Draws `text` (small, on a translucent dark back) beside `anchor` (px)
+/// where there is room for it, else not at all: the distance marks'
+/// numbers give way to the runners' tags and the incidents' labels.
+pub fn quiet_tag(m: &mut Mesh, view: &View, atlas: &Atlas, placer: &mut Placer, anchor: DVec2, text: &str) {
+    let k = view.frame_px().y / 720.0;
+    let pad = (2.0 * k).round().max(1.0);
+    let size = label_size(atlas, text, pad);
+    if let Some(rect) = placer.place_free(anchor, size, (3.0 * k).max(2.0)) {
+        fill_label(
+            m,
+            view,
+            atlas,
+            rect,
+            pad,
+            text,
+            [0.0, 0.0, 0.0, 0.45],
+            [1.0, 1.0, 1.0, 0.9],
+        );
+    }
 }
 
 /// Draws a tag: `text` on a `back` rectangle placed by `placer` beside
@@ -177,11 +196,7 @@ pub fn tag(
 ) {
     let k = view.frame_px().y / 720.0;
     let pad = (3.0 * k).round().max(1.0);
-    let size = DVec2::new(
-        atlas.width(TextSize::Label, text) + 2.0 * pad,
-        atlas.line_height(TextSize::Label) + pad,
-    );
-    let (rect, far) = placer.place(anchor, size, (5.0 * k).max(2.0));
+    let (rect, far) = placer.place(anchor, label_size(atlas, text, pad), (5.0 * k).max(2.0));
     if far {
         // To the tag's nearest point.
         let to = anchor.clamp(rect.lo, rect.hi);
@@ -192,16 +207,7 @@ pub fn tag(
             [back[0], back[1], back[2], 0.8 * back[3]],
         );
     }
-    rect.fill(m, view, back);
-    let baseline = rect.lo.y + 0.5 * pad + atlas.ascent(TextSize::Label);
-    atlas.draw(
-        m,
-        view,
-        text,
-        DVec2::new(rect.lo.x + pad, baseline),
-        TextSize::Label,
-        ink,
-    );
+    fill_label(m, view, atlas, rect, pad, text, back, ink);
 }
 
 #[cfg(test)]
