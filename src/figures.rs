@@ -162,6 +162,9 @@ pub struct RaceFigures {
     pub extra_ground: [f64; 2],
     /// Whether a runner met the fence on the run-up to the first bend.
     pub runup_fence: bool,
+    /// The winner's place at the first post (1 = it led there), by
+    /// `first_split_s`; `None` without a winner timed there.
+    pub winner_at_first_post: Option<usize>,
     /// Runner-ticks before finishing at [`YAW_MIN_SPEED`] or faster.
     pub moving_ticks: usize,
     /// Of those, |yaw rate| > [`YAW_LIMIT`] with no own event within
@@ -572,5 +575,20 @@ mod tests {
         // Violations: box 1 at 2.6, 2.7, 2.8 s (more than 0.5 s after its
         // bump), box 6 at 5.0-5.4 s.
         assert_eq!(f.yaw_violations, 3 + 5);
+        // Every runner at the post in 5.3 s: the winner (box 1) ties the
+        // lead, and a tie is a lead.
+        assert_eq!(f.winner_at_first_post, Some(1));
+    }
+
+    #[test]
+    fn the_winners_place_at_the_first_post_counts_the_runners_ahead_of_it() {
+        let mut runners: Vec<RunnerResult> = (1..=4).map(|b| summary_runner(b, [0; 3], false, 525.0)).collect();
+        // Box 1 wins; boxes 3 and 4 passed the post before it, box 2 after.
+        for (r, t) in runners.iter_mut().zip([5.30, 5.40, 5.20, 5.25]) {
+            r.first_split_s = Some(t);
+        }
+        assert_eq!(real_race::winner_at_first_post(&runners), Some(3));
+        runners[0].first_split_s = None;
+        assert_eq!(real_race::winner_at_first_post(&runners), None, "a winner not timed there");
     }
 }

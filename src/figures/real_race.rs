@@ -1,8 +1,8 @@
 //! The real-race figures of one race (`REAL-RACES.md`: stewards' reports,
 //! race records, tracking, form lines), from its race folder: the
 //! interference and falls, the paths, the first split to 75 m, the ground
-//! each running line costs, the fence on the run-up and the yaw rates away
-//! from a runner's own events (definitions in `crate::figures`).
+//! each running line costs, the fence on the run-up, the winner's place at
+//! the first post and the yaw rates away from a runner's own events (definitions in `crate::figures`).
 
 use super::{
     FIRST_BEND, HOME_STRAIGHT, RaceFigures, RunnerSeries, SPLIT_DISTANCE, YAW_EVENT_WINDOW, YAW_LIMIT, YAW_MIN_SPEED,
@@ -29,6 +29,7 @@ impl RaceFigures {
             }
         }
         self.extra_ground = extra_ground(&folder.summary.runners);
+        self.winner_at_first_post = winner_at_first_post(&folder.summary.runners);
         self.incidents = folder.events.len();
         let in_section = |name: &str| folder.events.iter().filter(|e| e.section == name).count();
         self.incidents_first_bend = in_section(FIRST_BEND);
@@ -67,6 +68,19 @@ impl RaceFigures {
             }
         }
     }
+}
+
+/// The winner's place at the first post among the runners timed there
+/// (1-based, ties to the lower box); `None` without a timed winner.
+pub(super) fn winner_at_first_post(runners: &[RunnerResult]) -> Option<usize> {
+    let winner = runners.iter().find(|r| r.place == Some(1))?;
+    let split = winner.first_split_s?;
+    Some(
+        1 + runners
+            .iter()
+            .filter(|r| r.first_split_s.is_some_and(|t| t < split))
+            .count(),
+    )
 }
 
 /// The mean path length of the finishers of each style (middle, wide)

@@ -39,11 +39,11 @@
 //! ungraded draw (every box its own stream), so studies made before grading
 //! re-run unchanged. It is off by default because on The Meadows as
 //! modelled, fields close in ability make the inside boxes' geometric
-//! advantage decide more races still (1,000 races: box 1 wins 45.3 % and
-//! box 8 0.2 % graded, against 29.7 % and 2.5 % ungraded), though graded
-//! fields give each style about its share of wins (railers 44 %, middle
-//! 37 %, wide 19 % of wins from 40, 35 and 26 % of runners; ungraded 65,
-//! 27 and 8 % from 40, 36 and 24): real tracks'
+//! advantage decide more races still (1,000 races: box 1 wins 38.6 % and
+//! box 8 1.4 % graded, against 22.6 % and 4.4 % ungraded), though graded
+//! fields give each style about its share of wins (railers 42 %, middle
+//! 35 %, wide 23 % of wins from 41, 34 and 26 % of runners; ungraded 56,
+//! 32 and 12 % from 40, 36 and 25): real tracks'
 //! fairness has to come from how the field meets at the start and the
 //! first bend, which the model does not yet reproduce (issue #33).
 
@@ -119,6 +119,8 @@ pub struct Dog {
     /// The ground its style runs beyond a railer's over the race, m
     /// ([`style_ground`]): a dog's times, which grade it, include it.
     pub extra_ground: f64,
+    /// Its stamina: how fast it tires, as a multiple of the fatigue rate.
+    pub stamina: f64,
 }
 
 /// The turning of a two-turn race of about one lap, rad: one full turn
@@ -141,13 +143,13 @@ pub fn style_ground(offset: f64, draw: f64) -> f64 {
 /// closed-form estimate for ranking, not a simulation. Its reaction, the
 /// distance and its style's extra ground at top speed, the time a start at
 /// `min(stride_acceleration, max(drive, grip)·g)` loses reaching it
-/// (`v/2a`), and what fatigue loses over the rest (`f·T²/(2v)`, `T` the
-/// time past its onset).
+/// (`v/2a`), and what fatigue loses over the rest (`f·s·T²/(2v)`, `T` the
+/// time past its onset, `s` its stamina).
 pub fn expected_time(dog: &Dog, top: f64, m: &RatingModel) -> f64 {
     let a = dog.stride_acceleration.min(m.drive.max(m.grip) * STANDARD_GRAVITY);
     let cruise = (m.distance + dog.extra_ground) / top;
     let tired = (cruise - m.fatigue_onset).max(0.0);
-    dog.reaction_time + cruise + top / (2.0 * a) + m.fatigue_rate * tired * tired / (2.0 * top)
+    dog.reaction_time + cruise + top / (2.0 * a) + m.fatigue_rate * dog.stamina * tired * tired / (2.0 * top)
 }
 
 /// A dog's top speed in one run: its own times `1 + form_sd·z`, within the

@@ -211,6 +211,16 @@ runner_fields! {
     body_radius in Interval::open_closed(0.0, 1.0, "m"), default (0.35, 0.0, 0.35, 0.35),
         plausible mean Uncertainty::range(0.28, 0.42, Basis::Reasoned, "+-20 %"),
         sd Uncertainty::fixed("every runner's body alike");
+    /// How fast the runner tires, as a multiple of `model.fatigue_rate`,
+    /// dimensionless (1 = the paper's typical runner, whose speed falls at
+    /// ~0.13 m/s² after its peak, paper 4.1.2). Dogs differ in how long
+    /// they hold their speed: a fast beginner that fades and a stayer that
+    /// runs it down are the two ends of real form ("early pace" against
+    /// "strength at the finish"), and a field of both is what lets a runner
+    /// drawn wide win from behind.
+    stamina in Interval::open_closed(0.0, 5.0, ""), default (1.0, 0.25, 0.5, 1.5),
+        plausible mean Uncertainty::range(0.8, 1.2, Basis::Reasoned, "the paper's fatigue is its typical runner's; +-20 %"),
+        sd Uncertainty::range(0.15, 0.35, Basis::Calibrated, "calibrated to the winners' place at the first post: 40 % led there, 62 % were in the first two (Hatrick 520 m, formproratings 2018)");
 }
 
 #[cfg(test)]
@@ -259,6 +269,7 @@ mod tests {
             rail_offset_habit: 1.5,
             mass: 30.0,
             body_radius: 0.3,
+            stamina: 1.2,
             style: RunningStyle::Wide,
         };
         let o = RunnerOverride::pinning(&c);

@@ -80,6 +80,7 @@ fn dog(c: &RunnerCharacter, model: &ModelSpec) -> Dog {
         stride_acceleration: c.stride_acceleration,
         top_speed: c.top_speed,
         extra_ground: style_ground(offset, model.style_bend_draw),
+        stamina: c.stamina,
     }
 }
 

@@ -383,18 +383,21 @@ mod tests {
         // The outcome rows: field medians 5.2, 5.3, 5.4 s to 75 m; one race
         // without a wide finisher (NaN, left out); one run-up fence meeting;
         // one early spike out of range.
-        for (r, (t75, wide, fence, spike)) in races.iter_mut().zip([
-            (vec![5.1, 5.2, 5.3], 9.0, false, 0.42),
-            (vec![5.3, 5.3], f64::NAN, true, 0.45),
-            (vec![5.0, 5.4, 5.9], 7.0, false, 0.65),
+        // Winners at the first post: 1st, 3rd, and one race without a timed
+        // winner (left out).
+        for (r, (t75, wide, fence, spike, post)) in races.iter_mut().zip([
+            (vec![5.1, 5.2, 5.3], 9.0, false, 0.42, Some(1)),
+            (vec![5.3, 5.3], f64::NAN, true, 0.45, Some(3)),
+            (vec![5.0, 5.4, 5.9], 7.0, false, 0.65, None),
         ]) {
             r.time_to_75 = t75;
             r.extra_ground = [4.0, wide];
             r.runup_fence = fence;
             r.early_spike = spike;
+            r.winner_at_first_post = post;
         }
         let rows = validate(&races);
-        assert_eq!(rows.len(), 25);
+        assert_eq!(rows.len(), 27);
         let by = |name: &str| rows.iter().find(|r| r.figure.starts_with(name)).unwrap();
         // 12 of 24 runners; 6 of 10 incidents in the first bend, 2 of 10 on
         // the home straight; 1 of 3 races with a fall.
@@ -420,10 +423,14 @@ mod tests {
         close(by("races whose early yaw spike").mean, 1.0 / 3.0, 1e-15);
         assert!(by("time from the boxes to 75 m").pass && by("extra ground, wide").pass);
         assert!(!by("races with an outside-fence").pass);
+        // 1 of 2 timed winners led, 1 of 2 was in the first two.
+        close(by("winners that led").mean, 0.5, 1e-15);
+        close(by("winners in the first two").mean, 0.5, 1e-15);
+        assert!(by("winners that led").pass && !by("winners in the first two").pass);
         // Interfered: the races' spread (4, 3, 5 of 8) gives ±0.141, narrower
         // than the Wilson interval of 12 of 24, 0.314-0.686, which is shown.
         let table = markdown("made up", &rows);
-        assert_eq!(table.lines().count(), 4 + 25);
+        assert_eq!(table.lines().count(), 4 + 27);
         assert!(table.contains("| 0.500 | 0.314 to 0.686 |"), "{table}");
         assert!(table.contains("| QRIC stewards' reports 2019-20"), "{table}");
         assert!(table.contains("| 0 to 0.001 | pass |"), "{table}");

@@ -211,6 +211,34 @@ fn outcome_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
         )
         .pooled(parts(races, |r| (usize::from(r.runup_fence), 1)), true),
         fig(
+            "winners that led at the first post",
+            "share of races",
+            "40 % (Hatrick 520 m)",
+            FIRST_POST,
+            (0.30, 0.50),
+        )
+        .pooled(
+            parts(races, |r| {
+                r.winner_at_first_post
+                    .map_or((0, 0), |place| (usize::from(place == 1), 1))
+            }),
+            true,
+        ),
+        fig(
+            "winners in the first two at the first post",
+            "share of races",
+            "62 % (Hatrick 520 m)",
+            FIRST_POST,
+            (0.52, 0.72),
+        )
+        .pooled(
+            parts(races, |r| {
+                r.winner_at_first_post
+                    .map_or((0, 0), |place| (usize::from(place <= 2), 1))
+            }),
+            true,
+        ),
+        fig(
             "races whose early yaw spike is outside 0.3-0.6 rad/s",
             "share of races",
             "~0.4 rad/s before the first bend",
@@ -231,6 +259,10 @@ fn outcome_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
 
 /// The source of the extra-ground rows.
 const EXTRA_GROUND: &str = "UK form rule of thumb (bettingonthedogs, \"The Red Jacket\"); every metre off the rail costs 2π m per 360° of bend";
+
+/// The source of the first-post rows: another two-turn track's record (a
+/// band of +-10 points around it, for a track that is not this one).
+const FIRST_POST: &str = "formproratings.co.nz, Hatrick Raceway 520 m box and speed-map statistics (2018): 40 % of winners led at the first post, 62 % were in the first two";
 
 /// The accepted range of the early yaw spike, rad/s (its row and the
 /// race-by-race share outside it).

@@ -1,8 +1,10 @@
 //! v1, stride: the forward push of the gallop, with fatigue.
 //!
 //! Paper eqs. 2-4: `ΣF = m·a_s`, `v = v0 + a_s·dt`. The sustainable speed
-//! `v_eq(t) = v_top − f·max(0, t − t_leave − t_onset)` falls at the
-//! calibrated fatigue rate `f` ([`ModelSpec::fatigue_rate`]). The thrust
+//! `v_eq(t) = v_top − f·s·max(0, t − t_leave − t_onset)` falls at the
+//! calibrated fatigue rate `f` ([`ModelSpec::fatigue_rate`]) times the
+//! runner's own stamina `s` (`runners.stamina`: dogs differ in how long
+//! they hold their speed). The thrust
 //! stays near the stride acceleration `a_s` until the speed nears `v_eq`,
 //! then falls to what holds `v_eq` against v2's paw friction `C·v` (`C`
 //! from [`super::drag_constant`]):
@@ -44,7 +46,7 @@ pub fn stride(
     for (k, Character(c), senses, mut f) in &mut runners {
         let running = (clock.time - k.start_time - m.fatigue_onset).max(0.0);
         // Kept above zero: a runner worn down to nothing still has a scale.
-        let v_eq = (c.top_speed - m.fatigue_rate * running)
+        let v_eq = (c.top_speed - m.fatigue_rate * c.stamina * running)
             .min(senses.bend_speed.unwrap_or(f64::INFINITY))
             .max(1.0);
         let hold = drag_constant(c, m) * v_eq;
