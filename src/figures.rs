@@ -589,6 +589,10 @@ mod tests {
         }
         assert_eq!(real_race::winner_at_first_post(&runners), Some(3));
         runners[0].first_split_s = None;
-        assert_eq!(real_race::winner_at_first_post(&runners), None, "a winner not timed there");
+        assert_eq!(
+            real_race::winner_at_first_post(&runners),
+            None,
+            "a winner not timed there"
+        );
     }
 }
