@@ -9,7 +9,7 @@ mod common;
 use common::{DEFAULT, bin, scratch};
 
 /// The seed paper's rows, then the real-race rows of REAL-RACES.md.
-const ROWS: usize = 12 + 13;
+const ROWS: usize = 12 + 15;
 
 #[test]
 fn validate_reports_every_row_and_fails_a_25_mps_field() {

@@ -219,7 +219,7 @@ fn the_validation_table_passes_on_the_same_races() {
     // that stays high until near top speed.
     let figures: Vec<RaceFigures> = figures().iter().map(|(_, f)| f.clone()).collect();
     let rows = greyhound_sim::validation::validate(&figures);
-    assert_eq!(rows.len(), 25);
+    assert_eq!(rows.len(), 27);
     for r in &rows[..12] {
         assert!(r.source.starts_with("seed paper"), "{}: {}", r.figure, r.source);
         assert!(r.pass, "{}: mean {:.3} outside {:?}", r.figure, r.mean, r.tolerance);

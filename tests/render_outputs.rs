@@ -291,7 +291,9 @@ fn the_moving_cameras_zoom_on_the_field_and_show_the_map() {
         assert!(ok(&o).starts_with(&format!("{} frames", pngs(&dir).len())));
         // The runners' brown bodies (no other shape is that colour), and
         // the panels' near-black.
-        bodies.push(colour_pixels(&dir, 10, [115, 84, 64]).0);
+        // Over frames 8-12 (4-6 s): in one frame the overview's pixel or
+        // two of a body may all be under a rug or a tag.
+        bodies.push((8..=12).map(|f| colour_pixels(&dir, f, [115, 84, 64]).0).sum::<usize>());
         panel.push(colour_pixels(&dir, 10, [0x1c, 0x28, 0x1e]).1);
     }
     // Overview: a pixel or two of each body (0.34 m is under a pixel);

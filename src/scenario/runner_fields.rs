@@ -220,7 +220,7 @@ runner_fields! {
     /// drawn wide win from behind.
     stamina in Interval::open_closed(0.0, 5.0, ""), default (1.0, 0.25, 0.5, 1.5),
         plausible mean Uncertainty::range(0.8, 1.2, Basis::Reasoned, "the paper's fatigue is its typical runner's; +-20 %"),
-        sd Uncertainty::range(0.15, 0.35, Basis::Calibrated, "calibrated to the winners' place at the first post: 40 % led there, 62 % were in the first two (Hatrick 520 m, formproratings 2018)");
+        sd Uncertainty::range(0.15, 0.35, Basis::Calibrated, "to the winners' place at the first post: 40 % led there, 62 % were in the first two (Hatrick 520 m, formproratings 2018)");
 }
 
 #[cfg(test)]

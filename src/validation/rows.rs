@@ -167,7 +167,13 @@ fn pack_and_lure_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
 /// The rows of the real races' figures (`REAL-RACES.md`: stewards' reports,
 /// race records, tracking), in order.
 pub(super) fn real_race_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
-    [interference_rows(races), path_rows(races), outcome_rows(races)].concat()
+    [
+        interference_rows(races),
+        path_rows(races),
+        outcome_rows(races),
+        first_post_rows(races),
+    ]
+    .concat()
 }
 
 /// The form lines' figures of a race's shape: the first split, the ground
@@ -211,6 +217,32 @@ fn outcome_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
         )
         .pooled(parts(races, |r| (usize::from(r.runup_fence), 1)), true),
         fig(
+            "races whose early yaw spike is outside 0.3-0.6 rad/s",
+            "share of races",
+            "~0.4 rad/s before the first bend",
+            "seed paper 4.1.3",
+            (0.0, 0.05),
+        )
+        .pooled(
+            parts(races, |r| {
+                (
+                    usize::from(!(EARLY_SPIKE_RANGE.0..=EARLY_SPIKE_RANGE.1).contains(&r.early_spike)),
+                    1,
+                )
+            }),
+            true,
+        ),
+    ]
+}
+
+/// The source of the extra-ground rows.
+const EXTRA_GROUND: &str = "UK form rule of thumb (bettingonthedogs, \"The Red Jacket\"); every metre off the rail costs 2π m per 360° of bend";
+
+/// Where the winners were at the first post: how much of a race the start
+/// decides.
+fn first_post_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
+    vec![
+        fig(
             "winners that led at the first post",
             "share of races",
             "40 % (Hatrick 520 m)",
@@ -238,27 +270,8 @@ fn outcome_rows(races: &[RaceFigures]) -> Vec<ValidationRow> {
             }),
             true,
         ),
-        fig(
-            "races whose early yaw spike is outside 0.3-0.6 rad/s",
-            "share of races",
-            "~0.4 rad/s before the first bend",
-            "seed paper 4.1.3",
-            (0.0, 0.05),
-        )
-        .pooled(
-            parts(races, |r| {
-                (
-                    usize::from(!(EARLY_SPIKE_RANGE.0..=EARLY_SPIKE_RANGE.1).contains(&r.early_spike)),
-                    1,
-                )
-            }),
-            true,
-        ),
     ]
 }
-
-/// The source of the extra-ground rows.
-const EXTRA_GROUND: &str = "UK form rule of thumb (bettingonthedogs, \"The Red Jacket\"); every metre off the rail costs 2π m per 360° of bend";
 
 /// The source of the first-post rows: another two-turn track's record (a
 /// band of +-10 points around it, for a track that is not this one).

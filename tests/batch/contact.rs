@@ -11,8 +11,9 @@ pub fn check_contact_summary(summary: &serde_json::Value, results: &str, section
     let (results, sections, events) = (table(results), table(sections), table(events));
     let n = |r: &Row, c: &str| r[c].parse::<u64>().unwrap();
     let value = |v: &serde_json::Value| v["value"].as_f64().unwrap();
-    // Interfered with: a bump, check or crowd, or a fall.
-    let hit = |r: &Row| n(r, "bumps") + n(r, "checks") + n(r, "crowds") > 0 || r["fell"] == "true";
+    // Interfered with: a bump, check or crowd, a meeting with the fence
+    // (issue #33: it counts as interference), or a fall.
+    let hit = |r: &Row| n(r, "bumps") + n(r, "checks") + n(r, "crowds") + n(r, "fences") > 0 || r["fell"] == "true";
     let interfered = &summary["interfered"];
     let share = results.iter().filter(|r| hit(r)).count() as f64 / results.len() as f64;
     assert!(share > 0.0, "the crowded start interferes");
