@@ -86,7 +86,9 @@ fn thread_count_does_not_change_results_and_shards_merge_into_one_run() {
          crowds,fell,path_length_m,first_bend_crowds,style,peak_jerk,peak_entry_jerk,first_split_s,fences\n40,1,"
     ));
     let sections = read(&dir.join("t1/sections.csv"));
-    assert!(sections.starts_with("seed,section,bumps,checks,crowds,falls,jerk_peak_mean,fences\n40,home_straight,"));
+    assert!(sections.starts_with(
+        "seed,section,bumps,checks,crowds,falls,jerk_peak_mean,fences,runners_interfered\n40,home_straight,"
+    ));
     assert_eq!(sections.lines().count(), 1 + 10 * 4);
     let events = read(&dir.join("t1/events.csv"));
     assert!(events.starts_with("seed,tick,t,kind,box_a,box_b,section,severity\n40,"));
@@ -313,7 +315,7 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
         .unwrap());
     let json: serde_json::Value = serde_json::from_str(&read(&dir.join("self/compare.json"))).unwrap();
     let rows = json["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 8 + 19);
+    assert_eq!(rows.len(), 8 + 20);
     let names: Vec<&str> = rows.iter().map(|r| r["metric"].as_str().unwrap()).collect();
     assert_eq!(
         names[8..],
@@ -336,6 +338,7 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
             "margin winner to last (s)",
             "mean first split (s)",
             "fence meetings per race",
+            "share of runners interfered with in the first bend",
             "box fairness (worst box's win share / best's)",
         ]
     );
@@ -347,7 +350,7 @@ fn compare_with_itself_is_zero_and_the_design_pairs_run() {
     assert_eq!(
         kinds[18..],
         [
-            "events", "jerk", "jerk", "share", "time", "time", "time", "events", "ratio"
+            "events", "jerk", "jerk", "share", "time", "time", "time", "events", "share", "ratio"
         ]
     );
     for r in rows {

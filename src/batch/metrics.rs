@@ -66,9 +66,10 @@ const EVENT_METRICS: [&str; 8] = [
 /// (`sim::jerk`), the share of its runners with a bump, check, crowd
 /// or fall, the margins from the winner to the second and to the last
 /// finisher (NaN with fewer than two finishers), and the mean of its
-/// runners' first splits (NaN for a race of at most one lap), and the
-/// runners' meetings with the outside fence.
-const LATER_METRICS: [(&str, MetricKind); 9] = [
+/// runners' first splits (NaN for a race of at most one lap), the
+/// runners' meetings with the outside fence, and the share of its runners
+/// with anything in the first bend (`sections.csv`'s `runners_interfered`).
+const LATER_METRICS: [(&str, MetricKind); 10] = [
     ("first_bend_incidents", MetricKind::Events),
     ("checks_and_crowds", MetricKind::Events),
     ("mean peak jerk (m/s^3)", MetricKind::Jerk),
@@ -78,6 +79,7 @@ const LATER_METRICS: [(&str, MetricKind); 9] = [
     ("margin winner to last (s)", MetricKind::Time),
     ("mean first split (s)", MetricKind::Time),
     ("fence meetings per race", MetricKind::Events),
+    ("share of runners interfered with in the first bend", MetricKind::Share),
 ];
 
 /// The metrics' names and kinds for a race of `runners` runners, in the
@@ -143,5 +145,10 @@ pub fn race_metrics(rows: &RaceRows, runners: usize) -> Vec<f64> {
         splits.iter().sum::<f64>() / splits.len() as f64
     });
     m.push(sum(|r| r.fences) as f64);
+    m.push(if results.is_empty() {
+        f64::NAN
+    } else {
+        first_bend_row.map_or(0, |s| s.interfered) as f64 / results.len() as f64
+    });
     m
 }

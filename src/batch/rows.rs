@@ -30,7 +30,7 @@ first_bend_bumps,first_bend_checks,crowds,fell,path_length_m,first_bend_crowds,s
 /// `jerk_peak_mean`, m/s³, the mean over the race's runners that entered
 /// the section of each one's peak |lateral jerk| there, empty when none
 /// did; `fences`, the runners' meetings with the outside fence there).
-pub const SECTIONS_HEADER: &str = "seed,section,bumps,checks,crowds,falls,jerk_peak_mean,fences";
+pub const SECTIONS_HEADER: &str = "seed,section,bumps,checks,crowds,falls,jerk_peak_mean,fences,runners_interfered";
 /// Header of `events.csv` (one row per event of every race, in seed order
 /// and then as the race logged them; `t` s; `box_b` empty for a check or a
 /// fall; `severity`: a bump's relative normal speed m/s, a check's speed
@@ -111,6 +111,9 @@ pub struct SectionRow {
     pub jerk_peak_mean: Option<f64>,
     /// The runners' meetings with the outside fence there.
     pub fences: u64,
+    /// The runners with anything there: a bump, check, crowd, fence
+    /// meeting or fall (each runner once).
+    pub interfered: u64,
 }
 
 /// One event of one race: a row of `events.csv`.
@@ -187,11 +190,12 @@ impl SectionRow {
         let [bumps, checks, crowds, falls] = self.events;
         let _ = writeln!(
             out,
-            "{},{},{bumps},{checks},{crowds},{falls},{},{}",
+            "{},{},{bumps},{checks},{crowds},{falls},{},{},{}",
             self.seed,
             self.section,
             self.jerk_peak_mean.map_or(String::new(), |j| format!("{j:.6}")),
-            self.fences
+            self.fences,
+            self.interfered
         );
     }
 }
@@ -268,6 +272,11 @@ impl RaceRows {
                     ],
                     jerk_peak_mean: o.jerk_peak_mean(i).map(|j| written(j, 6)),
                     fences: total(EventKind::Fence),
+                    interfered: o
+                        .runners
+                        .iter()
+                        .filter(|r| EventKind::EVERY.iter().any(|&k| r.by_section[i].of(k) > 0))
+                        .count() as u64,
                 }
             })
             .collect();

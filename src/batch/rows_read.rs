@@ -180,6 +180,7 @@ impl Row for SectionRow {
             events: [c.whole(2)?, c.whole(3)?, c.whole(4)?, c.whole(5)?],
             jerk_peak_mean: c.optional_real(6)?,
             fences: c.whole(7)?,
+            interfered: c.whole(8)?,
         })
     }
 }

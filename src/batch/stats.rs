@@ -19,6 +19,17 @@ pub struct Estimate {
     pub hi: f64,
 }
 
+impl Estimate {
+    /// No estimate: NaN (written `null`) value and ends.
+    pub fn unknown() -> Self {
+        Self {
+            value: f64::NAN,
+            lo: f64::NAN,
+            hi: f64::NAN,
+        }
+    }
+}
+
 /// Wilson score interval for `successes` out of `n` (a proportion).
 pub fn wilson(successes: u64, n: u64) -> Estimate {
     if n == 0 {

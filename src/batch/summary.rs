@@ -25,6 +25,11 @@ impl Tally {
         self.hits += u64::from(hit);
         self.n += 1;
     }
+
+    fn add_counts(&mut self, hits: u64, n: u64) {
+        self.hits += hits;
+        self.n += n;
+    }
 }
 
 /// Running sums over the races.
@@ -55,6 +60,8 @@ pub struct Accumulator {
     open_race: Option<(u64, f64, f64, u64)>,
     /// Per section: the race's `jerk_peak_mean`, over the races with one.
     jerk_by_section: Vec<RunningMean>,
+    /// Per section: its runners interfered with, of every race's runners.
+    interfered_by_section: Vec<Tally>,
     /// Margins and first splits (`batch::outcomes`).
     outcomes: OutcomeAccumulator,
 }
@@ -88,6 +95,11 @@ pub struct SectionSummary {
     /// the section of each one's peak |lateral jerk| there), m/s³, over the
     /// races where a runner entered it (normal 95 % interval).
     pub jerk_peak_mean: Estimate,
+    /// Share of the runners with anything there (a bump, check, crowd,
+    /// fence meeting or fall; Wilson 95 % interval). A folder written
+    /// before it was counted reads as none.
+    #[serde(default = "Estimate::unknown")]
+    pub interfered_share: Estimate,
 }
 
 /// The share of one box's runners interfered with.
@@ -266,6 +278,7 @@ impl BatchSummary {
                     &mut s.crowds_per_race,
                     &mut s.falls_per_race,
                     &mut s.jerk_peak_mean,
+                    &mut s.interfered_share,
                 ] {
                     none(e);
                 }
@@ -312,6 +325,7 @@ impl Accumulator {
             peak_entry_jerk: RunningMean::default(),
             open_race: None,
             jerk_by_section: vec![RunningMean::default(); sections.len()],
+            interfered_by_section: vec![Tally::default(); sections.len()],
             outcomes: OutcomeAccumulator::default(),
         }
     }
@@ -376,6 +390,7 @@ impl Accumulator {
             if let Some(j) = row.jerk_peak_mean {
                 self.jerk_by_section[i].add(j);
             }
+            self.interfered_by_section[i].add_counts(row.interfered, self.wins.len() as u64);
             if i == 0 {
                 self.races += 1;
             }
@@ -432,8 +447,10 @@ impl Accumulator {
                 .iter()
                 .zip(&self.by_section)
                 .zip(&self.jerk_by_section)
-                .map(|((name, [b, c, cr, f]), j)| SectionSummary {
+                .zip(&self.interfered_by_section)
+                .map(|(((name, [b, c, cr, f]), j), hit)| SectionSummary {
                     section: name.clone(),
+                    interfered_share: share(hit),
                     bumps_per_race: count_rate(b),
                     checks_per_race: count_rate(c),
                     crowds_per_race: count_rate(cr),

@@ -153,10 +153,18 @@ pub fn run(args: &BatchArgs) -> Result<(), SimError> {
     }
     let i = &run.summary.interfered.share;
     outln!(
-        "runners interfered with (bump, check, crowd or fall): {:.3} {}",
+        "runners interfered with (bump, check, crowd, fence or fall): {:.3} {}",
         i.value,
         interval(i, 3)
     );
+    for s in &run.summary.sections {
+        outln!(
+            "  in {:<14} {:.3} {}",
+            s.section,
+            s.interfered_share.value,
+            interval(&s.interfered_share, 3)
+        );
+    }
     outln!("intervals: {}", run.summary.intervals);
     outln!("files -> {}", out.path().display());
     Ok(())
