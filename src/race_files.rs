@@ -81,8 +81,13 @@ pub const EVENT_COLUMNS: [&str; 10] = [
 /// written before them lack them: `lateral_jerk` (m/s³, `sim::jerk`: the
 /// time derivative of the centripetal acceleration `v·ω`, box-averaged over
 /// one stride and so belonging to the moment half a stride before the row's
-/// tick; 0 before a runner's first stride and while it is not running).
-pub const RUNNER_OPTIONAL_COLUMNS: [&str; 1] = [LATERAL_JERK_COLUMN];
+/// tick; 0 before a runner's first stride and while it is not running) and
+/// `perceived` (the boxes the runner perceived that tick, as a whole number
+/// with bit `b − 1` set for box `b`: `sim::sense`'s neighbours, within the
+/// avoidance radius and field of view, seen a perception delay ago).
+pub const RUNNER_OPTIONAL_COLUMNS: [&str; 2] = [LATERAL_JERK_COLUMN, PERCEIVED_COLUMN];
+/// `runners.csv`'s column of the boxes a runner perceived (a bit mask).
+pub const PERCEIVED_COLUMN: &str = "perceived";
 /// `runners.csv`'s lateral-jerk column (m/s³).
 pub const LATERAL_JERK_COLUMN: &str = "lateral_jerk";
 /// The endings of a factor's two columns in `runners.csv`: `<factor>_x`,
@@ -187,6 +192,10 @@ impl Recorder for RaceFiles {
                 )?;
                 if let Some(j) = r.lateral_jerk {
                     write!(w, "{j:.6}")?;
+                }
+                write!(w, ",")?;
+                if let Some(p) = r.perceived {
+                    write!(w, "{p}")?;
                 }
                 for f in &r.factors {
                     write!(w, ",{:.6},{:.6}", f.x, f.y)?;

@@ -125,6 +125,18 @@ fn a_deep_link_shows_runners_csv_for_that_tick_and_a_time_between_ticks_snaps() 
             );
         }
         assert_eq!(cells["field:section"], csv.cell(tick, runner, "section"));
+        // Whom it perceives: runners.csv's bit mask, bit b - 1 for box b.
+        let mask: u64 = csv.cell(tick, runner, "perceived").parse().unwrap();
+        let seen: Vec<String> = (1..=8)
+            .filter(|b| mask & (1 << (b - 1)) != 0)
+            .map(|b| format!("box {b}"))
+            .collect();
+        let want = if seen.is_empty() {
+            "none".to_string()
+        } else {
+            seen.join(", ")
+        };
+        assert_eq!(cells["field:perceived"], want, "t={t} runner {runner}");
         let (mut sx, mut sy) = (0.0, 0.0);
         for f in &factors {
             for axis in ["x", "y"] {
@@ -154,6 +166,59 @@ fn a_deep_link_shows_runners_csv_for_that_tick_and_a_time_between_ticks_snaps() 
         dom.contains("t = 5.003 s is not a recorded tick: showing the nearest, tick 500"),
         "no snap note"
     );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn do_perceived_draws_whom_a_runner_perceives_where_it_sees_them() {
+    // Issue #39 point 6: who a runner perceives, on the page. At 5 s (the
+    // field entering the first bend) the runner perceiving the most others.
+    let dir = scratch("perceived");
+    race(&dir, &[]);
+    let csv = Runners::read(&dir);
+    let mask = |r: u64| csv.cell(500, r, "perceived").parse::<u64>().unwrap();
+    let runner = (1..=8)
+        .max_by_key(|&r| (mask(r).count_ones(), std::cmp::Reverse(r)))
+        .unwrap();
+    assert!(mask(runner) != 0, "someone perceives someone at 5 s");
+    let (dom, cells) = page(&dir, &format!("t=5.00&runner={runner}&do=perceived"));
+    assert!(
+        cells["field:perceived"].starts_with("box "),
+        "{:?}",
+        cells["field:perceived"]
+    );
+    let drawn: Vec<(u64, f64, f64)> = attr(&dom, "data-perceived")
+        .split(' ')
+        .map(|d| {
+            let p: Vec<&str> = d.split(':').collect();
+            (p[0].parse().unwrap(), p[1].parse().unwrap(), p[2].parse().unwrap())
+        })
+        .collect();
+    let boxes: Vec<u64> = drawn.iter().map(|d| d.0).collect();
+    let want: Vec<u64> = (1..=8).filter(|b| mask(runner) & (1 << (b - 1)) != 0).collect();
+    assert_eq!(boxes, want);
+    let cell = |tick: u64, r: u64, c: &str| csv.cell(tick, r, c).parse::<f64>().unwrap();
+    for (b, x, y) in drawn {
+        // Where box b was 0.2 s (the default perception delay, 20 ticks)
+        // before, carried forward at its velocity then (to the 3 decimals
+        // drawn).
+        let (ex, ey) = (
+            cell(480, b, "x") + cell(480, b, "vx") * 0.2,
+            cell(480, b, "y") + cell(480, b, "vy") * 0.2,
+        );
+        assert!(
+            (x - ex).abs() < 2e-3 && (y - ey).abs() < 2e-3,
+            "box {b}: drawn ({x}, {y}), want ({ex}, {ey})"
+        );
+        // A runner perceives only the others within its avoidance radius
+        // (4 m; the estimate is of the tick's start, the row of its end:
+        // a tick's run, ~0.2 m, more).
+        let d = (x - cell(500, runner, "x")).hypot(y - cell(500, runner, "y"));
+        assert!(d < 4.3, "box {b} perceived {d:.2} m away");
+    }
+    // Off by default: nothing drawn.
+    let (dom, _) = page(&dir, &format!("t=5.00&runner={runner}"));
+    assert!(!dom.contains("data-perceived="), "drawn without being asked");
     std::fs::remove_dir_all(dir).unwrap();
 }
 

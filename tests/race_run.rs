@@ -54,7 +54,7 @@ fn output_columns_ticks_and_summary() {
     let header = runners.lines().next().unwrap();
     assert_eq!(
         header,
-        "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished,fell,lateral_jerk,\
+        "tick,t,box,x,y,vx,vy,speed,heading,yaw_rate,distance,rail_offset,section,finished,fell,lateral_jerk,perceived,\
          stride_x,stride_y,lure_sight_x,lure_sight_y,steering_x,steering_y,avoidance_x,avoidance_y,\
          camber_x,camber_y,rail_avoidance_x,rail_avoidance_y,surface_x,surface_y,\
          rail_offset_habit_x,rail_offset_habit_y,limits_x,limits_y,contact_x,contact_y,rails_x,rails_y"

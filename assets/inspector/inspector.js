@@ -13,7 +13,7 @@
     '#f032e6', '#bcf60c', '#fabebe', '#008080', '#e6beff', '#9a6324', '#fffac8', '#800000', '#aaffc3'];
   var KIND_COLOURS = {};
   meta.kind_colours.forEach(function (kc) { KIND_COLOURS[kc[0]] = kc[1]; });
-  var S = { row: 0, sel: -1, also: [], playing: false, speed: 1, follow: false, view: null, on: meta.factors.map(function () { return true; }), note: '' };
+  var S = { row: 0, sel: -1, also: [], playing: false, speed: 1, follow: false, perceived: false, view: null, on: meta.factors.map(function () { return true; }), note: '' };
   var $ = function (id) { return document.getElementById(id); };
   var canvas = $('gi-canvas'), ctx = canvas.getContext('2d');
 
@@ -122,6 +122,40 @@
   }
   function runnerRadius() { return Math.max(5, meta.radius * S.view.scale); }
 
+  // Whom runner r perceived at row i (runners.csv's `perceived`, a bit per
+  // box), as runner indices.
+  function perceivedOf(r, i) {
+    if (col.perceived === undefined) return [];
+    var mask = Math.round(v('perceived', r, i) * 1e6), out = [];
+    for (var q = 0; q < R; q++) {
+      var b = meta.boxes[q];
+      if (q !== r && b >= 1 && b <= 31 && (mask & (1 << (b - 1)))) out.push(q);
+    }
+    return out;
+  }
+  // Where a runner perceives runner q at row i: where q was a perception
+  // delay ago (less at the start, before that much race), carried forward
+  // at its velocity then, from the latest kept row at or before that time.
+  function perceivedAt(q, i) {
+    var lag = Math.min(meta.perception_delay, meta.times[i] - meta.times[0]), t = meta.times[i] - lag, j = i;
+    while (j > 0 && meta.times[j] > t + 1e-9) j--;
+    var dt = meta.times[i] - meta.times[j];
+    return [v('x', q, j) + v('vx', q, j) * dt, v('y', q, j) + v('vy', q, j) * dt];
+  }
+  function drawPerceived(r, i, rad) {
+    var a = px(v('x', r, i), v('y', r, i)), drawn = [];
+    ctx.strokeStyle = '#ff00ff'; ctx.lineWidth = 2; ctx.setLineDash([4, 3]);
+    perceivedOf(r, i).forEach(function (q) {
+      var e = perceivedAt(q, i), b = px(e[0], e[1]);
+      drawn.push(meta.boxes[q] + ':' + e[0].toFixed(3) + ':' + e[1].toFixed(3));
+      ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
+      ctx.beginPath(); ctx.arc(b[0], b[1], rad, 0, 2 * Math.PI); ctx.stroke();
+    });
+    ctx.setLineDash([]);
+    // What was drawn, box:x:y in m, for a test to read.
+    canvas.setAttribute('data-perceived', drawn.join(' '));
+  }
+
   function draw() {
     keepInView();
     ctx.setTransform(1, 0, 0, 1, 0, 0);
@@ -153,6 +187,7 @@
         arrow(x, y, d[0], d[1], FACTOR_COLOURS[f % FACTOR_COLOURS.length], false);
       });
       arrow(x, y, sx, sy, '#000000', true);
+      if (S.perceived) drawPerceived(S.sel, S.row, rad);
     }
     canvas.setAttribute('data-view', [S.view.scale, S.view.ox, S.view.oy].join(' '));
     clock(); panel(); plots();
@@ -199,6 +234,8 @@
     field('style', 'style', meta.styles[r] || '');
     field('place', 'place now', String(placeNow(r)) + (meta.places[r] ? ' (finished ' + meta.places[r] + ')' : ''));
     field('status', 'status', status);
+    var seen = perceivedOf(r, i);
+    field('perceived', 'perceives', seen.length ? seen.map(function (q) { return 'box ' + meta.boxes[q]; }).join(', ') : 'none');
     if (S.also.length) field('with', 'incident with', S.also.map(function (q) { return 'box ' + meta.boxes[q]; }).join(', '));
     var head = ['', 'factor', 'x (m/s)', 'y (m/s)', '|a| (m/s^2)'].map(function (t) { return el('th', {}, [t]); });
     var f = [el('tr', {}, head)], sx = 0, sy = 0;
@@ -308,6 +345,7 @@
     $('gi-zoom-out').addEventListener('click', function () { zoomButton(0.8); });
     $('gi-fit').addEventListener('click', function () { fit(); draw(); });
     $('gi-follow').addEventListener('change', function () { S.follow = $('gi-follow').checked; draw(); });
+    $('gi-perceived').addEventListener('change', function () { S.perceived = $('gi-perceived').checked; draw(); });
     document.addEventListener('keydown', function (e) {
       var tag = (e.target && e.target.tagName) || '';
       if (tag === 'INPUT' && e.target.type !== 'range' || tag === 'SELECT') return;
@@ -393,7 +431,7 @@
 
   // Actions from the address, run through the same handlers as a user's
   // input (`#t=5&runner=3&do=click:120:80,key:ArrowRight,mark:0,slider:40,
-  // follow,zoom:3`):
+  // follow,zoom:3,perceived`):
   // a colleague's link can replay steps, and a headless browser test drives
   // the page with them.
   // Each value is checked: a bad escape, a number that is none, an
@@ -426,13 +464,15 @@
       $('gi-marks').children[m].click();
     } else if (p[0] === 'zoom' || p[0] === 'follow') {
       for (var k = 0, n = count(p[1], p[0]); k < n; k++) $(p[0] === 'zoom' ? 'gi-zoom-in' : 'gi-follow').click();
+    } else if (p[0] === 'perceived') {
+      if (!$('gi-perceived').checked) $('gi-perceived').click();
     } else if (p[0] === 'slider') {
       var at = Number(p[1]);
       if (p[1] === undefined || p[1] === '' || !isFinite(at)) { said('slider:' + short(p[1]) + ' is not a row; skipped.'); return; }
       var sl = $('gi-slider');
       sl.value = String(Math.max(0, Math.min(N - 1, Math.round(at)))); sl.dispatchEvent(new Event('input', { bubbles: true }));
     } else {
-      said('`' + short(p[0]) + '` is not an action (click, key, mark, zoom, follow, slider); skipped.');
+      said('`' + short(p[0]) + '` is not an action (click, key, mark, zoom, follow, perceived, slider); skipped.');
     }
   }
   // Every do= of the link, in order; its steps separated by commas (a `;`

@@ -8,7 +8,8 @@
 //! decimals), so the page shows exactly the file's numbers; each column of
 //! each runner is stored as its first value and then the change from row
 //! to row (smooth series give small changes, which deflate packs well),
-//! and the whole is compressed with zlib, which the browser's own
+//! (the `perceived` column, a bit mask of boxes, is stored as the mask
+//! itself), and the whole is compressed with zlib, which the browser's own
 //! `DecompressionStream("deflate")` reads. A race whose rows would exceed
 //! [`MAX_VALUES`] keeps every k-th recorded row, and says so.
 
@@ -21,7 +22,7 @@ use serde::Serialize;
 pub const MAX_VALUES: usize = 6_000_000;
 
 /// The per-row columns before the factors, in storage order.
-pub const STATE_COLUMNS: [&str; 13] = [
+pub const STATE_COLUMNS: [&str; 14] = [
     "x",
     "y",
     "vx",
@@ -35,6 +36,7 @@ pub const STATE_COLUMNS: [&str; 13] = [
     "section",
     "finished",
     "fell",
+    "perceived",
 ];
 
 /// What the page reads before the packed numbers.
@@ -78,6 +80,9 @@ pub struct Meta {
     pub kind_colours: Vec<(&'static str, String)>,
     /// The runners' mean body radius, m (their drawn size).
     pub radius: f64,
+    /// `model.perception_delay`, s: a perceived runner is drawn where it
+    /// was that long ago, carried forward at its velocity then.
+    pub perception_delay: f64,
 }
 
 /// One incident, for the timeline.
@@ -140,6 +145,9 @@ fn value(row: &crate::race_folder::RunnerRecord, c: usize) -> f64 {
             .unwrap_or(0) as f64,
         11 => flag(r.finished),
         12 => flag(r.fallen),
+        // The boxes perceived, a bit mask: stored as the whole number
+        // itself (its micro-units are the mask), not a million times it.
+        13 => r.perceived.map_or(0.0, |m| m as f64 * 1e-6),
         _ => {
             let f = (c - STATE_COLUMNS.len()) / 2;
             let v = r.factors.get(f).copied().unwrap_or_default();
@@ -227,6 +235,7 @@ pub fn pack_within(folder: &RaceFolder, max_values: usize) -> Packed {
             })
             .collect(),
         radius: folder.scenario.runners.body_radius.mean,
+        perception_delay: folder.scenario.model.perception_delay,
     };
     Packed { meta, data }
 }

@@ -7,8 +7,8 @@ use super::csv::{Cells, Header, Row};
 use crate::error::SimError;
 use crate::output::names::excerpt;
 use crate::race_files::{
-    EVENT_COLUMNS, EVENTS_FILE, FACTOR_SUFFIXES, LATERAL_JERK_COLUMN, LURE_COLUMNS, LURE_FILE, RACE_COLUMNS, RACE_FILE,
-    RUNNER_COLUMNS, RUNNER_OPTIONAL_COLUMNS, RUNNERS_FILE,
+    EVENT_COLUMNS, EVENTS_FILE, FACTOR_SUFFIXES, LATERAL_JERK_COLUMN, LURE_COLUMNS, LURE_FILE, PERCEIVED_COLUMN,
+    RACE_COLUMNS, RACE_FILE, RUNNER_COLUMNS, RUNNER_OPTIONAL_COLUMNS, RUNNERS_FILE,
 };
 use crate::sim::components::{CongestionEvent, EventKind};
 use crate::sim::record::{LureRow, RaceRow, RunnerRow};
@@ -68,13 +68,15 @@ fn section(c: &Cells, column: usize) -> Result<&'static str, SimError> {
 }
 
 /// Where a `runners.csv` row's fields are: the fixed columns, the optional
-/// ones where the header has them (`lateral_jerk`: a folder written before
-/// it has none, and reads with `None` there) and, after them, one
+/// ones where the header has them (`lateral_jerk`, `perceived`: a folder
+/// written before them has none, and reads with `None` there) and, after
+/// them, one
 /// `<factor>_x,<factor>_y` pair per factor, named by the header (the factor
 /// list is the race's own, user factors included).
 pub struct RunnerColumns {
     fixed: [usize; RUNNER_COLUMNS.len()],
     lateral_jerk: Option<usize>,
+    perceived: Option<usize>,
     factors: Vec<[usize; 2]>,
     names: Vec<String>,
 }
@@ -98,6 +100,7 @@ impl Row for RunnerRecord {
     fn columns(header: &Header) -> Result<RunnerColumns, SimError> {
         let fixed = header.columns(&RUNNER_COLUMNS)?;
         let lateral_jerk = header.column(LATERAL_JERK_COLUMN).ok();
+        let perceived = header.column(PERCEIVED_COLUMN).ok();
         let rest: Vec<(usize, &String)> = header
             .names()
             .iter()
@@ -123,6 +126,7 @@ impl Row for RunnerRecord {
         Ok(RunnerColumns {
             fixed,
             lateral_jerk,
+            perceived,
             factors,
             names,
         })
@@ -171,6 +175,7 @@ impl Row for RunnerRecord {
                     .map(|j| optional_number(c, j))
                     .transpose()?
                     .flatten(),
+                perceived: columns.perceived.map(|p| c.optional_whole(p)).transpose()?.flatten(),
                 factors,
             },
         })

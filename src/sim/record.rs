@@ -9,7 +9,7 @@
 
 use super::components::{
     BoxNumber, CongestionEvent, Fallen, Kinematics, Lure, LureState, RaceClock, RaceLog, RaceLogs, RaceProgress,
-    Runner, TrackEntity, TrackGeometry,
+    Runner, Senses, TrackEntity, TrackGeometry,
 };
 use super::factor::FactorRegistry;
 use super::jerk::LateralJerk;
@@ -46,6 +46,11 @@ pub struct RunnerRow {
     /// in a snapshot; `None` only in a row read back from a race folder
     /// written before the column existed.
     pub lateral_jerk: Option<f64>,
+    /// Who the runner perceived this tick (`Senses::neighbours`: within its
+    /// avoidance radius and field of view, as seen a perception delay ago),
+    /// one bit per box: bit `b − 1` for box `b`. `None` only in a row read
+    /// back from a race folder written before the column existed.
+    pub perceived: Option<u64>,
     /// Every recorded column's change of velocity this tick, m/s, in
     /// registry order: the factors, then the integrator's corrections.
     pub factors: Vec<DVec2>,
@@ -101,6 +106,15 @@ pub struct TickSnapshot {
     pub events: Vec<CongestionEvent>,
 }
 
+/// The boxes of `neighbours` as a mask, bit `b − 1` for box `b` (boxes
+/// 1..=64; validation allows at most 12).
+pub fn perceived_mask(neighbours: &[super::components::Neighbour]) -> u64 {
+    neighbours
+        .iter()
+        .filter(|n| (1..=64).contains(&n.box_number))
+        .fold(0, |mask, n| mask | 1 << (n.box_number - 1))
+}
+
 /// Whether the record set fills the snapshot every tick (on while any
 /// recorder is attached; a race without recorders builds it on demand).
 #[derive(Resource, Debug, Clone, Copy, Default)]
@@ -144,6 +158,7 @@ pub fn snapshot(world: &mut World) {
         row.finished = p.finish_time.is_some();
         row.fallen = entity.contains::<Fallen>();
         row.lateral_jerk = Some(entity.get::<LateralJerk>().map_or(0.0, |j| j.value));
+        row.perceived = Some(entity.get::<Senses>().map_or(0, |s| perceived_mask(&s.neighbours)));
         row.factors.clear();
         row.factors
             .extend(registry.columns().map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)));
