@@ -143,25 +143,7 @@ pub fn snapshot(world: &mut World) {
     entities.sort_unstable();
     snap.runners.resize_with(entities.len(), RunnerRow::default);
     for (row, &(box_number, e)) in snap.runners.iter_mut().zip(&entities) {
-        let entity = world.entity(e);
-        let k = entity.get::<Kinematics>().copied().unwrap_or_default();
-        let p = entity.get::<RaceProgress>().copied().unwrap_or_default();
-        row.box_number = box_number;
-        row.position = k.position;
-        row.velocity = k.velocity;
-        row.speed = k.speed;
-        row.heading = k.heading;
-        row.yaw_rate = k.yaw_rate;
-        row.distance = p.distance;
-        row.rail_offset = p.rail_offset;
-        row.section = sections.get(p.section).map_or("", |s| s.name);
-        row.finished = p.finish_time.is_some();
-        row.fallen = entity.contains::<Fallen>();
-        row.lateral_jerk = Some(entity.get::<LateralJerk>().map_or(0.0, |j| j.value));
-        row.perceived = Some(entity.get::<Senses>().map_or(0, |s| perceived_mask(&s.neighbours)));
-        row.factors.clear();
-        row.factors
-            .extend(registry.columns().map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)));
+        fill_runner_row(row, box_number, world.entity(e), sections, &registry);
     }
     let lure = world
         .query_filtered::<&LureState, With<Lure>>()
@@ -203,6 +185,36 @@ pub fn snapshot(world: &mut World) {
         falls: log.totals.falls,
     };
     world.insert_resource(snap);
+}
+
+/// `row` from the runner `entity` in box `box_number`: its state, section
+/// (named from the track's `sections`), flags, jerk, whom it perceived and
+/// every registered factor column.
+fn fill_runner_row(
+    row: &mut RunnerRow,
+    box_number: usize,
+    entity: EntityRef<'_>,
+    sections: &[crate::track::Section],
+    registry: &FactorRegistry,
+) {
+    let k = entity.get::<Kinematics>().copied().unwrap_or_default();
+    let p = entity.get::<RaceProgress>().copied().unwrap_or_default();
+    row.box_number = box_number;
+    row.position = k.position;
+    row.velocity = k.velocity;
+    row.speed = k.speed;
+    row.heading = k.heading;
+    row.yaw_rate = k.yaw_rate;
+    row.distance = p.distance;
+    row.rail_offset = p.rail_offset;
+    row.section = sections.get(p.section).map_or("", |s| s.name);
+    row.finished = p.finish_time.is_some();
+    row.fallen = entity.contains::<Fallen>();
+    row.lateral_jerk = Some(entity.get::<LateralJerk>().map_or(0.0, |j| j.value));
+    row.perceived = Some(entity.get::<Senses>().map_or(0, |s| perceived_mask(&s.neighbours)));
+    row.factors.clear();
+    row.factors
+        .extend(registry.columns().map(|f| (f.read)(&entity).unwrap_or(DVec2::ZERO)));
 }
 
 /// Something that consumes every tick's snapshot (a file writer, a
