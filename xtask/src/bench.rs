@@ -430,9 +430,70 @@ pub(crate) fn vm_hwm_kb(status: &str) -> Option<u64> {
     line.split_whitespace().nth(1)?.parse().ok()
 }
 
+/// The `PPid` line of a `/proc/<pid>/status` text.
+fn parent_pid(status: &str) -> Option<u32> {
+    let line = status.lines().find(|l| l.starts_with("PPid:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// The summed `VmHWM` (kB) of process `root` and every process below it,
+/// read from `/proc`. A rendering command re-runs itself quietly in a child
+/// (`src/cli/quiet_gpu.rs`) and makes the frames there, so the parent's own
+/// peak says nothing of the render's; the sum of the tree's peaks bounds
+/// what it held at once.
+pub(crate) fn tree_hwm_kb(root: u32) -> u64 {
+    let mut procs = Vec::new();
+    if let Ok(dir) = std::fs::read_dir("/proc") {
+        for entry in dir.flatten() {
+            let Some(pid) = entry.file_name().to_str().and_then(|n| n.parse::<u32>().ok()) else {
+                continue;
+            };
+            if let Ok(status) = std::fs::read_to_string(entry.path().join("status")) {
+                procs.push((pid, parent_pid(&status).unwrap_or(0), vm_hwm_kb(&status).unwrap_or(0)));
+            }
+        }
+    }
+    tree_sum(root, &procs)
+}
+
+/// The summed peak of `root` and its descendants among `procs` (pid, parent
+/// pid, kB).
+fn tree_sum(root: u32, procs: &[(u32, u32, u64)]) -> u64 {
+    let mut tree = vec![root];
+    let mut grew = true;
+    while grew {
+        grew = false;
+        for &(pid, parent, _) in procs {
+            if tree.contains(&parent) && !tree.contains(&pid) {
+                tree.push(pid);
+                grew = true;
+            }
+        }
+    }
+    procs.iter().filter(|p| tree.contains(&p.0)).map(|p| p.2).sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_process_trees_peak_sums_the_root_and_every_descendant() {
+        // 10 is the root, 11 its child, 12 a grandchild; 20 and 21 are not
+        // below it.
+        let procs = [
+            (10, 1, 5_000),
+            (11, 10, 90_000),
+            (12, 11, 1_000),
+            (20, 1, 7_000),
+            (21, 20, 3_000),
+        ];
+        assert_eq!(tree_sum(10, &procs), 96_000);
+        assert_eq!(tree_sum(11, &procs), 91_000);
+        assert_eq!(tree_sum(99, &procs), 0, "a process that is gone");
+        let status = "Name:\tgreyhound-sim\nPPid:\t4242\nVmHWM:\t  123456 kB\n";
+        assert_eq!((parent_pid(status), vm_hwm_kb(status)), (Some(4242), Some(123_456)));
+    }
 
     fn words(s: &str) -> Vec<String> {
         s.split_whitespace().map(String::from).collect()

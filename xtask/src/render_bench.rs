@@ -3,7 +3,8 @@
 //! exit), as PNGs through each camera and, with ffmpeg on PATH, as
 //! `--video` alone (overview and follow); frames/s against the replay
 //! issue's targets (>= 100 frames/s, i.e. twice real time for the video)
-//! and the peak resident memory (< 200 MB). Memory must stay flat in race
+//! and the peak resident memory of the render's process tree (< 200 MB; the
+//! command re-runs itself quietly in a child, which makes the frames). Memory must stay flat in race
 //! length: the same replay of a race twice as long (1,050 m) is timed too,
 //! and its peak compared with the 525 m race's.
 
@@ -35,15 +36,10 @@ fn timed_render(exe: &Path, dir: &Path, extra: &[&str]) -> Result<RenderTiming, 
         .stdout(Stdio::piped())
         .spawn()
         .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-    let status_file = format!("/proc/{}/status", child.id());
     let mut peak_kb = 0u64;
     let status = loop {
-        if let Some(kb) = std::fs::read_to_string(&status_file)
-            .ok()
-            .and_then(|s| crate::bench::vm_hwm_kb(&s))
-        {
-            peak_kb = peak_kb.max(kb);
-        }
+        // The whole tree: the render makes its frames in a quiet child.
+        peak_kb = peak_kb.max(crate::bench::tree_hwm_kb(child.id()));
         if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
             break status;
         }
