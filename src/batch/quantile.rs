@@ -105,11 +105,7 @@ impl Histogram {
     pub fn quantile(&self, p: f64) -> Estimate {
         let n = self.n;
         if n == 0 {
-            return Estimate {
-                value: f64::NAN,
-                lo: f64::NAN,
-                hi: f64::NAN,
-            };
+            return Estimate::unknown();
         }
         let k = ((p * n as f64).ceil() as u64).clamp(1, n);
         let (l, u) = order_statistic_ranks(n, p);

@@ -33,11 +33,7 @@ impl Estimate {
 /// Wilson score interval for `successes` out of `n` (a proportion).
 pub fn wilson(successes: u64, n: u64) -> Estimate {
     if n == 0 {
-        return Estimate {
-            value: f64::NAN,
-            lo: f64::NAN,
-            hi: f64::NAN,
-        };
+        return Estimate::unknown();
     }
     let (k, n) = (successes as f64, n as f64);
     let p = k / n;
@@ -88,11 +84,7 @@ impl RunningMean {
     /// values, a zero-width interval for one.
     pub fn estimate(&self) -> Estimate {
         if self.n == 0 {
-            return Estimate {
-                value: f64::NAN,
-                lo: f64::NAN,
-                hi: f64::NAN,
-            };
+            return Estimate::unknown();
         }
         let n = self.n as f64;
         let mean = self.sum / n;
